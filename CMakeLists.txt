@@ -1,0 +1,96 @@
+cmake_minimum_required(VERSION 3.22)
+project(vertebra VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VERTEBRA_BUILD_TESTS "Build the unit and integration tests" ON)
+option(VERTEBRA_BUILD_BENCH "Build vertebra-bench (Google Benchmark)" ON)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(urdfdom REQUIRED CONFIG PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/urdfdom/cmake)
+
+# Directory where robot descriptions and problem files live; embedded as the
+# default search path, overridable at run time with VERTEBRA_CONFIG_DIR.
+set(VERTEBRA_SOURCE_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config")
+set(VERTEBRA_INSTALL_CONFIG_DIR "${CMAKE_INSTALL_FULL_DATADIR}/vertebra/config")
+
+# ---------------------------------------------------------------- core library
+# One library for the layers model -> splines/terrain -> problem -> solver -> ik.
+# Each layer has a folder of the same name under include/vertebra and src.
+file(GLOB_RECURSE VERTEBRA_CORE_SOURCES CONFIGURE_DEPENDS
+  src/common/*.cpp src/model/*.cpp src/splines/*.cpp src/terrain/*.cpp
+  src/problem/*.cpp src/solver/*.cpp src/ik/*.cpp)
+add_library(vertebra SHARED ${VERTEBRA_CORE_SOURCES})
+add_library(vertebra::vertebra ALIAS vertebra)
+target_include_directories(vertebra PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vertebra
+  PUBLIC Eigen3::Eigen Ceres::ceres
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${urdfdom_LIBRARIES})
+target_include_directories(vertebra PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_compile_definitions(vertebra PRIVATE
+  VERTEBRA_SOURCE_CONFIG_DIR="${VERTEBRA_SOURCE_CONFIG_DIR}"
+  VERTEBRA_INSTALL_CONFIG_DIR="${VERTEBRA_INSTALL_CONFIG_DIR}")
+target_compile_options(vertebra PRIVATE -Wall -Wextra -Wno-unused-parameter)
+set_target_properties(vertebra PROPERTIES EXPORT_NAME vertebra)
+
+# ---------------------------------------------------------------------- tools
+function(vertebra_tool name)
+  add_executable(${name} tools/${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE vertebra CLI11::CLI11 nlohmann_json::nlohmann_json)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+file(GLOB VERTEBRA_TOOL_SOURCES CONFIGURE_DEPENDS tools/vertebra-*.cpp)
+foreach(src ${VERTEBRA_TOOL_SOURCES})
+  get_filename_component(tool ${src} NAME_WE)
+  if(NOT tool STREQUAL "vertebra-bench")
+    vertebra_tool(${tool})
+  endif()
+endforeach()
+
+if(VERTEBRA_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/vertebra-bench.cpp)
+  find_package(benchmark REQUIRED)
+  file(GLOB VERTEBRA_BENCH_SOURCES CONFIGURE_DEPENDS tools/bench/*.cpp)
+  add_executable(vertebra-bench tools/vertebra-bench.cpp ${VERTEBRA_BENCH_SOURCES})
+  target_link_libraries(vertebra-bench PRIVATE vertebra benchmark::benchmark
+    CLI11::CLI11 nlohmann_json::nlohmann_json)
+  install(TARGETS vertebra-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# ---------------------------------------------------------------------- tests
+if(VERTEBRA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+
+# -------------------------------------------------------------------- install
+install(TARGETS vertebra EXPORT vertebraTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/vertebra DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.h" PATTERN "*.md")
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vertebra/config)
+install(EXPORT vertebraTargets NAMESPACE vertebra::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vertebra)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/vertebraConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/vertebraConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vertebra)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vertebraConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vertebraConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/vertebraConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vertebra)

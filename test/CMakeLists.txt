@@ -1,0 +1,40 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Independent readers of URDF for cross-checks (tests only).
+# kdl_parser's CMake config drags in ament (ROS 2), so find it by hand.
+find_package(orocos_kdl QUIET)
+find_library(KDL_PARSER_LIBRARY kdl_parser)
+find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp)
+
+# One gtest binary per layer folder: test/<layer>/*_test.cpp -> vertebra_<layer>_tests.
+set(VERTEBRA_TEST_LAYERS common model splines terrain problem solver ik service tools)
+foreach(layer ${VERTEBRA_TEST_LAYERS})
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  if(layer_sources)
+    set(target vertebra_${layer}_tests)
+    add_executable(${target} ${layer_sources})
+    target_link_libraries(${target} PRIVATE vertebra GTest::gtest GTest::gtest_main
+      nlohmann_json::nlohmann_json yaml-cpp)
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${target} PRIVATE
+      VERTEBRA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      VERTEBRA_CONFIG_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/config"
+      VERTEBRA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
+endforeach()
+
+if(TARGET vertebra_model_tests AND orocos_kdl_FOUND AND KDL_PARSER_LIBRARY AND KDL_PARSER_INCLUDE_DIR)
+  target_link_libraries(vertebra_model_tests PRIVATE ${KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
+  target_include_directories(vertebra_model_tests PRIVATE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+  target_compile_definitions(vertebra_model_tests PRIVATE VERTEBRA_HAVE_KDL=1)
+endif()
+
+# Command-line tests (exit codes, messages) are shell scripts under test/cli.
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${cli_tests})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE_DIR:vertebra-model> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 900)
+endforeach()
