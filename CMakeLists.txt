@@ -20,6 +20,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(urdfdom REQUIRED CONFIG PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/urdfdom/cmake)
+# tinyxml2 (a urdfdom dependency) reads the URDF XML once more so that
+# structural errors name the element.
+find_package(tinyxml2 REQUIRED CONFIG)
 
 # Directory where robot descriptions and problem files live; embedded as the
 # default search path, overridable at run time with VERTEBRA_CONFIG_DIR.
@@ -39,7 +42,7 @@ target_include_directories(vertebra PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(vertebra
   PUBLIC Eigen3::Eigen Ceres::ceres
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${urdfdom_LIBRARIES})
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json tinyxml2::tinyxml2 ${urdfdom_LIBRARIES})
 target_include_directories(vertebra PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(vertebra PRIVATE
   VERTEBRA_SOURCE_CONFIG_DIR="${VERTEBRA_SOURCE_CONFIG_DIR}"

@@ -1,0 +1,192 @@
+#include "vertebra/model/dynamics_residual.h"
+
+#include <cmath>
+
+#include "vertebra/common/euler.h"
+#include "vertebra/model/tree_kinematics.h"
+
+namespace vertebra {
+namespace {
+
+// Second derivatives of E_B (which depends on roll and pitch only):
+// returns d/dtheta_k (dE_B/dtheta_m * w) for the given w, as a 3x3 matrix
+// whose column k is  sum_m (d^2 E_B / dtheta_k dtheta_m) w  ...  applied to thetad.
+// Here: column k = (d/dtheta_k Edot) thetad, Edot = sum_m dE_m thetad_m.
+Mat3 EdotThetadDerivative(const Vec3& th, const Vec3& thd) {
+  const double cr = std::cos(th.x()), sr = std::sin(th.x());
+  const double cp = std::cos(th.y()), sp = std::sin(th.y());
+  Mat3 rr, rp, pp;
+  rr << 0, 0, 0, 0, -cr, -sr * cp, 0, sr, -cr * cp;
+  rp << 0, 0, 0, 0, 0, -cr * sp, 0, 0, sr * sp;
+  pp << 0, 0, sp, 0, 0, -sr * cp, 0, 0, -cr * cp;
+  Mat3 out;
+  out.col(0) = (rr * thd.x() + rp * thd.y()) * thd;
+  out.col(1) = (rp * thd.x() + pp * thd.y()) * thd;
+  out.col(2).setZero();
+  return out;
+}
+
+}  // namespace
+
+Vec6 CalcDynamicsResidual(const RigidBodyTree& tree, const DynamicsInput& in, DynamicsData* d,
+                          DynamicsJacobians* jac) {
+  const int nj = tree.num_joints();
+  for (int j = 0; j < nj; ++j) {
+    d->q[j] = in.q[j];
+    d->q_d[j] = in.q_d[j];
+    d->q_dd[j] = in.q_dd[j];
+  }
+  CalcTreePositions(tree, d->q, &d->tree);
+
+  // Base kinematics from the Euler parameterization (Eq. 4-7).
+  const Mat3 R = RotationFromEulerZyx(in.theta);
+  const Mat3 E = EulerRateToOmegaBody(in.theta);
+  const std::array<Mat3, 3> dE = EulerRateToOmegaBodyDerivatives(in.theta);
+  const Mat3 Edot = dE[0] * in.theta_d.x() + dE[1] * in.theta_d.y();
+  const Vec3 g_I(0.0, 0.0, -kGravity);
+  const Vec3 w = E * in.theta_d;
+  const Vec3 wd = E * in.theta_dd + Edot * in.theta_d;
+  const Vec3 v = R.transpose() * in.r_d;
+  const Vec3 vd = R.transpose() * in.r_dd - w.cross(v);
+  const Vec3 g_B = R.transpose() * g_I;
+  Vec6 V_B, A0;
+  V_B << w, v;
+  A0 << wd, vd - g_B;
+  d->R_IB = R;
+  d->omega_IB_B = w;
+  d->v_IB_B = v;
+
+  const Vec6 G = CalcBaseWrench(tree, &d->tree, V_B, A0, d->q_d, d->q_dd,
+                                jac ? &d->wrench : nullptr);
+  const Vec3& c = d->tree.com_total;
+  const Vec3 c_I = in.r + R * c;
+  d->r_IG = c_I;
+  const Vec3 D_tau = G.head<3>() - c.cross(G.tail<3>());
+  const Vec3 D_f = G.tail<3>();
+
+  Vec3 F = Vec3::Zero(), tau_c = Vec3::Zero();
+  for (int i = 0; i < in.num_feet; ++i) {
+    F += in.f[i];
+    tau_c += (in.p[i] - c_I).cross(in.f[i]);
+  }
+  Vec6 g;
+  g << R * D_tau - tau_c, R * D_f - F;
+  if (jac == nullptr) return g;
+
+  // dg/dG = Rbar T with T = [[1, -[c]x], [0, 1]].
+  const Mat3 cx = Skew(c);
+  auto apply_RT = [&](const Vec6& dG) {
+    Vec6 out;
+    out << R * (dG.head<3>() - cx * dG.tail<3>()), R * dG.tail<3>();
+    return out;
+  };
+  const BaseWrenchDerivatives& wd_ = d->wrench;
+  const Mat3 Fx = Skew(F);
+
+  // Joints: through G and through the CoM c (in D_tau and in the contact torque).
+  for (int j = 0; j < nj; ++j) {
+    const int cj = tree.body_of_joint(j);
+    const Vec6& Sj = d->tree.S[cj];
+    const Vec3 dc = (Sj.head<3>().cross(d->tree.mc_sub[cj]) + d->tree.m_sub[cj] * Sj.tail<3>()) /
+                    d->tree.mass;
+    Vec6 col = apply_RT(wd_.d_q.col(j));
+    col.head<3>() += R * (G.tail<3>().cross(dc)) - Fx * (R * dc);
+    jac->d_q.col(j) = col;
+    jac->d_q_d.col(j) = apply_RT(wd_.d_qd.col(j));
+    jac->d_q_dd.col(j) = apply_RT(wd_.d_qdd.col(j));
+  }
+
+  // Base translation: r enters only through the contact torque about c_I.
+  jac->d_r.setZero();
+  jac->d_r.topRows<3>() = -Fx;
+  // rd: v = R^T rd, vd = R^T rdd - w x v.
+  {
+    const Mat3 dv = R.transpose();
+    const Mat3 dvd = -Skew(w) * R.transpose();
+    for (int k = 0; k < 3; ++k) {
+      Vec6 dG = wd_.d_V.rightCols<3>() * dv.col(k) + wd_.d_A.rightCols<3>() * dvd.col(k);
+      jac->d_r_d.col(k) = apply_RT(dG);
+      jac->d_r_dd.col(k) = apply_RT(wd_.d_A.rightCols<3>() * R.transpose().col(k));
+    }
+  }
+  // Euler rates and accelerations.
+  {
+    const Mat3 Vx = Skew(v);
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 dw = E.col(k);
+      const Vec3 dwd = dE[k] * in.theta_d + Edot.col(k);
+      const Vec3 dvd = Vx * dw;
+      Vec6 dG = wd_.d_V.leftCols<3>() * dw + wd_.d_A.leftCols<3>() * dwd +
+                wd_.d_A.rightCols<3>() * dvd;
+      jac->d_theta_d.col(k) = apply_RT(dG);
+      jac->d_theta_dd.col(k) = apply_RT(wd_.d_A.leftCols<3>() * E.col(k));
+    }
+  }
+  // Euler angles: through R (outer rotation, v, vd, g_B, c_I) and E (w, wd).
+  {
+    const std::array<Mat3, 3> dR = RotationEulerDerivatives(in.theta);
+    const Mat3 dEdot_thd = EdotThetadDerivative(in.theta, in.theta_d);
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 dw = dE[k] * in.theta_d;
+      const Vec3 dwd = dE[k] * in.theta_dd + dEdot_thd.col(k);
+      const Vec3 dv = dR[k].transpose() * in.r_d;
+      const Vec3 dvd = dR[k].transpose() * in.r_dd - dw.cross(v) - w.cross(dv);
+      const Vec3 dgB = dR[k].transpose() * g_I;
+      Vec6 dV, dA;
+      dV << dw, dv;
+      dA << dwd, dvd - dgB;
+      Vec6 col = apply_RT(wd_.d_V * dV + wd_.d_A * dA);
+      col.head<3>() += dR[k] * D_tau - Fx * (dR[k] * c);
+      col.tail<3>() += dR[k] * D_f;
+      jac->d_theta.col(k) = col;
+    }
+  }
+  for (int i = 0; i < kMaxFeet; ++i) {
+    if (i >= in.num_feet) {
+      jac->d_p[i].setZero();
+      jac->d_f[i].setZero();
+      continue;
+    }
+    jac->d_p[i].topRows<3>() = Skew(in.f[i]);
+    jac->d_p[i].bottomRows<3>().setZero();
+    jac->d_f[i].topRows<3>() = -Skew(in.p[i] - c_I);
+    jac->d_f[i].bottomRows<3>() = -Mat3::Identity();
+  }
+  return g;
+}
+
+Vec6 BaseAccelerationError(const DynamicsData& d, const Vec6& g_d) {
+  // A_G base columns = Rbar X*_CB I_C; invert each factor.
+  const Vec3& c = d.tree.com_total;
+  const Vec3 gt = d.R_IB.transpose() * g_d.head<3>();
+  const Vec3 gf = d.R_IB.transpose() * g_d.tail<3>();
+  Vec6 D;
+  D << gt + c.cross(gf), gf;
+  return d.tree.I_sub[0].ldlt().solve(D);
+}
+
+}  // namespace vertebra
+
+namespace vertebra {
+
+Vec6 SolveBaseAcceleration(const RigidBodyTree& tree, const DynamicsInput& in_, DynamicsData* d,
+                           Vec6* spatial_acceleration_B) {
+  DynamicsInput in = in_;
+  in.theta_dd.setZero();
+  in.r_dd.setZero();
+  const Vec6 g0 = CalcDynamicsResidual(tree, in, d, nullptr);
+  const Mat3 E = EulerRateToOmegaBody(in.theta);
+  const Mat3 Edot = EulerRateToOmegaBodyDot(in.theta, in.theta_d);
+  const Vec3& w = d->omega_IB_B;
+  const Vec3& v = d->v_IB_B;
+  // g_d is affine in the base spatial acceleration with matrix A_G's base columns.
+  const Vec6 delta = BaseAccelerationError(*d, g0);
+  const Vec3 wd = Edot * in.theta_d - delta.head<3>();
+  const Vec3 vd = -w.cross(v) - delta.tail<3>();
+  if (spatial_acceleration_B) *spatial_acceleration_B << wd, vd;
+  Vec6 out;
+  out << E.lu().solve(wd - Edot * in.theta_d), d->R_IB * (vd + w.cross(v));
+  return out;
+}
+
+}  // namespace vertebra
