@@ -153,8 +153,8 @@ int main(int argc, char** argv) {
     out["qdd"] = Vector(qdd);
     out["cd"] = Centroidal(m.full_tree(), R, q.tail(nj), qd, qdd);
     out["trbd"] = Centroidal(m.trbd_tree(), R, q.segment(6, m.num_torso_joints()), qd, qdd);
-    out["trbd"]["joint_names"] = std::vector<std::string>(m.joint_names().begin(),
-                                                          m.joint_names().begin() + m.num_torso_joints());
+    const std::vector<std::string> names = m.joint_names();
+    out["trbd"]["joint_names"] = std::vector<std::string>(names.begin(), names.begin() + m.num_torso_joints());
     std::cout << out.dump(2) << "\n";
   } catch (const std::exception& e) {
     std::cerr << "vertebra-model: error: " << e.what() << "\n";

@@ -149,8 +149,11 @@ Result<UrdfGraph> LoadUrdfGraph(const std::string& path) {
       I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
       if (in.mass > 0.0) {
         Eigen::SelfAdjointEigenSolver<Mat3> es(I);
-        if (es.eigenvalues().minCoeff() <= 0.0)
-          return InvalidArgument(where + ": inertia is not positive definite (eigenvalues " +
+        // Point masses and thin rods (zero principal moments) are accepted;
+        // a negative principal moment is not.
+        const double scale = std::max(1e-12, es.eigenvalues().cwiseAbs().maxCoeff());
+        if (es.eigenvalues().minCoeff() < -1e-9 * scale)
+          return InvalidArgument(where + ": inertia is not positive semi-definite (eigenvalues " +
                                  std::to_string(es.eigenvalues()(0)) + ", " +
                                  std::to_string(es.eigenvalues()(1)) + ", " +
                                  std::to_string(es.eigenvalues()(2)) + ") for mass " +
