@@ -1,0 +1,38 @@
+#include "vertebra/splines/contact_phases.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace vertebra {
+
+double ContactPhases::StartTime(int phase) const {
+  double t = 0.0;
+  for (int i = 0; i < phase && i < num_phases(); ++i) t += durations[i];
+  return t;
+}
+
+double ContactPhases::TotalDuration() const { return StartTime(num_phases()); }
+
+int ContactPhases::PhaseAt(double t) const {
+  double end = 0.0;
+  for (int i = 0; i + 1 < num_phases(); ++i) {
+    end += durations[i];
+    if (t < end) return i;
+  }
+  return num_phases() - 1;
+}
+
+Status ContactPhases::Validate(const std::string& context) const {
+  if (durations.empty()) return InvalidArgument(context + ".durations: empty, expected at least one phase");
+  for (int i = 0; i < num_phases(); ++i) {
+    const double d = durations[i];
+    if (!std::isfinite(d) || !(d > 0.0)) {
+      std::ostringstream s;
+      s << context << ".durations[" << i << "] = " << d << ", expected a finite duration > 0 [s]";
+      return InvalidArgument(s.str());
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace vertebra
