@@ -1,0 +1,84 @@
+// Everything that defines one planning problem, with embedded defaults: the
+// thesis's example plan (articulated bound, 2.5 m in 3 s, flat ground).
+// YAML files in config/problems/ override any subset of the fields; the
+// schema is documented in config/problems/README.md.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vertebra/common/spatial.h"
+#include "vertebra/common/status.h"
+#include "vertebra/terrain/terrain_factory.h"
+
+namespace vertebra {
+
+struct ReferencePoint {
+  double t = 0.0;                  // [s]
+  Vec3 position = Vec3::Zero();    // r_IB [m]
+  std::optional<Vec3> euler;       // theta_IB [rad]
+};
+
+struct ProblemConfig {
+  std::string robot = "spot_articulated";
+  bool rigid = false;              // torso joint variables are not created
+
+  std::string gait = "bound";
+  double duration = 3.0;           // T [s]
+  std::string gaits_file;          // optional gait durations (config/problems/gaits.yaml)
+
+  // Start: base at rest, nominal height above the terrain, level.
+  Vec3 initial_position = Vec3::Zero();   // x, y [m]; z is ignored (nominal height used)
+  double initial_yaw = 0.0;               // [rad]
+  Vec3 initial_velocity = Vec3::Zero();   // [m/s] in I
+  // Goal: base position (x, y) [m] reached at T; z = terrain + nominal height.
+  double distance = 2.5;                  // used when goal_xy is not given: along the initial heading
+  std::optional<Eigen::Vector2d> goal_xy;
+  std::optional<double> goal_yaw;         // final orientation constraint (roll = pitch = 0)
+  bool final_at_rest = true;              // zero base velocity at T
+
+  std::string terrain = "flat";
+  TerrainParams terrain_params;
+  std::optional<double> friction_coefficient;  // problem-level mu (terrain's wins)
+
+  // Discretization [s].
+  double base_node_dt = 0.1;
+  double dynamics_dt = 0.1;
+  double rom_dt = 0.08;
+  double contact_dt = 0.05;        // force and swing-terrain checks
+  int swing_pieces = 2;
+  int stance_force_pieces = 3;
+
+  // Bounds that keep "feasible" sensible.
+  double base_height_min = 0.6;    // fraction of nominal height
+  double base_height_max = 1.25;   // fraction of nominal height
+  double roll_max = 0.5;           // [rad]
+  double pitch_max = 0.6;          // [rad]
+  double foot_separation_min = 0.05;  // [m] front foot ahead of the hind foot, per side
+  double swing_clearance = 0.0;    // [m] minimum swing-foot height above the terrain
+
+  // Costs (dimensionless weights; 0 disables).
+  double force_smoothness = 1e-3;
+  double base_smoothness = 1e-3;
+  std::vector<ReferencePoint> reference;  // optional reference base path
+  double reference_position_weight = 1.0;   // [1/m]
+  double reference_orientation_weight = 0.5;  // [1/rad]
+
+  // Solver.
+  double tolerance = 1e-4;         // every family, natural units
+  int max_outer_iterations = 25;
+  int max_inner_iterations = 100;
+  double max_time = 60.0;          // [s] wall-clock budget
+  int threads = 0;                 // 0: number of cores
+  std::string sparse_library = "suite_sparse";  // or "eigen"
+  double output_rate = 100.0;      // [Hz] trajectory.csv
+
+  // Checks every field; messages name the field.
+  Status Validate() const;
+};
+
+// Applies a YAML file's fields on top of `config`. Errors name the file and field.
+Status LoadProblemFile(const std::string& path, ProblemConfig* config);
+
+}  // namespace vertebra

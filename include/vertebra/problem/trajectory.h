@@ -1,0 +1,77 @@
+// The decision variables of a plan (section 4-1-1): splines that own their
+// parameter blocks (Ceres points into them, so a Trajectory never moves once
+// a problem is built; keep it behind a unique_ptr).
+//
+//   base_position  r_IB(t) [m]           NodeSpline, dim 3, a node every base_node_dt
+//   base_euler     theta_IB(t) [rad]     NodeSpline, dim 3, same nodes
+//   torso          phi_t(t) [rad or m]   NodeSpline, dim n_t (absent in rigid mode)
+//   feet[i]        p_i(t) [m] in I       PhaseSpline (constant in stance)
+//   forces[i]      f_i(t) [N] in I       PhaseSpline (zero in swing)
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "vertebra/common/status.h"
+#include "vertebra/model/robot_model.h"
+#include "vertebra/splines/contact_phases.h"
+#include "vertebra/splines/node_spline.h"
+#include "vertebra/splines/phase_spline.h"
+
+namespace vertebra {
+
+struct TrajectoryLayout {
+  double duration = 3.0;
+  double base_node_dt = 0.1;
+  int num_torso_joints = 0;   // 0 in rigid mode
+  int swing_pieces = 2;
+  int stance_force_pieces = 3;
+};
+
+// Everything at one time t, evaluated from the splines.
+struct TrajectorySample {
+  double t = 0.0;
+  Vec3 r, r_d, r_dd;              // base position [m], velocity, acceleration in I
+  Vec3 theta, theta_d, theta_dd;  // Euler angles [rad] and their rates
+  Eigen::VectorXd q, q_d, q_dd;   // torso joints
+  std::array<Vec3, kNumFeet> p, p_d, p_dd, f;
+  std::array<bool, kNumFeet> contact{};
+};
+
+class Trajectory {
+ public:
+  static Result<std::unique_ptr<Trajectory>> Create(const TrajectoryLayout& layout,
+                                                    const std::array<ContactPhases, kNumFeet>& phases);
+
+  const TrajectoryLayout& layout() const { return layout_; }
+  double duration() const { return layout_.duration; }
+  int num_torso_joints() const { return layout_.num_torso_joints; }
+
+  NodeSpline& base_position() { return *base_position_; }
+  NodeSpline& base_euler() { return *base_euler_; }
+  NodeSpline* torso() { return torso_ ? &*torso_ : nullptr; }
+  PhaseSpline& foot(int i) { return feet_[i]; }
+  PhaseSpline& force(int i) { return forces_[i]; }
+  const NodeSpline& base_position() const { return *base_position_; }
+  const NodeSpline& base_euler() const { return *base_euler_; }
+  const NodeSpline* torso() const { return torso_ ? &*torso_ : nullptr; }
+  const PhaseSpline& foot(int i) const { return feet_[i]; }
+  const PhaseSpline& force(int i) const { return forces_[i]; }
+  const ContactPhases& phases(int foot) const { return phases_[foot]; }
+
+  // Number of decision variables.
+  int num_parameters() const;
+
+  void Sample(double t, TrajectorySample* out) const;
+
+ private:
+  Trajectory() = default;
+  TrajectoryLayout layout_;
+  std::array<ContactPhases, kNumFeet> phases_;
+  std::optional<NodeSpline> base_position_, base_euler_, torso_;
+  std::vector<PhaseSpline> feet_, forces_;
+};
+
+}  // namespace vertebra
