@@ -1,0 +1,31 @@
+// Contact force of a stance foot at one time (Eq. 4-2), along the terrain
+// normal n(p_x, p_y) and tangents t1 ~ (1, 0, h_x), t2 ~ (0, 1, h_y):
+//   unilateral  c = -f.n / (m g)                          <= 0
+//   friction    c = (+-f.t_k - mu/sqrt(2) f.n) / (m g)   <= 0   (4 rows; the
+//               pyramid is inscribed in the cone |f_t| <= mu f.n)
+//   max normal  c = (f.n - f_max) / (m g)                 <= 0
+// Blocks: the force spline's blocks at t and the foot's stance block.
+#pragma once
+
+#include "vertebra/problem/constraint.h"
+#include "vertebra/problem/trajectory.h"
+#include "vertebra/terrain/terrain.h"
+
+namespace vertebra {
+
+class ContactForceConstraint final : public Constraint {
+ public:
+  enum class Kind { kUnilateral, kFriction, kMaxNormal };
+  // weight = m g [N]; mu [-]; max_normal_force [N].
+  ContactForceConstraint(Kind kind, const Terrain& terrain, double weight, double mu, double max_normal_force,
+                         Trajectory* trajectory, int foot, double t);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  Kind kind_;
+  const Terrain& terrain_;
+  double inv_weight_, mu_, f_max_;
+  PhaseSample foot_, force_;
+};
+
+}  // namespace vertebra

@@ -1,0 +1,55 @@
+// Optional costs (residuals, weight applied inside):
+//  - ForceRateCost: w * fd / (m g) [1/s] for one force node block [f, fd].
+//  - BaseAccelerationCost: w * (rdd / g, thetadd * h_nom / g) at one time.
+//  - ReferenceTrackingCost: (w_p (r - r_ref), w_theta (theta - theta_ref)) at
+//    one time: the "smoother" use, a rough path from another planner made
+//    dynamically consistent.
+#pragma once
+
+#include <optional>
+
+#include "vertebra/problem/spline_access.h"
+#include "vertebra/problem/trajectory.h"
+
+#include <ceres/cost_function.h>
+#include <ceres/sized_cost_function.h>
+
+namespace vertebra {
+
+class ForceRateCost final : public ceres::SizedCostFunction<3, 6> {
+ public:
+  ForceRateCost(double weight, double robot_weight) : k_(weight / robot_weight) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  double k_;
+};
+
+class BaseAccelerationCost final : public ceres::CostFunction {
+ public:
+  BaseAccelerationCost(double weight, double nominal_height, Trajectory* trajectory, double t);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  const ParameterList& parameters() const { return params_; }
+
+ private:
+  double k_lin_, k_ang_;
+  ParameterList params_;
+  NodeSample pos_, eul_;
+};
+
+class ReferenceTrackingCost final : public ceres::CostFunction {
+ public:
+  ReferenceTrackingCost(double position_weight, double orientation_weight, const Vec3& r_ref,
+                        const std::optional<Vec3>& theta_ref, Trajectory* trajectory, double t);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  const ParameterList& parameters() const { return params_; }
+
+ private:
+  double w_p_, w_th_;
+  Vec3 r_ref_;
+  std::optional<Vec3> theta_ref_;
+  ParameterList params_;
+  NodeSample pos_, eul_;
+};
+
+}  // namespace vertebra

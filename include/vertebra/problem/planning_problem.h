@@ -1,0 +1,85 @@
+// The one place where a planning problem is assembled (thesis Eq. 4-2): the
+// trajectory variables, boundary conditions, every constraint family wrapped
+// as an augmented-Lagrangian residual, and the optional costs, in one
+// ceres::Problem that is kept across outer iterations.
+//
+// Initial guess (documented in config/problems/README.md):
+//  - base: from rest at the start pose to rest at the goal; the base
+//    accelerates during the initial all-feet stance, moves at constant speed
+//    through the gait cycles and decelerates in the final stance; height =
+//    terrain under the base + nominal height; level, facing the heading.
+//  - torso joints at their nominal positions, at rest.
+//  - feet: each stance at the nominal foothold under the guessed base pose at
+//    the stance's mid time (z on the terrain); swing nodes interpolate between
+//    the neighbouring stances with a lift of 1/4 of the nominal base height.
+//  - forces: the robot's weight shared among the feet in contact at t.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include <ceres/problem.h>
+
+#include "vertebra/model/robot_model.h"
+#include "vertebra/problem/augmented_lagrangian.h"
+#include "vertebra/problem/gait.h"
+#include "vertebra/problem/problem_config.h"
+#include "vertebra/problem/trajectory.h"
+#include "vertebra/terrain/terrain.h"
+
+namespace vertebra {
+
+class DynamicsConstraint;
+
+class PlanningProblem {
+ public:
+  // Validates the config against the robot and builds the problem. Errors
+  // name the field (kInvalidArgument) or explain why the request is
+  // infeasible up front (kFailedPrecondition).
+  static Result<std::unique_ptr<PlanningProblem>> Build(RobotModelPtr model, const ProblemConfig& config);
+
+  ceres::Problem& ceres_problem() { return *problem_; }
+  Trajectory& trajectory() { return *trajectory_; }
+  const Trajectory& trajectory() const { return *trajectory_; }
+  const RobotModel& model() const { return *model_; }
+  const RobotModelPtr& model_ptr() const { return model_; }
+  const ProblemConfig& config() const { return config_; }
+  const Terrain& terrain() const { return *terrain_; }
+  const GaitSchedule& schedule() const { return *schedule_; }
+  // Tree used for dynamics: TRBD, or SRBD in rigid mode.
+  const RigidBodyTree& dynamics_tree() const;
+  double friction_coefficient() const { return mu_; }
+  const Vec3& goal_position() const { return goal_; }
+
+  const std::vector<AugmentedLagrangianResidual*>& constraints() const { return constraints_; }
+  const std::vector<const DynamicsConstraint*>& dynamics_constraints() const { return dynamics_; }
+  double* rho() { return rho_.data(); }
+  int num_parameters() const;
+  int num_residuals() const;
+
+  // Initial guess only (boundary values included); called by Build.
+  void SetInitialGuess();
+
+ private:
+  PlanningProblem() = default;
+  Status Assemble();
+  void AddConstraint(std::unique_ptr<Constraint> c);
+  Vec3 GuessBasePosition(double t, Vec3* velocity) const;
+
+  RobotModelPtr model_;
+  ProblemConfig config_;
+  std::unique_ptr<Terrain> terrain_;
+  std::unique_ptr<GaitSchedule> schedule_;
+  std::unique_ptr<Trajectory> trajectory_;
+  std::unique_ptr<ceres::Problem> problem_;
+  std::vector<AugmentedLagrangianResidual*> constraints_;
+  std::vector<const DynamicsConstraint*> dynamics_;
+  std::array<double, kNumConstraintFamilies> rho_{};
+  double mu_ = 0.8;
+  Vec3 start_ = Vec3::Zero(), goal_ = Vec3::Zero();
+  double heading_ = 0.0;
+  Eigen::Vector2d forward_B_ = Eigen::Vector2d::UnitX();
+};
+
+}  // namespace vertebra

@@ -1,0 +1,56 @@
+// One planning request end to end: load the robot, build the problem, solve,
+// re-check between constraint points and assemble report.json. Used by
+// vertebra-solve and by the DDS service, so both give the same answer.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <ostream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "vertebra/problem/planning_problem.h"
+#include "vertebra/solver/dense_check.h"
+#include "vertebra/solver/solver.h"
+
+namespace vertebra {
+
+// Exit codes of vertebra-solve (and status codes of the service).
+enum PlanExitCode : int {
+  kExitSuccess = 0,
+  kExitBadInput = 2,
+  kExitInfeasible = 3,
+  kExitTimeLimit = 4,
+  kExitCancelled = 6,
+};
+
+struct PlanJobResult {
+  int exit_code = kExitBadInput;
+  std::string message;                        // names the field for bad input
+  std::unique_ptr<PlanningProblem> problem;   // null when the request was rejected
+  SolveResult solve;
+  DenseCheck dense;
+  nlohmann::json report;                      // report.json
+  nlohmann::json problem_json;                // the problem as solved
+};
+
+struct PlanJobOptions {
+  RobotModelPtr model;                        // preloaded robot; else LoadRobot(config.robot)
+  const std::atomic<bool>* cancel = nullptr;
+  std::function<void(const OuterIteration&)> on_outer_iteration;
+};
+
+nlohmann::json ProblemConfigToJson(const ProblemConfig& config);
+
+PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& options = {});
+
+// Writes trajectory.csv, plan.json and report.json into `dir` (created).
+Status WritePlanOutputs(const PlanJobResult& job, const std::string& dir);
+
+// vertebra-solve's whole run: progress lines (one per outer iteration) and
+// messages go to `log`; returns the exit code.
+int RunSolveAndWrite(const ProblemConfig& config, const std::string& out_dir, std::ostream& log);
+
+}  // namespace vertebra

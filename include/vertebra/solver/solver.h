@@ -1,0 +1,73 @@
+// Augmented-Lagrangian outer loop around Ceres (sparse normal Cholesky) that
+// runs until every constraint family meets its tolerance at its constraint
+// points, the iteration limits are reached, or the time budget runs out.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "vertebra/problem/constraint.h"
+#include "vertebra/problem/planning_problem.h"
+
+namespace vertebra {
+
+enum class SolveStatus {
+  kSuccess = 0,       // every family within tolerance
+  kInfeasible = 3,    // not feasible within the iteration limits
+  kTimeLimit = 4,     // the time budget ran out; the best iterate is kept
+  kCancelled = 6,     // stopped by the caller
+};
+const char* SolveStatusName(SolveStatus s);
+
+// Largest violation of each family at its constraint points, natural units.
+struct FamilyViolations {
+  std::array<double, kNumConstraintFamilies> max{};
+  std::array<int, kNumConstraintFamilies> count{};  // residual blocks per family
+  std::array<double, kNumConstraintFamilies> worst_time{};  // [s] where max occurs
+  double Worst() const;
+  bool AllWithin(double tolerance) const;
+};
+
+struct OuterIteration {
+  int outer = 0;
+  int inner_iterations = 0;
+  double cost = 0.0;
+  double elapsed_s = 0.0;
+  FamilyViolations violations;
+};
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::kInfeasible;
+  std::string message;
+  int outer_iterations = 0;
+  int inner_iterations = 0;
+  double solve_time_s = 0.0;
+  int num_parameters = 0;
+  int num_residuals = 0;
+  int num_residual_blocks = 0;
+  FamilyViolations violations;
+  std::vector<OuterIteration> history;
+};
+
+struct SolverOptions {
+  double tolerance = 1e-4;
+  int max_outer_iterations = 25;
+  int max_inner_iterations = 100;
+  double max_time_s = 60.0;
+  int threads = 0;                     // 0: hardware concurrency
+  bool use_suite_sparse = true;        // else Eigen's sparse Cholesky
+  std::function<void(const OuterIteration&)> on_outer_iteration;  // progress
+  const std::atomic<bool>* cancel = nullptr;
+  static SolverOptions FromConfig(const ProblemConfig& config);
+};
+
+// Violations at the current parameter values. Dynamics is measured as the
+// exact base-acceleration error (A_G base columns)^-1 g_d.
+FamilyViolations MeasureViolations(const PlanningProblem& problem);
+
+SolveResult Solve(PlanningProblem* problem, const SolverOptions& options);
+
+}  // namespace vertebra

@@ -1,0 +1,317 @@
+#include "vertebra/problem/planning_problem.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <ceres/manifold.h>
+
+#include "vertebra/model/kinematics.h"
+#include "vertebra/model/tree_kinematics.h"
+#include "vertebra/problem/base_bounds_constraint.h"
+#include "vertebra/problem/contact_force_constraint.h"
+#include "vertebra/problem/costs.h"
+#include "vertebra/problem/dynamics_constraint.h"
+#include "vertebra/problem/foot_separation_constraint.h"
+#include "vertebra/problem/range_of_motion_constraint.h"
+#include "vertebra/problem/terrain_constraint.h"
+#include "vertebra/problem/torso_limit_constraint.h"
+#include "vertebra/terrain/terrain_factory.h"
+
+namespace vertebra {
+namespace {
+
+// 0, dt, 2 dt, ..., T (T always included).
+std::vector<double> SampleTimes(double dt, double T) {
+  std::vector<double> t;
+  for (int k = 0;; ++k) {
+    const double tk = k * dt;
+    if (tk > T - 1e-9) break;
+    t.push_back(tk);
+  }
+  t.push_back(T);
+  return t;
+}
+
+constexpr double kInside = 1e-6;  // [s] sample offset into a phase
+
+}  // namespace
+
+const RigidBodyTree& PlanningProblem::dynamics_tree() const {
+  return config_.rigid ? model_->srbd_tree() : model_->trbd_tree();
+}
+
+Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Build(RobotModelPtr model, const ProblemConfig& config) {
+  VERTEBRA_RETURN_IF_ERROR(config.Validate());
+  std::unique_ptr<PlanningProblem> p(new PlanningProblem());
+  p->model_ = std::move(model);
+  p->config_ = config;
+  auto terrain = MakeTerrain(config.terrain, config.terrain_params);
+  if (!terrain.ok()) return terrain.status().WithContext("field 'terrain'");
+  p->terrain_ = std::move(terrain).value();
+  auto gait = GaitTypeFromName(config.gait);
+  if (!gait.ok()) return gait.status().WithContext("field 'gait'");
+  GaitLibrary library = GaitLibrary::Defaults();
+  if (!config.gaits_file.empty()) {
+    auto lib = GaitLibrary::LoadFile(config.gaits_file);
+    if (!lib.ok()) return lib.status().WithContext("field 'gaits_file'");
+    library = std::move(lib).value();
+  }
+  auto schedule = GaitSchedule::Generate(*gait, config.duration, library);
+  if (!schedule.ok()) return schedule.status().WithContext("fields 'gait'/'duration'");
+  p->schedule_ = std::make_unique<GaitSchedule>(std::move(schedule).value());
+
+  // Friction: terrain, else problem, else robot.
+  p->mu_ = p->terrain_->friction_coefficient().value_or(
+      config.friction_coefficient.value_or(p->model_->friction_coefficient()));
+
+  // Start, heading and goal. The robot's forward axis in B points from the
+  // hind to the front nominal feet.
+  const RobotModel& m = *p->model_;
+  KinematicsData kin(m);
+  CalcForwardKinematics(m, Vec3::Zero(), Vec3::Zero(), m.nominal_joint_positions(), &kin);
+  Vec3 front = Vec3::Zero(), hind = Vec3::Zero();
+  for (int f : {kLF, kRF}) front += FootPositionInBase(m, kin, f) / 2;
+  for (int f : {kLH, kRH}) hind += FootPositionInBase(m, kin, f) / 2;
+  Eigen::Vector2d fwd = (front - hind).head<2>();
+  if (fwd.norm() < 1e-6) return FailedPrecondition("robot '" + m.id() + "': front and hind feet coincide");
+  p->forward_B_ = fwd.normalized();
+  const double yaw0 = config.initial_yaw;
+  p->heading_ = yaw0;
+  const Eigen::Vector2d dir = Eigen::Rotation2Dd(yaw0) * p->forward_B_;
+  const double h0 = m.nominal_base_height();
+  const Eigen::Vector2d xy0 = config.initial_position.head<2>();
+  const Eigen::Vector2d xyf = config.goal_xy ? *config.goal_xy : Eigen::Vector2d(xy0 + config.distance * dir);
+  p->start_ = Vec3(xy0.x(), xy0.y(), p->terrain_->Height(xy0.x(), xy0.y()) + h0);
+  p->goal_ = Vec3(xyf.x(), xyf.y(), p->terrain_->Height(xyf.x(), xyf.y()) + h0);
+
+  // Up-front feasibility: average speed against a Froude-number bound
+  // v^2 / (g h) <= 10 (fast gallops of quadrupeds stay below it).
+  const double speed = (p->goal_ - p->start_).head<2>().norm() / config.duration;
+  const double v_max = std::sqrt(10.0 * 9.81 * h0);
+  if (speed > v_max) {
+    std::ostringstream os;
+    os << "infeasible: the average speed " << speed << " m/s (distance / duration) exceeds " << v_max
+       << " m/s, the Froude-number bound sqrt(10 g h) for a nominal base height of " << h0 << " m";
+    return FailedPrecondition(os.str());
+  }
+
+  TrajectoryLayout layout;
+  layout.duration = config.duration;
+  layout.base_node_dt = config.base_node_dt;
+  layout.num_torso_joints = config.rigid ? 0 : m.num_torso_joints();
+  layout.swing_pieces = config.swing_pieces;
+  layout.stance_force_pieces = config.stance_force_pieces;
+  auto traj = Trajectory::Create(layout, p->schedule_->all_phases());
+  if (!traj.ok()) return traj.status();
+  p->trajectory_ = std::move(traj).value();
+  p->rho_.fill(1.0);
+  p->SetInitialGuess();
+  VERTEBRA_RETURN_IF_ERROR(p->Assemble());
+  return p;
+}
+
+Vec3 PlanningProblem::GuessBasePosition(double t, Vec3* velocity) const {
+  const double T = config_.duration;
+  double ta = T / 2, tb = T / 2;
+  if (schedule_->gait() != GaitType::kStand) {
+    ta = std::min(T / 2, schedule_->phases(0).durations.front());
+    tb = std::min(T / 2, schedule_->phases(0).durations.back());
+  }
+  const double D = 1.0;  // progress from 0 to 1
+  const double vc = D / (T - ta / 2 - tb / 2);
+  double s, sd;
+  if (t < ta) {
+    s = vc * t * t / (2 * ta);
+    sd = vc * t / ta;
+  } else if (t > T - tb) {
+    s = D - vc * (T - t) * (T - t) / (2 * tb);
+    sd = vc * (T - t) / tb;
+  } else {
+    s = vc * (t - ta / 2);
+    sd = vc;
+  }
+  Vec3 r = start_ + s * (goal_ - start_);
+  r.z() = terrain_->Height(r.x(), r.y()) + model_->nominal_base_height();
+  if (velocity) {
+    *velocity = sd * (goal_ - start_);
+    const Vec2 g = terrain_->Gradient(r.x(), r.y());
+    velocity->z() = g.dot(velocity->head<2>());
+  }
+  return r;
+}
+
+void PlanningProblem::SetInitialGuess() {
+  Trajectory& tr = *trajectory_;
+  const RobotModel& m = *model_;
+  const double T = config_.duration;
+  NodeSpline& pos = tr.base_position();
+  NodeSpline& eul = tr.base_euler();
+  for (int k = 0; k < pos.num_nodes(); ++k) {
+    const double t = pos.node_time(k);
+    Vec3 v;
+    const Vec3 r = GuessBasePosition(t, &v);
+    if (k == 0) v = config_.initial_velocity;
+    if (k == pos.num_nodes() - 1 && config_.final_at_rest) v.setZero();
+    pos.SetNode(k, k == 0 ? start_ : (k == pos.num_nodes() - 1 ? goal_ : r), v);
+    const double yaw = (k == eul.num_nodes() - 1 && config_.goal_yaw) ? *config_.goal_yaw : heading_;
+    eul.SetNode(k, Vec3(0.0, 0.0, yaw), Vec3::Zero());
+  }
+  if (NodeSpline* torso = tr.torso()) {
+    const Eigen::VectorXd q0 = m.nominal_torso_positions();
+    for (int k = 0; k < torso->num_nodes(); ++k) torso->SetNode(k, q0, Eigen::VectorXd::Zero(q0.size()));
+  }
+  // Footholds under the guessed base.
+  KinematicsData kin(m);
+  CalcForwardKinematics(m, Vec3::Zero(), Vec3::Zero(), m.nominal_joint_positions(), &kin);
+  const Mat3 Rz = Eigen::AngleAxisd(heading_, Vec3::UnitZ()).toRotationMatrix();
+  const double lift = 0.25 * m.nominal_base_height();
+  for (int i = 0; i < kNumFeet; ++i) {
+    const Vec3 r_BF = FootPositionInBase(m, kin, i);
+    const ContactPhases& ph = tr.phases(i);
+    auto foothold = [&](int phase) {
+      // The first stance is where the robot stands at t = 0.
+      const double tm = phase == 0 ? 0.0 : ph.StartTime(phase) + 0.5 * ph.durations[phase];
+      Vec3 p = GuessBasePosition(tm, nullptr) + Rz * r_BF;
+      p.z() = terrain_->Height(p.x(), p.y());
+      return p;
+    };
+    tr.foot(i).SetFromFunction([&](double t, Vec3* value, Vec3* rate) {
+      const int k = ph.PhaseAt(t);
+      if (ph.InContact(k)) {
+        *value = foothold(k);
+        rate->setZero();
+        return;
+      }
+      const double t0 = ph.StartTime(k), t1 = t0 + ph.durations[k];
+      const Vec3 a = k > 0 ? foothold(k - 1) : (k + 1 < ph.num_phases() ? foothold(k + 1) : Vec3::Zero());
+      const Vec3 b = k + 1 < ph.num_phases() ? foothold(k + 1) : a;
+      const double s = std::clamp((t - t0) / (t1 - t0), 0.0, 1.0);
+      *value = a + s * (b - a);
+      value->z() += lift * 4 * s * (1 - s);
+      *rate = (b - a) / (t1 - t0);
+      rate->z() += lift * 4 * (1 - 2 * s) / (t1 - t0);
+    });
+    const double weight = m.total_mass() * kGravity;
+    tr.force(i).SetFromFunction([&](double t, Vec3* value, Vec3* rate) {
+      int n = 0;
+      for (int j = 0; j < kNumFeet; ++j) n += schedule_->ContactAt(j, std::min(t + kInside, T)) ? 1 : 0;
+      *value = Vec3(0, 0, n > 0 ? weight / n : 0.0);
+      rate->setZero();
+    });
+  }
+}
+
+void PlanningProblem::AddConstraint(std::unique_ptr<Constraint> c) {
+  if (!c) return;
+  if (c->family() == ConstraintFamily::kDynamics) dynamics_.push_back(static_cast<const DynamicsConstraint*>(c.get()));
+  std::vector<double*> blocks = c->parameters().blocks();
+  auto* al = new AugmentedLagrangianResidual(std::move(c), rho_.data());
+  problem_->AddResidualBlock(al, nullptr, blocks);
+  constraints_.push_back(al);
+}
+
+Status PlanningProblem::Assemble() {
+  ceres::Problem::Options opts;
+  opts.enable_fast_removal = false;
+  problem_ = std::make_unique<ceres::Problem>(opts);
+  Trajectory& tr = *trajectory_;
+  const RobotModel& m = *model_;
+  const double T = config_.duration;
+  const double weight = m.total_mass() * kGravity;
+  const double h0 = m.nominal_base_height();
+
+  // Dynamics, with the composite inertia about the CoM at nominal posture.
+  {
+    const RigidBodyTree& tree = dynamics_tree();
+    TreeData d(tree);
+    CalcTreePositions(tree, config_.rigid ? Eigen::VectorXd(0) : m.nominal_torso_positions(), &d);
+    const Mat3 cx = Skew(d.com_total);
+    const Mat3 I_com = d.I_sub[0].topLeftCorner<3, 3>() - d.mass * cx * cx.transpose();
+    for (double t : SampleTimes(config_.dynamics_dt, T))
+      AddConstraint(std::make_unique<DynamicsConstraint>(tree, I_com, &tr, t));
+  }
+  for (int i = 0; i < kNumFeet; ++i)
+    for (double t : SampleTimes(config_.rom_dt, T))
+      AddConstraint(std::make_unique<RangeOfMotionConstraint>(m, i, &tr, t));
+  // Contact: terrain and forces per phase.
+  for (int i = 0; i < kNumFeet; ++i) {
+    const ContactPhases& ph = tr.phases(i);
+    for (int k = 0; k < ph.num_phases(); ++k) {
+      const double a = ph.StartTime(k), b = a + ph.durations[k];
+      if (ph.InContact(k)) {
+        if (k > 0 || !ph.first_in_contact)
+          AddConstraint(std::make_unique<TerrainStanceConstraint>(*terrain_, &tr, i, 0.5 * (a + b)));
+        const int P = config_.stance_force_pieces;
+        for (int s = 0; s <= 2 * P; ++s) {
+          const double t = std::clamp(a + (b - a) * s / (2.0 * P), a + kInside, b - kInside);
+          using K = ContactForceConstraint::Kind;
+          for (K kind : {K::kUnilateral, K::kFriction, K::kMaxNormal})
+            AddConstraint(std::make_unique<ContactForceConstraint>(kind, *terrain_, weight, mu_,
+                                                                   m.max_normal_force(), &tr, i, t));
+        }
+      } else {
+        const int n = std::max(2, static_cast<int>(std::ceil((b - a) / config_.contact_dt)));
+        for (int s = 1; s < n; ++s)
+          AddConstraint(std::make_unique<TerrainSwingConstraint>(*terrain_, config_.swing_clearance, &tr, i,
+                                                                 a + (b - a) * s / n));
+      }
+    }
+  }
+  for (double t : SampleTimes(config_.dynamics_dt, T)) {
+    for (int order = 0; order < 3; ++order) AddConstraint(TorsoLimitConstraint::Make(m, order, &tr, t));
+    AddConstraint(std::make_unique<BaseHeightConstraint>(*terrain_, config_.base_height_min * h0,
+                                                         config_.base_height_max * h0, &tr, t));
+    AddConstraint(std::make_unique<BaseAttitudeConstraint>(config_.roll_max, config_.pitch_max, &tr, t));
+  }
+  for (double t : SampleTimes(config_.rom_dt, T)) {
+    AddConstraint(std::make_unique<FootSeparationConstraint>(forward_B_, config_.foot_separation_min, kLF, kLH, &tr, t));
+    AddConstraint(std::make_unique<FootSeparationConstraint>(forward_B_, config_.foot_separation_min, kRF, kRH, &tr, t));
+  }
+
+  // Costs.
+  if (config_.force_smoothness > 0.0)
+    for (int i = 0; i < kNumFeet; ++i)
+      for (int b = 0; b < tr.force(i).num_blocks(); ++b)
+        problem_->AddResidualBlock(new ForceRateCost(config_.force_smoothness, weight), nullptr, tr.force(i).block(b));
+  if (config_.base_smoothness > 0.0)
+    for (double t : SampleTimes(config_.dynamics_dt, T)) {
+      auto* c = new BaseAccelerationCost(config_.base_smoothness, h0, &tr, t);
+      problem_->AddResidualBlock(c, nullptr, c->parameters().blocks());
+    }
+  for (const ReferencePoint& rp : config_.reference) {
+    auto* c = new ReferenceTrackingCost(config_.reference_position_weight, config_.reference_orientation_weight,
+                                        rp.position, rp.euler, &tr, rp.t);
+    problem_->AddResidualBlock(c, nullptr, c->parameters().blocks());
+  }
+
+  // Boundary conditions by construction: fixed blocks and fixed components.
+  NodeSpline& pos = tr.base_position();
+  NodeSpline& eul = tr.base_euler();
+  const int last = pos.num_nodes() - 1;
+  problem_->SetParameterBlockConstant(pos.node_block(0));
+  problem_->SetParameterBlockConstant(eul.node_block(0));
+  if (config_.final_at_rest) {
+    problem_->SetParameterBlockConstant(pos.node_block(last));
+  } else {
+    problem_->SetManifold(pos.node_block(last), new ceres::SubsetManifold(6, {0, 1, 2}));
+  }
+  std::vector<int> fixed_euler;
+  if (config_.goal_yaw) fixed_euler.insert(fixed_euler.end(), {0, 1, 2});
+  if (config_.final_at_rest) fixed_euler.insert(fixed_euler.end(), {3, 4, 5});
+  if (fixed_euler.size() == 6) {
+    problem_->SetParameterBlockConstant(eul.node_block(last));
+  } else if (!fixed_euler.empty()) {
+    problem_->SetManifold(eul.node_block(last), new ceres::SubsetManifold(6, fixed_euler));
+  }
+  if (NodeSpline* torso = tr.torso())
+    if (problem_->HasParameterBlock(torso->node_block(0))) problem_->SetParameterBlockConstant(torso->node_block(0));
+  for (int i = 0; i < kNumFeet; ++i)
+    if (tr.phases(i).first_in_contact && problem_->HasParameterBlock(tr.foot(i).block(0)))
+      problem_->SetParameterBlockConstant(tr.foot(i).block(0));
+  return Status::Ok();
+}
+
+int PlanningProblem::num_parameters() const { return problem_->NumParameters(); }
+int PlanningProblem::num_residuals() const { return problem_->NumResiduals(); }
+
+}  // namespace vertebra

@@ -1,0 +1,201 @@
+#include "vertebra/solver/plan_job.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#if __has_include("vertebra/solver/plan_io.h")
+#include "vertebra/solver/plan_io.h"
+#include "vertebra/solver/trajectory_csv.h"
+#define VERTEBRA_HAVE_PLAN_IO 1
+#endif
+
+namespace vertebra {
+namespace {
+
+nlohmann::json ViolationsJson(const FamilyViolations& v) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int f = 0; f < kNumConstraintFamilies; ++f) {
+    if (v.count[f] == 0) continue;
+    const auto fam = static_cast<ConstraintFamily>(f);
+    j[FamilyName(fam)] = {{"max", v.max[f]}, {"unit", FamilyUnit(fam)}, {"points", v.count[f]},
+                          {"worst_time_s", v.worst_time[f]}};
+  }
+  return j;
+}
+
+std::string ProgressLine(const OuterIteration& it) {
+  std::ostringstream os;
+  os << "outer " << it.outer << "  inner " << it.inner_iterations << "  cost " << std::setprecision(4)
+     << it.cost << "  t " << std::fixed << std::setprecision(3) << it.elapsed_s << " s |";
+  os << std::scientific << std::setprecision(1);
+  for (int f = 0; f < kNumConstraintFamilies; ++f)
+    if (it.violations.count[f] > 0) {
+      os << " " << FamilyName(static_cast<ConstraintFamily>(f)) << "=" << it.violations.max[f];
+      if (std::getenv("VERTEBRA_DEBUG")) os << "@" << it.violations.worst_time[f];
+    }
+  return os.str();
+}
+
+}  // namespace
+
+nlohmann::json ProblemConfigToJson(const ProblemConfig& c) {
+  nlohmann::json j;
+  j["robot"] = c.robot;
+  j["rigid"] = c.rigid;
+  j["gait"] = c.gait;
+  j["duration"] = c.duration;
+  j["distance"] = c.distance;
+  j["initial"] = {{"position", {c.initial_position.x(), c.initial_position.y(), c.initial_position.z()}},
+                  {"yaw", c.initial_yaw},
+                  {"velocity", {c.initial_velocity.x(), c.initial_velocity.y(), c.initial_velocity.z()}}};
+  if (c.goal_xy) j["goal"]["x"] = c.goal_xy->x(), j["goal"]["y"] = c.goal_xy->y();
+  if (c.goal_yaw) j["goal"]["yaw"] = *c.goal_yaw;
+  j["final_at_rest"] = c.final_at_rest;
+  nlohmann::json terrain = {{"name", c.terrain}};
+  for (const auto& [k, v] : c.terrain_params.values) terrain[k] = v;
+  if (!c.terrain_params.file.empty()) terrain["file"] = c.terrain_params.file;
+  j["terrain"] = terrain;
+  if (c.friction_coefficient) j["friction_coefficient"] = *c.friction_coefficient;
+  j["discretization"] = {{"base_node_dt", c.base_node_dt}, {"dynamics_dt", c.dynamics_dt}, {"rom_dt", c.rom_dt},
+                         {"contact_dt", c.contact_dt}, {"swing_pieces", c.swing_pieces},
+                         {"stance_force_pieces", c.stance_force_pieces}};
+  j["bounds"] = {{"base_height_min", c.base_height_min}, {"base_height_max", c.base_height_max},
+                 {"roll_max", c.roll_max}, {"pitch_max", c.pitch_max},
+                 {"foot_separation_min", c.foot_separation_min}, {"swing_clearance", c.swing_clearance}};
+  j["costs"] = {{"force_smoothness", c.force_smoothness}, {"base_smoothness", c.base_smoothness}};
+  j["solver"] = {{"tolerance", c.tolerance}, {"max_outer_iterations", c.max_outer_iterations},
+                 {"max_inner_iterations", c.max_inner_iterations}, {"max_time", c.max_time},
+                 {"threads", c.threads}, {"sparse_library", c.sparse_library}};
+  j["output"] = {{"rate", c.output_rate}};
+  if (!c.reference.empty()) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& p : c.reference) {
+      nlohmann::json q = {{"t", p.t}, {"position", {p.position.x(), p.position.y(), p.position.z()}}};
+      if (p.euler) q["euler"] = {p.euler->x(), p.euler->y(), p.euler->z()};
+      pts.push_back(q);
+    }
+    j["reference"] = {{"position_weight", c.reference_position_weight},
+                      {"orientation_weight", c.reference_orientation_weight}, {"points", pts}};
+  }
+  return j;
+}
+
+PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& options) {
+  PlanJobResult job;
+  job.problem_json = ProblemConfigToJson(config);
+  RobotModelPtr model = options.model;
+  if (!model) {
+    auto loaded = LoadRobot(config.robot);
+    if (!loaded.ok()) {
+      job.exit_code = kExitBadInput;
+      job.message = "field 'robot': " + loaded.status().message();
+      return job;
+    }
+    model = *loaded;
+  }
+  auto problem = PlanningProblem::Build(model, config);
+  if (!problem.ok()) {
+    job.exit_code = problem.status().code() == StatusCode::kFailedPrecondition ? kExitInfeasible : kExitBadInput;
+    job.message = problem.status().message();
+    job.report = {{"schema_version", 1}, {"status", job.exit_code == kExitInfeasible ? "rejected_infeasible" : "bad_input"},
+                  {"message", job.message}};
+    return job;
+  }
+  job.problem = std::move(problem).value();
+  SolverOptions so = SolverOptions::FromConfig(config);
+  so.cancel = options.cancel;
+  so.on_outer_iteration = options.on_outer_iteration;
+  job.solve = Solve(job.problem.get(), so);
+  job.dense = CheckBetweenPoints(*job.problem, config.output_rate);
+  switch (job.solve.status) {
+    case SolveStatus::kSuccess: job.exit_code = kExitSuccess; break;
+    case SolveStatus::kInfeasible: job.exit_code = kExitInfeasible; break;
+    case SolveStatus::kTimeLimit: job.exit_code = kExitTimeLimit; break;
+    case SolveStatus::kCancelled: job.exit_code = kExitCancelled; break;
+  }
+  job.message = job.solve.message;
+  const SolveResult& r = job.solve;
+  nlohmann::json rep;
+  rep["schema_version"] = 1;
+  rep["status"] = SolveStatusName(r.status);
+  rep["success"] = r.status == SolveStatus::kSuccess;
+  rep["best_iterate"] = r.status != SolveStatus::kSuccess;
+  rep["message"] = r.message;
+  rep["robot"] = model->id();
+  rep["model_hash"] = model->hash();
+  rep["tolerance"] = config.tolerance;
+  rep["iterations"] = {{"outer", r.outer_iterations}, {"inner", r.inner_iterations}};
+  rep["solve_time_s"] = r.solve_time_s;
+  rep["sizes"] = {{"variables", r.num_parameters}, {"residuals", r.num_residuals},
+                  {"residual_blocks", r.num_residual_blocks}};
+  rep["violations"] = ViolationsJson(r.violations);
+  const DenseCheck& d = job.dense;
+  rep["dense_check"] = {{"rate_hz", d.rate_hz},
+                        {"samples", d.samples},
+                        {"dynamics",
+                         {{"linear_max", d.dynamics_linear_max}, {"linear_rms", d.dynamics_linear_rms},
+                          {"angular_max", d.dynamics_angular_max}, {"angular_rms", d.dynamics_angular_rms},
+                          {"unit", "m/s^2 | rad/s^2"}}},
+                        {"terrain_penetration_max", d.terrain_penetration_max},
+                        {"stance_height_error_max", d.stance_height_error_max},
+                        {"friction_excess_max", d.friction_excess_max},
+                        {"normal_force_min", d.normal_force_min},
+                        {"range_of_motion_max", d.range_of_motion_max}};
+  nlohmann::json hist = nlohmann::json::array();
+  for (const auto& it : r.history)
+    hist.push_back({{"outer", it.outer}, {"inner", it.inner_iterations}, {"cost", it.cost},
+                    {"elapsed_s", it.elapsed_s}, {"worst_violation", it.violations.Worst()}});
+  rep["history"] = hist;
+  job.report = rep;
+  return job;
+}
+
+Status WritePlanOutputs(const PlanJobResult& job, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return InvalidArgument("--out: cannot create directory '" + dir + "': " + ec.message());
+  {
+    std::ofstream out(dir + "/report.json");
+    if (!out) return InvalidArgument("--out: cannot write '" + dir + "/report.json'");
+    out << job.report.dump(2) << "\n";
+  }
+  if (!job.problem) return Status::Ok();
+  const PlanningProblem& p = *job.problem;
+  std::vector<std::string> torso_names;
+  for (int j = 0; j < p.trajectory().num_torso_joints(); ++j) torso_names.push_back(p.model().joint(j).name);
+#ifdef VERTEBRA_HAVE_PLAN_IO
+  VERTEBRA_RETURN_IF_ERROR(WriteTrajectoryCsv(dir + "/trajectory.csv", p.trajectory(), torso_names,
+                                              p.config().output_rate));
+  return WritePlanJson(dir + "/plan.json", p.trajectory(), p.model(), p.config().rigid, job.problem_json,
+                       SolveStatusName(job.solve.status));
+#else
+  return Status::Ok();
+#endif
+}
+
+int RunSolveAndWrite(const ProblemConfig& config, const std::string& out_dir, std::ostream& log) {
+  PlanJobOptions opts;
+  opts.on_outer_iteration = [&log](const OuterIteration& it) { log << ProgressLine(it) << std::endl; };
+  PlanJobResult job = RunPlanJob(config, opts);
+  if (job.exit_code == kExitBadInput) {
+    log << "vertebra-solve: " << job.message << "\n";
+    return kExitBadInput;
+  }
+  Status w = WritePlanOutputs(job, out_dir);
+  if (!w.ok()) {
+    log << "vertebra-solve: " << w.message() << "\n";
+    return kExitBadInput;
+  }
+  log << "vertebra-solve: " << (job.problem ? SolveStatusName(job.solve.status) : "rejected") << ": " << job.message;
+  if (job.problem)
+    log << " (" << job.solve.outer_iterations << " outer, " << job.solve.inner_iterations << " inner iterations, "
+        << job.solve.solve_time_s << " s; worst violation " << job.solve.violations.Worst() << ")";
+  log << "\n";
+  return job.exit_code;
+}
+
+}  // namespace vertebra

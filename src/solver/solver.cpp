@@ -1,0 +1,200 @@
+#include "vertebra/solver/solver.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include <ceres/ceres.h>
+
+#include "vertebra/problem/dynamics_constraint.h"
+
+namespace vertebra {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// Stops an inner solve when every family is within tolerance, when the
+// budget is spent, or on cancellation.
+class StopCallback final : public ceres::IterationCallback {
+ public:
+  StopCallback(const PlanningProblem& p, const SolverOptions& o, Clock::time_point start)
+      : problem_(p), options_(o), start_(start) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (options_.cancel && options_.cancel->load()) {
+      reason_ = SolveStatus::kCancelled;
+      return ceres::SOLVER_ABORT;
+    }
+    if (Seconds(start_, Clock::now()) > options_.max_time_s) {
+      reason_ = SolveStatus::kTimeLimit;
+      return ceres::SOLVER_ABORT;
+    }
+    if (s.iteration > 0 && s.step_is_successful && MeasureViolations(problem_).AllWithin(options_.tolerance)) {
+      reason_ = SolveStatus::kSuccess;
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+  std::optional<SolveStatus> reason_;
+
+ private:
+  const PlanningProblem& problem_;
+  const SolverOptions& options_;
+  Clock::time_point start_;
+};
+
+}  // namespace
+
+const char* SolveStatusName(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::kSuccess: return "success";
+    case SolveStatus::kInfeasible: return "infeasible";
+    case SolveStatus::kTimeLimit: return "time_limit";
+    case SolveStatus::kCancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+double FamilyViolations::Worst() const { return *std::max_element(max.begin(), max.end()); }
+
+bool FamilyViolations::AllWithin(double tol) const {
+  for (double v : max)
+    if (!(v <= tol)) return false;
+  return true;
+}
+
+SolverOptions SolverOptions::FromConfig(const ProblemConfig& c) {
+  SolverOptions o;
+  o.tolerance = c.tolerance;
+  o.max_outer_iterations = c.max_outer_iterations;
+  o.max_inner_iterations = c.max_inner_iterations;
+  o.max_time_s = c.max_time;
+  o.threads = c.threads;
+  o.use_suite_sparse = c.sparse_library == "suite_sparse";
+  return o;
+}
+
+FamilyViolations MeasureViolations(const PlanningProblem& problem) {
+  FamilyViolations v;
+  for (const AugmentedLagrangianResidual* al : problem.constraints()) {
+    const Constraint& c = al->constraint();
+    const int f = static_cast<int>(c.family());
+    double viol;
+    if (c.family() == ConstraintFamily::kDynamics) {
+      const auto& dc = static_cast<const DynamicsConstraint&>(c);
+      viol = dc.BaseAccelerationErrorAt(c.parameters().blocks().data()).cwiseAbs().maxCoeff();
+      if (!std::isfinite(viol)) viol = std::numeric_limits<double>::infinity();
+    } else {
+      viol = c.CurrentViolation();
+    }
+    if (viol > v.max[f] || v.count[f] == 0) {
+      v.max[f] = std::max(v.max[f], viol);
+      v.worst_time[f] = c.time();
+    }
+    ++v.count[f];
+  }
+  return v;
+}
+
+SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
+  const auto start = Clock::now();
+  SolveResult result;
+  ceres::Problem& cp = problem->ceres_problem();
+  result.num_parameters = cp.NumParameters();
+  result.num_residuals = cp.NumResiduals();
+  result.num_residual_blocks = cp.NumResidualBlocks();
+  double* rho = problem->rho();
+
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.sparse_linear_algebra_library_type = options.use_suite_sparse ? ceres::SUITE_SPARSE : ceres::EIGEN_SPARSE;
+  so.num_threads = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  so.use_nonmonotonic_steps = true;
+  so.max_num_iterations = options.max_inner_iterations;
+  so.function_tolerance = 1e-14;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-14;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.update_state_every_iteration = true;
+  StopCallback callback(*problem, options, start);
+  so.callbacks.push_back(&callback);
+
+  FamilyViolations prev = MeasureViolations(*problem);
+  result.violations = prev;
+  for (int outer = 1; outer <= options.max_outer_iterations; ++outer) {
+    const double remaining = options.max_time_s - Seconds(start, Clock::now());
+    if (remaining <= 0.0) {
+      result.status = SolveStatus::kTimeLimit;
+      break;
+    }
+    so.max_solver_time_in_seconds = remaining;
+    callback.reason_.reset();
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &cp, &summary);
+    OuterIteration it;
+    it.outer = outer;
+    it.inner_iterations = static_cast<int>(summary.iterations.size()) - 1;
+    it.cost = summary.final_cost;
+    it.elapsed_s = Seconds(start, Clock::now());
+    it.violations = MeasureViolations(*problem);
+    result.history.push_back(it);
+    result.outer_iterations = outer;
+    result.inner_iterations += std::max(0, it.inner_iterations);
+    result.violations = it.violations;
+    if (options.on_outer_iteration) options.on_outer_iteration(it);
+
+    if (it.violations.AllWithin(options.tolerance)) {
+      result.status = SolveStatus::kSuccess;
+      break;
+    }
+    if (callback.reason_ == SolveStatus::kCancelled) {
+      result.status = SolveStatus::kCancelled;
+      break;
+    }
+    if (callback.reason_ == SolveStatus::kTimeLimit || it.elapsed_s >= options.max_time_s) {
+      result.status = SolveStatus::kTimeLimit;
+      break;
+    }
+    if (summary.termination_type == ceres::FAILURE) {
+      result.status = SolveStatus::kInfeasible;
+      result.message = "Ceres failed: " + summary.message;
+      break;
+    }
+    // Multiplier and penalty updates.
+    for (AugmentedLagrangianResidual* al : problem->constraints()) al->UpdateMultipliers();
+    for (int f = 0; f < kNumConstraintFamilies; ++f) {
+      const double v = it.violations.max[f];
+      if (v > options.tolerance && v > 0.25 * prev.max[f]) rho[f] = std::min(rho[f] * 10.0, 1e8);
+    }
+    prev = it.violations;
+    result.status = SolveStatus::kInfeasible;
+  }
+  result.solve_time_s = Seconds(start, Clock::now());
+  if (result.message.empty()) {
+    if (result.status == SolveStatus::kSuccess) {
+      result.message = "every constraint family is within tolerance";
+    } else if (result.status == SolveStatus::kInfeasible) {
+      int worst = 0;
+      for (int f = 1; f < kNumConstraintFamilies; ++f)
+        if (result.violations.max[f] > result.violations.max[worst]) worst = f;
+      result.message = std::string("not feasible within ") + std::to_string(options.max_outer_iterations) +
+                       " outer iterations; largest violation: " + FamilyName(static_cast<ConstraintFamily>(worst)) +
+                       " = " + std::to_string(result.violations.max[worst]) + " " +
+                       FamilyUnit(static_cast<ConstraintFamily>(worst));
+    } else if (result.status == SolveStatus::kTimeLimit) {
+      result.message = "time budget of " + std::to_string(options.max_time_s) + " s reached; best iterate kept";
+    } else {
+      result.message = "cancelled";
+    }
+  }
+  return result;
+}
+
+}  // namespace vertebra

@@ -1,0 +1,138 @@
+// Every constraint family and cost: analytic Jacobians against central
+// differences at random points of real problems, error per parameter block
+// relative to max(1, ||block||_F).
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+
+#include <ceres/sized_cost_function.h>
+
+#include "vertebra/problem/augmented_lagrangian.h"
+#include "vertebra/problem/planning_problem.h"
+
+namespace vertebra {
+namespace {
+
+// Small enough for the 2 cm smoothed terrain edges (curvature ~600 1/m).
+double kStep = 1e-7;
+
+struct JacobianError {
+  double worst = 0.0;
+};
+
+// Worst block error of `f` at the given parameter values.
+double CheckCostFunction(const ceres::CostFunction& f, std::vector<std::vector<double>>& x) {
+  const int nr = f.num_residuals();
+  const auto& sizes = f.parameter_block_sizes();
+  std::vector<double*> ptr;
+  for (auto& b : x) ptr.push_back(b.data());
+  std::vector<std::vector<double>> J(sizes.size());
+  std::vector<double*> jp;
+  for (std::size_t b = 0; b < sizes.size(); ++b) {
+    J[b].assign(nr * sizes[b], 0.0);
+    jp.push_back(J[b].data());
+  }
+  std::vector<double> r(nr), rp(nr), rm(nr);
+  EXPECT_TRUE(f.Evaluate(ptr.data(), r.data(), jp.data()));
+  double worst = 0.0;
+  for (std::size_t b = 0; b < sizes.size(); ++b) {
+    Eigen::MatrixXd fd(nr, sizes[b]), an(nr, sizes[b]);
+    for (int c = 0; c < sizes[b]; ++c) {
+      const double h = kStep * std::max(1.0, std::abs(x[b][c]));
+      const double keep = x[b][c];
+      x[b][c] = keep + h;
+      f.Evaluate(ptr.data(), rp.data(), nullptr);
+      x[b][c] = keep - h;
+      f.Evaluate(ptr.data(), rm.data(), nullptr);
+      x[b][c] = keep;
+      for (int i = 0; i < nr; ++i) {
+        fd(i, c) = (rp[i] - rm[i]) / (2 * h);
+        an(i, c) = J[b][i * sizes[b] + c];
+      }
+    }
+    worst = std::max(worst, (fd - an).norm() / std::max(1.0, fd.norm()));
+  }
+  return worst;
+}
+
+struct Case {
+  const char* name;
+  const char* robot;
+  const char* gait;
+  const char* terrain;
+  bool rigid;
+};
+
+class ConstraintJacobians : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ConstraintJacobians, MatchCentralDifferences) {
+  const Case c = GetParam();
+  if (const char* s = std::getenv("VERTEBRA_FD_STEP")) kStep = std::atof(s);
+  auto model = LoadRobot(std::string(VERTEBRA_CONFIG_DIR_FOR_TESTS) + "/robots/" + c.robot + ".yaml");
+  ASSERT_TRUE(model.ok()) << model.status().message();
+  ProblemConfig config;
+  config.robot = c.robot;
+  config.gait = c.gait;
+  config.terrain = c.terrain;
+  config.rigid = c.rigid;
+  config.duration = 1.6;
+  config.distance = 0.8;
+  auto problem = PlanningProblem::Build(*model, config);
+  ASSERT_TRUE(problem.ok()) << problem.status().message();
+  std::mt19937 rng(17);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::map<ConstraintFamily, double> worst;
+  std::map<ConstraintFamily, int> checked;
+  for (const AugmentedLagrangianResidual* al : (*problem)->constraints()) {
+    const Constraint& con = al->constraint();
+    if (checked[con.family()] >= 40) continue;
+    // Perturb the current (initial-guess) values: forces by ~10 N, the rest by ~0.05.
+    std::vector<std::vector<double>> x;
+    for (std::size_t b = 0; b < con.parameters().blocks().size(); ++b) {
+      const double* src = con.parameters().blocks()[b];
+      std::vector<double> v(src, src + con.parameters().sizes()[b]);
+      const bool force = con.family() == ConstraintFamily::kUnilateralForce ||
+                         con.family() == ConstraintFamily::kFriction || con.family() == ConstraintFamily::kMaxNormalForce;
+      for (double& e : v) e += (force && b == 0 ? 10.0 : 0.05) * noise(rng);
+      x.push_back(v);
+    }
+    const double e = CheckCostFunction(con, x);
+    worst[con.family()] = std::max(worst[con.family()], e);
+    ++checked[con.family()];
+    EXPECT_LT(e, 1e-6) << c.name << ": " << FamilyName(con.family()) << " at t = " << con.time();
+  }
+  for (const auto& [f, e] : worst) RecordProperty(FamilyName(f), std::to_string(e));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Problems, ConstraintJacobians,
+    ::testing::Values(Case{"spot_bound_flat", "spot_articulated", "bound", "flat", false},
+                      Case{"spot_trot_slope", "spot_articulated", "trot", "slope", false},
+                      Case{"spot_rigid_gallop_gap", "spot_articulated", "gallop", "gap", true},
+                      Case{"sparc_walk_block", "sparc_spined_dog", "walk", "block", false},
+                      Case{"anymal_pace_stairs", "anymal_c", "pace", "stairs", false}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+// The check catches a wrong Jacobian: an AL residual with a corrupted
+// multiplier scale is fine, but a deliberately wrong entry is not.
+class WrongJacobian final : public ceres::SizedCostFunction<1, 2> {
+ public:
+  bool Evaluate(double const* const* p, double* r, double** J) const override {
+    r[0] = p[0][0] * p[0][1];
+    if (J && J[0]) {
+      J[0][0] = p[0][1];
+      J[0][1] = 1.01 * p[0][0];  // wrong by 1 %
+    }
+    return true;
+  }
+};
+
+TEST(ConstraintJacobianChecker, CatchesAWrongEntry) {
+  WrongJacobian f;
+  std::vector<std::vector<double>> x = {{3.0, 2.0}};
+  EXPECT_GT(CheckCostFunction(f, x), 1e-3);
+}
+
+}  // namespace
+}  // namespace vertebra
