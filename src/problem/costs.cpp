@@ -70,3 +70,35 @@ bool ReferenceTrackingCost::Evaluate(double const* const* p, double* residuals, 
 }
 
 }  // namespace vertebra
+
+namespace vertebra {
+
+AccelerationJumpCost::AccelerationJumpCost(double weight, double scale, NodeSpline* spline, int node)
+    : k_(weight * scale) {
+  const double t = spline->node_time(node);
+  right_ = NodeSample::Make(*spline, t, &params_);
+  left_ = NodeSample::Make(*spline, t - 1e-9, &params_);
+  set_num_residuals(spline->dim());
+  for (int s : params_.sizes()) mutable_parameter_block_sizes()->push_back(s);
+}
+
+bool AccelerationJumpCost::Evaluate(double const* const* p, double* residuals, double** jacobians) const {
+  const int d = right_.dim;
+  double a[16], b[16];
+  right_.Eval(p, nullptr, nullptr, a);
+  left_.Eval(p, nullptr, nullptr, b);
+  for (int i = 0; i < d; ++i) residuals[i] = k_ * (a[i] - b[i]);
+  if (jacobians) {
+    ZeroJacobians(d, parameter_block_sizes(), jacobians);
+    double J[256] = {0.0}, Jm[256] = {0.0};
+    for (int i = 0; i < d; ++i) {
+      J[i * d + i] = k_;
+      Jm[i * d + i] = -k_;
+    }
+    AddNodeJacobian(right_, d, nullptr, nullptr, J, jacobians);
+    AddNodeJacobian(left_, d, nullptr, nullptr, Jm, jacobians);
+  }
+  return true;
+}
+
+}  // namespace vertebra

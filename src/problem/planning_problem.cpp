@@ -32,7 +32,8 @@ std::vector<double> SampleTimes(double dt, double T) {
   return t;
 }
 
-constexpr double kInside = 1e-6;  // [s] sample offset into a phase
+constexpr double kInside = 1e-6;     // [s] sample offset into a phase
+constexpr double kLeftLimit = 1e-9;  // [s] offset that selects the earlier spline piece
 
 }  // namespace
 
@@ -227,8 +228,15 @@ Status PlanningProblem::Assemble() {
     CalcTreePositions(tree, config_.rigid ? Eigen::VectorXd(0) : m.nominal_torso_positions(), &d);
     const Mat3 cx = Skew(d.com_total);
     const Mat3 I_com = d.I_sub[0].topLeftCorner<3, 3>() - d.mass * cx * cx.transpose();
-    for (double t : SampleTimes(config_.dynamics_dt, T))
+    // Collocation at each dynamics time from the right and, at interior
+    // times, also from the left: accelerations of cubic Hermite splines jump
+    // at nodes, and a check from one side only leaves the other end of
+    // every piece unconstrained.
+    for (double t : SampleTimes(config_.dynamics_dt, T)) {
       AddConstraint(std::make_unique<DynamicsConstraint>(tree, I_com, &tr, t));
+      if (t > 0.0 && t < T && config_.dynamics_both_sides)
+        AddConstraint(std::make_unique<DynamicsConstraint>(tree, I_com, &tr, t - kLeftLimit));
+    }
   }
   for (int i = 0; i < kNumFeet; ++i)
     for (double t : SampleTimes(config_.rom_dt, T))
@@ -278,6 +286,17 @@ Status PlanningProblem::Assemble() {
       auto* c = new BaseAccelerationCost(config_.base_smoothness, h0, &tr, t);
       problem_->AddResidualBlock(c, nullptr, c->parameters().blocks());
     }
+  if (config_.acceleration_jump > 0.0) {
+    auto add_jumps = [&](NodeSpline* spline, double scale) {
+      for (int k = 1; k + 1 < spline->num_nodes(); ++k) {
+        auto* c = new AccelerationJumpCost(config_.acceleration_jump, scale, spline, k);
+        problem_->AddResidualBlock(c, nullptr, c->parameters().blocks());
+      }
+    };
+    add_jumps(&tr.base_position(), 1.0 / kGravity);
+    add_jumps(&tr.base_euler(), h0 / kGravity);
+    if (tr.torso() && tr.torso()->dim() <= 16) add_jumps(tr.torso(), h0 / kGravity);
+  }
   for (const ReferencePoint& rp : config_.reference) {
     auto* c = new ReferenceTrackingCost(config_.reference_position_weight, config_.reference_orientation_weight,
                                         rp.position, rp.euler, &tr, rp.t);

@@ -62,8 +62,10 @@ Status ProblemConfig::Validate() const {
   if (roll_max > 1.5 || pitch_max > 1.5) return FieldError("bounds.roll_max", "roll and pitch bounds must be below 1.5 rad");
   VERTEBRA_RETURN_IF_ERROR(Finite("bounds.foot_separation_min", foot_separation_min));
   VERTEBRA_RETURN_IF_ERROR(Finite("bounds.swing_clearance", swing_clearance));
-  for (const char* f : {"costs.force_smoothness", "costs.base_smoothness"}) {
-    const double v = std::string(f) == "costs.force_smoothness" ? force_smoothness : base_smoothness;
+  for (const char* f : {"costs.force_smoothness", "costs.base_smoothness", "costs.acceleration_jump"}) {
+    const std::string name(f);
+    const double v = name == "costs.force_smoothness" ? force_smoothness
+                     : name == "costs.base_smoothness" ? base_smoothness : acceleration_jump;
     if (!std::isfinite(v) || v < 0.0) return FieldError(f, "must be a finite number >= 0");
   }
   for (std::size_t i = 0; i < reference.size(); ++i) {
@@ -190,7 +192,9 @@ Status LoadProblemFile(const std::string& path, ProblemConfig* c) {
     }
     if (const YAML::Node n = root["discretization"]) {
       VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, n, "discretization",
-          {"base_node_dt", "dynamics_dt", "rom_dt", "contact_dt", "swing_pieces", "stance_force_pieces"}));
+          {"base_node_dt", "dynamics_dt", "dynamics_both_sides", "rom_dt", "contact_dt", "swing_pieces",
+           "stance_force_pieces"}));
+      VERTEBRA_RETURN_IF_ERROR(boolean(n["dynamics_both_sides"], "discretization.dynamics_both_sides", &c->dynamics_both_sides));
       VERTEBRA_RETURN_IF_ERROR(num(n["base_node_dt"], "discretization.base_node_dt", &c->base_node_dt));
       VERTEBRA_RETURN_IF_ERROR(num(n["dynamics_dt"], "discretization.dynamics_dt", &c->dynamics_dt));
       VERTEBRA_RETURN_IF_ERROR(num(n["rom_dt"], "discretization.rom_dt", &c->rom_dt));
@@ -210,7 +214,8 @@ Status LoadProblemFile(const std::string& path, ProblemConfig* c) {
       VERTEBRA_RETURN_IF_ERROR(num(n["swing_clearance"], "bounds.swing_clearance", &c->swing_clearance));
     }
     if (const YAML::Node n = root["costs"]) {
-      VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, n, "costs", {"force_smoothness", "base_smoothness"}));
+      VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, n, "costs", {"force_smoothness", "base_smoothness", "acceleration_jump"}));
+      VERTEBRA_RETURN_IF_ERROR(num(n["acceleration_jump"], "costs.acceleration_jump", &c->acceleration_jump));
       VERTEBRA_RETURN_IF_ERROR(num(n["force_smoothness"], "costs.force_smoothness", &c->force_smoothness));
       VERTEBRA_RETURN_IF_ERROR(num(n["base_smoothness"], "costs.base_smoothness", &c->base_smoothness));
     }

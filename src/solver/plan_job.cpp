@@ -60,13 +60,15 @@ nlohmann::json ProblemConfigToJson(const ProblemConfig& c) {
   if (!c.terrain_params.file.empty()) terrain["file"] = c.terrain_params.file;
   j["terrain"] = terrain;
   if (c.friction_coefficient) j["friction_coefficient"] = *c.friction_coefficient;
-  j["discretization"] = {{"base_node_dt", c.base_node_dt}, {"dynamics_dt", c.dynamics_dt}, {"rom_dt", c.rom_dt},
+  j["discretization"] = {{"base_node_dt", c.base_node_dt}, {"dynamics_dt", c.dynamics_dt},
+                         {"dynamics_both_sides", c.dynamics_both_sides}, {"rom_dt", c.rom_dt},
                          {"contact_dt", c.contact_dt}, {"swing_pieces", c.swing_pieces},
                          {"stance_force_pieces", c.stance_force_pieces}};
   j["bounds"] = {{"base_height_min", c.base_height_min}, {"base_height_max", c.base_height_max},
                  {"roll_max", c.roll_max}, {"pitch_max", c.pitch_max},
                  {"foot_separation_min", c.foot_separation_min}, {"swing_clearance", c.swing_clearance}};
-  j["costs"] = {{"force_smoothness", c.force_smoothness}, {"base_smoothness", c.base_smoothness}};
+  j["costs"] = {{"force_smoothness", c.force_smoothness}, {"base_smoothness", c.base_smoothness},
+                {"acceleration_jump", c.acceleration_jump}};
   j["solver"] = {{"tolerance", c.tolerance}, {"max_outer_iterations", c.max_outer_iterations},
                  {"max_inner_iterations", c.max_inner_iterations}, {"max_time", c.max_time},
                  {"threads", c.threads}, {"sparse_library", c.sparse_library}};

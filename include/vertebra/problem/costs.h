@@ -53,3 +53,22 @@ class ReferenceTrackingCost final : public ceres::CostFunction {
 };
 
 }  // namespace vertebra
+
+namespace vertebra {
+
+// w * (xdd(t+) - xdd(t-)) at an interior node of a NodeSpline: the jump of
+// the second derivative that cubic Hermite pieces allow at their nodes.
+// `scale` converts the unit of xdd to a dimensionless one.
+class AccelerationJumpCost final : public ceres::CostFunction {
+ public:
+  AccelerationJumpCost(double weight, double scale, NodeSpline* spline, int node);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  const ParameterList& parameters() const { return params_; }
+
+ private:
+  double k_;
+  ParameterList params_;
+  NodeSample left_, right_;
+};
+
+}  // namespace vertebra

@@ -45,6 +45,7 @@ struct ProblemConfig {
   // Discretization [s].
   double base_node_dt = 0.1;
   double dynamics_dt = 0.1;
+  bool dynamics_both_sides = false;  // also collocate just before each interior time
   double rom_dt = 0.08;
   double contact_dt = 0.05;        // force and swing-terrain checks
   int swing_pieces = 2;
@@ -61,6 +62,7 @@ struct ProblemConfig {
   // Costs (dimensionless weights; 0 disables).
   double force_smoothness = 1e-3;
   double base_smoothness = 1e-3;
+  double acceleration_jump = 1e-2;  // jump of base/torso accelerations at spline nodes
   std::vector<ReferencePoint> reference;  // optional reference base path
   double reference_position_weight = 1.0;   // [1/m]
   double reference_orientation_weight = 0.5;  // [1/rad]
