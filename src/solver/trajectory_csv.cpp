@@ -1,0 +1,239 @@
+#include "vertebra/solver/trajectory_csv.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "vertebra/common/euler.h"
+
+namespace vertebra {
+namespace {
+
+constexpr double kMaxRows = 1e7;
+
+void AppendNumber(double v, std::string* line) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  line->append(buf, r.ptr);
+}
+
+// d/dt E_I(theta(t)) for ZYX Euler angles (columns: roll, pitch, yaw axes in I).
+Mat3 EulerRateToOmegaWorldDot(const Vec3& theta, const Vec3& theta_d) {
+  const double cp = std::cos(theta.y()), sp = std::sin(theta.y());
+  const double cy = std::cos(theta.z()), sy = std::sin(theta.z());
+  const double pd = theta_d.y(), yd = theta_d.z();
+  Mat3 Ed;
+  Ed << -sy * yd * cp - cy * sp * pd, -cy * yd, 0.0,
+         cy * yd * cp - sy * sp * pd, -sy * yd, 0.0,
+        -cp * pd, 0.0, 0.0;
+  return Ed;
+}
+
+Status CheckTorsoNames(const std::vector<std::string>& names, int num_torso_joints) {
+  if (static_cast<int>(names.size()) != num_torso_joints)
+    return InvalidArgument("trajectory.csv: torso_joint_names has " + std::to_string(names.size()) +
+                           " names, expected one per torso joint (" + std::to_string(num_torso_joints) +
+                           ")");
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string& n = names[i];
+    if (n.empty() || n.find_first_of(",\"' \t\r\n") != std::string::npos)
+      return InvalidArgument("trajectory.csv: torso_joint_names[" + std::to_string(i) + "] = '" + n +
+                             "', expected a non-empty name without commas, quotes or whitespace");
+  }
+  const std::vector<std::string> header = TrajectoryCsvHeader(names);
+  std::set<std::string> seen;
+  for (const std::string& h : header) {
+    if (!seen.insert(h).second)
+      return InvalidArgument("trajectory.csv: torso_joint_names give the column '" + h +
+                             "' twice; expected distinct names that differ from the base and foot columns");
+  }
+  return Status::Ok();
+}
+
+std::string Trim(const std::string& s) {
+  const size_t b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  const size_t e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> SplitFields(const std::string& line) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    out.push_back(Trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> TrajectoryCsvHeader(const std::vector<std::string>& torso_joint_names) {
+  std::vector<std::string> h = {"t"};
+  const char* base[] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  for (const char* prefix : {"", "d", "dd"})
+    for (const char* b : base) h.push_back(std::string(prefix) + b);
+  for (const char* prefix : {"v", "a", "w", "dw"})
+    for (const char* axis : {"x", "y", "z"}) h.push_back(std::string(prefix) + axis + "_I");
+  for (const std::string& n : torso_joint_names) {
+    h.push_back(n);
+    h.push_back("d_" + n);
+    h.push_back("dd_" + n);
+  }
+  for (int i = 0; i < kNumFeet; ++i) {
+    const std::string f = std::string(FootName(i)) + "_";
+    for (const char* q : {"", "d", "dd", "f"})
+      for (const char* axis : {"x", "y", "z"}) h.push_back(f + q + axis);
+    h.push_back(f + "contact");
+  }
+  return h;
+}
+
+Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
+                          const std::vector<std::string>& torso_joint_names, double rate_hz) {
+  try {
+    VERTEBRA_RETURN_IF_ERROR(CheckTorsoNames(torso_joint_names, trajectory.num_torso_joints()));
+    const double T = trajectory.duration();
+    if (!std::isfinite(rate_hz) || !(rate_hz > 0.0) || !(T * rate_hz < kMaxRows))
+      return InvalidArgument("trajectory.csv: rate_hz = " + std::to_string(rate_hz) +
+                             ", expected finite, > 0 and at most " + std::to_string(kMaxRows / T) +
+                             " Hz for T = " + std::to_string(T) + " s");
+    // Rows k = 0 .. n-1 at k / rate, all < T by more than 1e-6 of a period, then T.
+    const long n = std::max(1L, static_cast<long>(std::ceil(T * rate_hz - 1e-6)));
+
+    const std::string tmp = path + ".tmp";
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return NotFound(path + ": cannot open " + tmp + " for writing");
+    std::string line;
+    const std::vector<std::string> header = TrajectoryCsvHeader(torso_joint_names);
+    for (size_t c = 0; c < header.size(); ++c) {
+      if (c) line += ',';
+      line += header[c];
+    }
+    line += '\n';
+    out << line;
+
+    TrajectorySample s;
+    for (long k = 0; k <= n; ++k) {
+      const double t = (k == n) ? T : static_cast<double>(k) / rate_hz;
+      trajectory.Sample(t, &s);
+      const Vec3 omega_I = EulerRateToOmegaWorld(s.theta) * s.theta_d;
+      const Vec3 omega_d_I = EulerRateToOmegaWorld(s.theta) * s.theta_dd +
+                             EulerRateToOmegaWorldDot(s.theta, s.theta_d) * s.theta_d;
+      line.clear();
+      AppendNumber(t, &line);
+      auto put3 = [&line](const Vec3& v) {
+        for (int a = 0; a < 3; ++a) {
+          line += ',';
+          AppendNumber(v[a], &line);
+        }
+      };
+      put3(s.r), put3(s.theta), put3(s.r_d), put3(s.theta_d), put3(s.r_dd), put3(s.theta_dd);
+      put3(s.r_d), put3(s.r_dd), put3(omega_I), put3(omega_d_I);
+      for (int j = 0; j < trajectory.num_torso_joints(); ++j) {
+        for (double v : {s.q[j], s.q_d[j], s.q_dd[j]}) {
+          line += ',';
+          AppendNumber(v, &line);
+        }
+      }
+      for (int i = 0; i < kNumFeet; ++i) {
+        put3(s.p[i]), put3(s.p_d[i]), put3(s.p_dd[i]), put3(s.f[i]);
+        line += s.contact[i] ? ",1" : ",0";
+      }
+      line += '\n';
+      out << line;
+    }
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      return Internal(path + ": write to " + tmp + " failed");
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+      std::remove(tmp.c_str());
+      return Internal(path + ": cannot rename " + tmp + " into place");
+    }
+    return Status::Ok();
+  } catch (const std::exception& e) {
+    return Internal(path + ": unexpected error while writing the trajectory: " + e.what());
+  } catch (...) {
+    return Internal(path + ": unexpected error while writing the trajectory");
+  }
+}
+
+int CsvTable::FindColumn(const std::string& name) const {
+  for (size_t c = 0; c < header.size(); ++c)
+    if (header[c] == name) return static_cast<int>(c);
+  return -1;
+}
+
+Result<std::vector<double>> CsvTable::Column(const std::string& name) const {
+  const int c = FindColumn(name);
+  if (c < 0) {
+    std::string all;
+    for (size_t i = 0; i < header.size() && i < 12; ++i) all += (i ? ", " : "") + header[i];
+    if (header.size() > 12) all += ", ... (" + std::to_string(header.size()) + " columns)";
+    return NotFound(source + ": no column '" + name + "'; the header has " + all);
+  }
+  std::vector<double> out(rows.size());
+  for (size_t r = 0; r < rows.size(); ++r) out[r] = rows[r][c];
+  return out;
+}
+
+Result<CsvTable> ReadCsv(const std::string& path) {
+  try {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return NotFound(path + ": cannot open the CSV file");
+    CsvTable table;
+    table.source = path;
+    std::string line;
+    long line_no = 0;
+    bool have_header = false;
+    while (std::getline(in, line)) {
+      ++line_no;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (Trim(line).empty()) continue;
+      std::vector<std::string> fields = SplitFields(line);
+      const std::string where = path + ":" + std::to_string(line_no) + ": ";
+      if (!have_header) {
+        std::set<std::string> seen;
+        for (size_t c = 0; c < fields.size(); ++c) {
+          if (fields[c].empty())
+            return InvalidArgument(where + "header column " + std::to_string(c + 1) + " has no name");
+          if (!seen.insert(fields[c]).second)
+            return InvalidArgument(where + "header names column '" + fields[c] + "' twice");
+        }
+        table.header = std::move(fields);
+        have_header = true;
+        continue;
+      }
+      if (fields.size() != table.header.size())
+        return InvalidArgument(where + "expected " + std::to_string(table.header.size()) +
+                               " fields (one per header column), got " + std::to_string(fields.size()));
+      std::vector<double> row(fields.size());
+      for (size_t c = 0; c < fields.size(); ++c) {
+        const std::string& f = fields[c];
+        const char* end = f.data() + f.size();
+        const auto r = std::from_chars(f.data(), end, row[c]);
+        if (f.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(row[c]))
+          return InvalidArgument(where + "column '" + table.header[c] + "': expected a finite number, got '" +
+                                 f + "'");
+      }
+      table.rows.push_back(std::move(row));
+    }
+    if (in.bad()) return Internal(path + ": read failed");
+    if (!have_header) return InvalidArgument(path + ": empty file, expected a header line");
+    return table;
+  } catch (const std::exception& e) {
+    return Internal(path + ": unexpected error while reading the CSV: " + e.what());
+  } catch (...) {
+    return Internal(path + ": unexpected error while reading the CSV");
+  }
+}
+
+}  // namespace vertebra
