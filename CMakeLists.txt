@@ -41,8 +41,8 @@ target_include_directories(vertebra PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(vertebra
-  PUBLIC Eigen3::Eigen Ceres::ceres
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json tinyxml2::tinyxml2 ${urdfdom_LIBRARIES})
+  PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp tinyxml2::tinyxml2 ${urdfdom_LIBRARIES})
 target_include_directories(vertebra PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_compile_definitions(vertebra PRIVATE
   VERTEBRA_SOURCE_CONFIG_DIR="${VERTEBRA_SOURCE_CONFIG_DIR}"

@@ -7,11 +7,8 @@
 #include <iomanip>
 #include <sstream>
 
-#if __has_include("vertebra/solver/plan_io.h")
 #include "vertebra/solver/plan_io.h"
 #include "vertebra/solver/trajectory_csv.h"
-#define VERTEBRA_HAVE_PLAN_IO 1
-#endif
 
 namespace vertebra {
 namespace {
@@ -169,14 +166,10 @@ Status WritePlanOutputs(const PlanJobResult& job, const std::string& dir) {
   const PlanningProblem& p = *job.problem;
   std::vector<std::string> torso_names;
   for (int j = 0; j < p.trajectory().num_torso_joints(); ++j) torso_names.push_back(p.model().joint(j).name);
-#ifdef VERTEBRA_HAVE_PLAN_IO
   VERTEBRA_RETURN_IF_ERROR(WriteTrajectoryCsv(dir + "/trajectory.csv", p.trajectory(), torso_names,
                                               p.config().output_rate));
   return WritePlanJson(dir + "/plan.json", p.trajectory(), p.model(), p.config().rigid, job.problem_json,
                        SolveStatusName(job.solve.status));
-#else
-  return Status::Ok();
-#endif
 }
 
 int RunSolveAndWrite(const ProblemConfig& config, const std::string& out_dir, std::ostream& log) {
