@@ -11,6 +11,7 @@ endif()
 
 option(VERTEBRA_BUILD_TESTS "Build the unit and integration tests" ON)
 option(VERTEBRA_BUILD_BENCH "Build vertebra-bench (Google Benchmark)" ON)
+option(VERTEBRA_BUILD_SERVICE "Build the Fast DDS service layer (needs fastddsgen and fastrtps)" ON)
 
 include(GNUInstallDirs)
 
@@ -47,6 +48,53 @@ target_compile_definitions(vertebra PRIVATE
 target_compile_options(vertebra PRIVATE -Wall -Wextra -Wno-unused-parameter)
 set_target_properties(vertebra PROPERTIES EXPORT_NAME vertebra)
 
+# -------------------------------------------------------------------- service
+# vertebra_service: request-reply over Fast DDS (include/vertebra/service,
+# src/service). Type support is generated from idl/*.idl by fastddsgen at build
+# time into ${PROJECT_BINARY_DIR}/generated/vertebra/idl and included as
+# "vertebra/idl/<Name>PubSubTypes.h".
+set(VERTEBRA_HAVE_SERVICE OFF)
+if(VERTEBRA_BUILD_SERVICE)
+  find_program(FASTDDSGEN_EXECUTABLE fastddsgen)
+  find_package(fastcdr QUIET)
+  find_package(fastrtps QUIET)
+  if(FASTDDSGEN_EXECUTABLE AND fastrtps_FOUND AND fastcdr_FOUND)
+    set(VERTEBRA_HAVE_SERVICE ON)
+  else()
+    message(WARNING "VERTEBRA_BUILD_SERVICE is ON but fastddsgen (${FASTDDSGEN_EXECUTABLE}), "
+      "fastrtps (${fastrtps_FOUND}) or fastcdr (${fastcdr_FOUND}) was not found: "
+      "the service layer is not built")
+  endif()
+endif()
+if(VERTEBRA_HAVE_SERVICE)
+  include(cmake/VertebraFastDdsGen.cmake)
+  set(VERTEBRA_IDL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/idl)
+  set(VERTEBRA_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
+  file(GLOB VERTEBRA_IDLS CONFIGURE_DEPENDS ${VERTEBRA_IDL_DIR}/*.idl)
+  vertebra_fastddsgen(VERTEBRA_IDL_SOURCES
+    OUTPUT_DIR ${VERTEBRA_GENERATED_DIR}/vertebra/idl
+    IDL_DIR ${VERTEBRA_IDL_DIR}
+    IDLS ${VERTEBRA_IDLS})
+  file(GLOB VERTEBRA_SERVICE_SOURCES CONFIGURE_DEPENDS src/service/*.cpp)
+  add_library(vertebra_service SHARED ${VERTEBRA_SERVICE_SOURCES} ${VERTEBRA_IDL_SOURCES})
+  add_library(vertebra::vertebra_service ALIAS vertebra_service)
+  target_include_directories(vertebra_service PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${VERTEBRA_GENERATED_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(vertebra_service PUBLIC fastrtps fastcdr)
+  target_compile_definitions(vertebra_service PRIVATE
+    VERTEBRA_SOURCE_CONFIG_DIR="${VERTEBRA_SOURCE_CONFIG_DIR}"
+    VERTEBRA_INSTALL_CONFIG_DIR="${VERTEBRA_INSTALL_CONFIG_DIR}")
+  set_source_files_properties(${VERTEBRA_SERVICE_SOURCES} PROPERTIES
+    COMPILE_OPTIONS "-Wall;-Wextra;-Wno-unused-parameter")
+  set_target_properties(vertebra_service PROPERTIES EXPORT_NAME vertebra_service)
+
+  add_executable(vertebra-echo-server tools/service/vertebra-echo-server.cpp)
+  target_link_libraries(vertebra-echo-server PRIVATE vertebra_service CLI11::CLI11)
+  install(TARGETS vertebra-echo-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
 # ---------------------------------------------------------------------- tools
 function(vertebra_tool name)
   add_executable(${name} tools/${name}.cpp ${ARGN})
@@ -80,6 +128,13 @@ endif()
 install(TARGETS vertebra EXPORT vertebraTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+if(VERTEBRA_HAVE_SERVICE)
+  install(TARGETS vertebra_service EXPORT vertebraTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${VERTEBRA_GENERATED_DIR}/vertebra/idl
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vertebra FILES_MATCHING PATTERN "*.h")
+endif()
 install(DIRECTORY include/vertebra DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h" PATTERN "*.md")
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vertebra/config)

@@ -9,6 +9,9 @@ find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp)
 
 # One gtest binary per layer folder: test/<layer>/*_test.cpp -> vertebra_<layer>_tests.
 set(VERTEBRA_TEST_LAYERS common model splines terrain problem solver ik service tools)
+if(NOT VERTEBRA_HAVE_SERVICE)
+  list(REMOVE_ITEM VERTEBRA_TEST_LAYERS service)
+endif()
 foreach(layer ${VERTEBRA_TEST_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
   if(layer_sources)
@@ -29,6 +32,15 @@ if(TARGET vertebra_model_tests AND orocos_kdl_FOUND AND KDL_PARSER_LIBRARY AND K
   target_link_libraries(vertebra_model_tests PRIVATE ${KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
   target_include_directories(vertebra_model_tests PRIVATE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
   target_compile_definitions(vertebra_model_tests PRIVATE VERTEBRA_HAVE_KDL=1)
+endif()
+
+# Service tests talk to real Fast DDS participants in other processes
+# (vertebra-echo-server), on loopback only, with a domain id from the PID.
+if(TARGET vertebra_service_tests)
+  target_link_libraries(vertebra_service_tests PRIVATE vertebra_service)
+  target_compile_definitions(vertebra_service_tests PRIVATE
+    VERTEBRA_ECHO_SERVER_EXE="$<TARGET_FILE:vertebra-echo-server>")
+  add_dependencies(vertebra_service_tests vertebra-echo-server)
 endif()
 
 # Command-line tests (exit codes, messages) are shell scripts under test/cli.

@@ -15,6 +15,8 @@ enum class StatusCode {
   kNotFound,          // a named file, robot, link or joint does not exist
   kFailedPrecondition,// input is well-formed but inconsistent (e.g. not a tree)
   kInternal,          // a bug: an invariant did not hold
+  kUnavailable,       // a needed peer (e.g. a DDS service server) is not reachable
+  kDeadlineExceeded,  // the operation did not complete within its timeout
 };
 
 class Status {
@@ -42,6 +44,8 @@ inline Status InvalidArgument(std::string m) { return {StatusCode::kInvalidArgum
 inline Status NotFound(std::string m) { return {StatusCode::kNotFound, std::move(m)}; }
 inline Status FailedPrecondition(std::string m) { return {StatusCode::kFailedPrecondition, std::move(m)}; }
 inline Status Internal(std::string m) { return {StatusCode::kInternal, std::move(m)}; }
+inline Status Unavailable(std::string m) { return {StatusCode::kUnavailable, std::move(m)}; }
+inline Status DeadlineExceeded(std::string m) { return {StatusCode::kDeadlineExceeded, std::move(m)}; }
 
 // A value or the Status that explains why there is none.
 template <typename T>

@@ -1,0 +1,35 @@
+# vertebra_fastddsgen(<out_sources_var> OUTPUT_DIR <dir> IDL_DIR <dir> IDLS <file>...)
+#
+# Runs fastddsgen at build time on each IDL file into OUTPUT_DIR and returns
+# the generated .cxx files in <out_sources_var>. For an IDL file X.idl,
+# fastddsgen 2.3 writes X.h/.cxx (types), XPubSubTypes.h/.cxx (TopicDataType)
+# and, with -typeobject, XTypeObject.h/.cxx (the TypeObject that Fast DDS's
+# DDS-SQL content filter needs to resolve field names).
+#
+# -typeros2 is NOT used: the IDL spells out the ROS 2 names (module dds_,
+# trailing '_'), and -typeros2 would mangle them a second time
+# ("vertebra::srv::dds_::dds_::Echo_Request__").
+# Nothing generated is ever written to the source tree.
+function(vertebra_fastddsgen out_var)
+  cmake_parse_arguments(ARG "" "OUTPUT_DIR;IDL_DIR" "IDLS" ${ARGN})
+  file(MAKE_DIRECTORY ${ARG_OUTPUT_DIR})
+  set(all_sources)
+  foreach(idl ${ARG_IDLS})
+    get_filename_component(stem ${idl} NAME_WE)
+    set(outputs)
+    foreach(suffix "" PubSubTypes TypeObject)
+      list(APPEND outputs ${ARG_OUTPUT_DIR}/${stem}${suffix}.h ${ARG_OUTPUT_DIR}/${stem}${suffix}.cxx)
+      list(APPEND all_sources ${ARG_OUTPUT_DIR}/${stem}${suffix}.cxx)
+    endforeach()
+    add_custom_command(
+      OUTPUT ${outputs}
+      COMMAND ${FASTDDSGEN_EXECUTABLE} -typeobject -replace -cs
+              -I ${ARG_IDL_DIR} -d ${ARG_OUTPUT_DIR} ${idl}
+      DEPENDS ${idl} ${ARG_IDLS}
+      WORKING_DIRECTORY ${ARG_OUTPUT_DIR}
+      COMMENT "fastddsgen ${stem}.idl"
+      VERBATIM)
+  endforeach()
+  set_source_files_properties(${all_sources} PROPERTIES GENERATED TRUE)
+  set(${out_var} ${all_sources} PARENT_SCOPE)
+endfunction()

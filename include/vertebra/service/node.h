@@ -1,0 +1,94 @@
+// A Vertebra DDS node: one Fast DDS DomainParticipant with a publisher, a
+// subscriber and a registry of topics, shared by the ServiceServers and
+// ServiceClients created on it (std::shared_ptr<Node>; every server and
+// client keeps its node alive). All methods are thread-safe.
+//
+// Transports are this host only: shared memory plus UDPv4 on 127.0.0.1, either
+// from an XML profile (config/fastdds_profiles.xml, profile "vertebra_loopback")
+// or, without a file, from the equivalent built-in QoS.
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "vertebra/common/status.h"
+
+namespace vertebra::service {
+
+struct NodeOptions {
+  int domain_id = 0;                  // DDS domain, 0..232 (UDP port arithmetic limits it)
+  std::string profiles_file;          // Fast DDS XML profiles file; empty: built-in loopback QoS
+  std::string participant_profile = "vertebra_loopback";  // used only with profiles_file
+  std::string participant_name = "vertebra";              // shown by DDS discovery tools
+
+  // Returns InvalidArgument naming the field if a value is out of range.
+  Status Validate() const;
+};
+
+// The shipped profiles file: $VERTEBRA_CONFIG_DIR/fastdds_profiles.xml if that
+// exists, else the source tree's, else the installed one; empty if none exists.
+std::string DefaultProfilesFile();
+
+class Node {
+ public:
+  static Result<std::shared_ptr<Node>> Create(const NodeOptions& options);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  int domain_id() const { return domain_id_; }
+  // "01.0f.a3...": this participant's GUID prefix; unique per live participant.
+  const std::string& guid_prefix() const { return guid_prefix_; }
+
+  eprosima::fastdds::dds::DomainParticipant* participant() const { return participant_; }
+  eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
+
+  // Registers `type` (once per type name) and returns the node's topic of that
+  // name, creating it on first use. Topics live as long as the node.
+  Result<eprosima::fastdds::dds::Topic*> GetOrCreateTopic(const std::string& topic_name,
+                                                          eprosima::fastdds::dds::TypeSupport type);
+  // A content-filtered view of `topic` with a node-unique name derived from
+  // `base_name`. Returns Unavailable when Fast DDS rejects the filter (for
+  // example a build without DDS-SQL filters or a type without TypeObject).
+  Result<eprosima::fastdds::dds::ContentFilteredTopic*> CreateFilteredTopic(
+      const std::string& base_name, eprosima::fastdds::dds::Topic* topic,
+      const std::string& expression, const std::vector<std::string>& parameters);
+  void DeleteFilteredTopic(eprosima::fastdds::dds::ContentFilteredTopic* topic);
+
+  // "<guid prefix>/<prefix><n>", unique among ids this node hands out.
+  std::string NewLocalId(const std::string& prefix);
+
+  // Claims `server_name` on this node: one server per name per participant,
+  // so "<guid prefix>/<name>" identifies a server instance on the domain.
+  Status ClaimServerName(const std::string& server_name);
+  void ReleaseServerName(const std::string& server_name);
+
+ private:
+  Node() = default;
+
+  int domain_id_ = 0;
+  std::string guid_prefix_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+
+  std::mutex mu_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::set<std::string> server_names_;
+  std::atomic<unsigned> next_id_{0};
+};
+
+}  // namespace vertebra::service

@@ -1,0 +1,57 @@
+// ServiceServer<Service>: answers requests of one service on a Node.
+//
+// `Service` is a traits struct (see echo.h):
+//   using Request = <pkg>::srv::dds_::<Name>_Request_;    // first member: RequestHeader_ header
+//   using Response = <pkg>::srv::dds_::<Name>_Response_;  // first member: ReplyHeader_ header
+//   using RequestPubSubType = ...; using ResponsePubSubType = ...;  // fastddsgen
+//   static constexpr const char* kName = "<pkg>/<name>";  // ROS 2 service name
+//
+// Requests are taken on the server's own dispatch thread (never a DDS thread)
+// and handed to the handler one at a time, in arrival order. The handler fills
+// the response body; the server fills the reply header (client id, server
+// name, status = the handler's Status, error message). A handler that throws
+// produces a kInternal reply; nothing escapes into DDS.
+#pragma once
+
+#include <memory>
+
+#include "vertebra/service/detail/server_core.h"
+#include "vertebra/service/service_ops.h"
+
+namespace vertebra::service {
+
+template <typename Service>
+class ServiceServer {
+ public:
+  using Request = typename Service::Request;
+  using Response = typename Service::Response;
+  // `response` starts value-initialized; its header is overwritten after the call.
+  using Handler = std::function<Status(const Request& request, Response& response)>;
+
+  // Starts serving: announces itself and answers requests addressed to
+  // options.server_name (or resolved from "any" by clients).
+  static Result<std::unique_ptr<ServiceServer>> Create(std::shared_ptr<Node> node, ServerOptions options,
+                                                       Handler handler) {
+    if (!handler) return InvalidArgument("ServiceServer: handler is empty");
+    auto erased = [handler = std::move(handler)](const void* request, void* response) -> Status {
+      auto& typed = *static_cast<Response*>(response);
+      typed = Response();
+      return handler(*static_cast<const Request*>(request), typed);
+    };
+    auto core = detail::ServerCore::Create(std::move(node), MakeServiceTypeOps<Service>(), std::move(options),
+                                           std::move(erased));
+    if (!core.ok()) return core.status();
+    return std::unique_ptr<ServiceServer>(new ServiceServer(std::move(core).value()));
+  }
+
+  const std::string& name() const { return core_->name(); }
+  // "<participant guid prefix>/<name>": unique on the domain.
+  const std::string& instance() const { return core_->instance(); }
+  ServerStats stats() const { return core_->stats(); }
+
+ private:
+  explicit ServiceServer(std::unique_ptr<detail::ServerCore> core) : core_(std::move(core)) {}
+  std::unique_ptr<detail::ServerCore> core_;
+};
+
+}  // namespace vertebra::service

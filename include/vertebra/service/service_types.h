@@ -1,0 +1,90 @@
+// Names, options and statistics shared by ServiceServer and ServiceClient, and
+// the type-erased description of one service (ServiceTypeOps) that the typed
+// templates in server.h / client.h build from a service traits struct.
+#pragma once
+
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "vertebra/common/status.h"
+#include "vertebra/idl/ServiceCommon.h"
+
+namespace vertebra::service {
+
+using RequestHeader = vertebra::msg::dds_::RequestHeader_;
+using ReplyHeader = vertebra::msg::dds_::ReplyHeader_;
+using ServerAnnouncement = vertebra::msg::dds_::ServerAnnouncement_;
+
+// Target of a call that any live server of the service may answer.
+inline constexpr const char* kAnyServer = "any";
+
+// ROS 2 mapping of service "vertebra/echo": request topic "rq/vertebra/echoRequest",
+// reply topic "rr/vertebra/echoReply".
+inline std::string RequestTopicName(const std::string& service) { return "rq/" + service + "Request"; }
+inline std::string ReplyTopicName(const std::string& service) { return "rr/" + service + "Reply"; }
+// One announcement topic for all services (ROS 2 topic "vertebra/service_servers").
+inline constexpr const char* kAnnouncementTopic = "rt/vertebra/service_servers";
+
+// Server names: 1..64 characters of [A-Za-z0-9_.-], not "any".
+Status ValidateServerName(const std::string& name);
+
+// The reply header's status as a Status (Ok when status == 0).
+Status ReplyStatus(const ReplyHeader& header);
+
+// Everything the type-erased cores need to know about one service's types.
+struct ServiceTypeOps {
+  std::string service_name;                          // "vertebra/echo"
+  eprosima::fastdds::dds::TypeSupport request_type;  // <Name>_Request_PubSubType
+  eprosima::fastdds::dds::TypeSupport response_type; // <Name>_Response_PubSubType
+  RequestHeader& (*request_header)(void* request) = nullptr;
+  ReplyHeader& (*reply_header)(void* response) = nullptr;
+};
+
+struct ServerOptions {
+  std::string server_name;                                // required, see ValidateServerName
+  std::chrono::milliseconds announce_period{200};         // announcement period
+  std::chrono::milliseconds reply_match_timeout{3000};    // wait for the client's reply reader to match
+};
+
+struct ServerStats {
+  uint64_t requests_handled = 0;    // replies written
+  uint64_t handler_errors = 0;      // handler returned an error or threw
+  uint64_t requests_ignored = 0;    // not addressed to this instance (content filter missed it)
+  uint64_t replies_unsent = 0;      // client reader never matched, or write failed
+};
+
+struct ClientOptions {
+  // How long a call waits for a matching live server when none is known.
+  std::chrono::milliseconds discovery_timeout{5000};
+  // A server is live until this long after its last announcement; 0 means
+  // max(1 s, 5 announce periods of that server).
+  std::chrono::milliseconds server_lease{0};
+};
+
+struct CallOptions {
+  std::string target = kAnyServer;          // kAnyServer or a server name
+  std::chrono::milliseconds timeout{10000}; // whole call: discovery, request and reply
+};
+
+struct ClientStats {
+  uint64_t requests_sent = 0;
+  uint64_t replies_matched = 0;     // replies that completed a call
+  uint64_t replies_duplicate = 0;   // a second reply to an already completed call
+  uint64_t replies_unmatched = 0;   // replies no call of this client was waiting for (incl. late ones)
+  uint64_t replies_foreign = 0;     // replies for another client (content filter missed them)
+  uint64_t calls_timed_out = 0;
+  uint64_t calls_no_server = 0;
+};
+
+// A server as a client knows it from its announcements.
+struct ServerInfo {
+  std::string name;
+  std::string instance;
+  bool ready = false;  // live, and both its request reader and reply writer matched ours
+};
+
+}  // namespace vertebra::service

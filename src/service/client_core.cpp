@@ -1,0 +1,490 @@
+// ServiceClient implementation.
+//
+// "Any server" protocol (resolved in the client, never on the wire):
+//  1. Every server publishes a ServerAnnouncement_ every announce period on
+//     rt/vertebra/service_servers (reliable, transient local, depth 1) and a
+//     withdrawal (period 0) when it shuts down.
+//  2. A client knows a server instance as *ready* when its last announcement
+//     is younger than the lease AND the client's request writer has matched
+//     the announced request reader AND the client's reply reader has matched
+//     the announced reply writer (exact GUIDs, from the listeners).
+//  3. A call with target "any" takes the next ready instance round-robin
+//     (ordered by instance id); a named target takes a ready instance with
+//     that name. The request carries the instance id in
+//     header.target_instance; each server's request reader content-filters on
+//     its own instance id, so exactly one server receives and answers it.
+//  4. No ready server within the discovery timeout -> kUnavailable. A server
+//     dying after it got the request -> kDeadlineExceeded at the call's
+//     timeout; calls are not retried (requests need not be idempotent).
+#include "vertebra/service/detail/client_core.h"
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastrtps/rtps/common/WriteParams.h>
+
+#include <condition_variable>
+#include <deque>
+#include <list>
+#include <map>
+#include <optional>
+#include <set>
+#include <thread>
+
+#include "dds_util.h"
+#include "vertebra/idl/ServiceCommonPubSubTypes.h"
+
+namespace vertebra::service::detail {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::rtps::SampleIdentity;
+using eprosima::fastrtps::types::ReturnCode_t;
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+struct PendingCall {
+  std::shared_ptr<void> request;
+  std::string target;
+  std::string server, instance;  // resolved server, once sent
+  Clock::time_point discovery_deadline, deadline;
+  milliseconds timeout{0};
+  ClientCore::Completion done;
+};
+
+struct KnownServer {
+  std::string name, request_reader, reply_writer;
+  milliseconds period{0};
+  Clock::time_point last_seen;
+};
+
+class ClientCoreImpl final : public ClientCore {
+ public:
+  ClientCoreImpl(std::shared_ptr<Node> node, ServiceTypeOps ops, ClientOptions options)
+      : node_(std::move(node)), ops_(std::move(ops)), options_(options), client_id_(node_->NewLocalId("c")),
+        writer_listener_(this), reply_listener_(this), announce_listener_(this) {}
+  ~ClientCoreImpl() override { Shutdown(); }
+
+  Status Start();
+
+  void Call(std::shared_ptr<void> request, const CallOptions& options, Completion done) override;
+  const std::string& client_id() const override { return client_id_; }
+  std::vector<ServerInfo> servers() const override;
+  bool WaitForServer(const std::string& target, milliseconds timeout) const override;
+  ClientStats stats() const override {
+    std::lock_guard<std::mutex> lock(mu_);
+    return stats_;
+  }
+  bool reply_content_filtered() const override { return reply_filter_ != nullptr; }
+
+ private:
+  struct WriterListener final : dds::DataWriterListener {
+    explicit WriterListener(ClientCoreImpl* s) : self(s) {}
+    void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& st) override {
+      self->OnMatched(self->matched_request_readers_, st.last_subscription_handle, st.current_count_change);
+    }
+    ClientCoreImpl* self;
+  };
+  struct ReplyListener final : dds::DataReaderListener {
+    explicit ReplyListener(ClientCoreImpl* s) : self(s) {}
+    void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& st) override {
+      self->OnMatched(self->matched_reply_writers_, st.last_publication_handle, st.current_count_change);
+    }
+    void on_data_available(dds::DataReader* reader) override { self->OnReplies(reader); }
+    ClientCoreImpl* self;
+  };
+  struct AnnounceListener final : dds::DataReaderListener {
+    explicit AnnounceListener(ClientCoreImpl* s) : self(s) {}
+    void on_data_available(dds::DataReader* reader) override { self->OnAnnouncements(reader); }
+    ClientCoreImpl* self;
+  };
+
+  void OnMatched(std::set<std::string>& set, const eprosima::fastrtps::rtps::InstanceHandle_t& handle,
+                 int32_t change) noexcept;
+  // Use the reader passed by the callback: Fast DDS may call back (e.g. with
+  // transient-local data) before create_datareader has returned.
+  void OnReplies(dds::DataReader* reader) noexcept;
+  void OnAnnouncements(dds::DataReader* reader) noexcept;
+  void WorkerLoop();
+  void Send(const std::shared_ptr<PendingCall>& call, const std::string& name, const std::string& instance);
+  static void Complete(const std::shared_ptr<PendingCall>& call, const Status& status, void* response) noexcept;
+  bool IsReady(const KnownServer& s, Clock::time_point now) const;
+  // Picks an instance for `target` (advancing round-robin if `advance`); needs mu_.
+  std::optional<std::pair<std::string, std::string>> Resolve(const std::string& target, Clock::time_point now,
+                                                             bool advance);
+  void RememberCompleted(const SampleIdentity& id, bool timed_out);
+  void Shutdown();
+
+  std::shared_ptr<Node> node_;
+  ServiceTypeOps ops_;  // TypeSupport::create_data is non-const
+  const ClientOptions options_;
+  const std::string client_id_;
+  WriterListener writer_listener_;
+  ReplyListener reply_listener_;
+  AnnounceListener announce_listener_;
+  dds::DataWriter* request_writer_ = nullptr;
+  dds::DataReader* reply_reader_ = nullptr;
+  dds::DataReader* announce_reader_ = nullptr;
+  dds::ContentFilteredTopic* reply_filter_ = nullptr;
+  std::string reply_reader_guid_;
+  eprosima::fastrtps::rtps::GUID_t request_writer_guid_;
+
+  using Buffer = std::unique_ptr<void, std::function<void(void*)>>;
+  mutable std::mutex mu_;
+  mutable std::condition_variable cv_;
+  bool stop_ = false, kicked_ = false;
+  std::set<std::string> matched_request_readers_, matched_reply_writers_;
+  std::map<std::string, KnownServer> servers_;  // by instance id
+  size_t round_robin_ = 0;
+  std::list<std::shared_ptr<PendingCall>> waiting_;                      // no server yet
+  std::map<SampleIdentity, std::shared_ptr<PendingCall>> pending_;       // sent, awaiting reply
+  std::map<SampleIdentity, std::pair<Buffer, Clock::time_point>> early_; // reply before pending_ entry
+  std::map<SampleIdentity, bool> completed_;                             // -> timed out; bounded
+  std::deque<SampleIdentity> completed_order_;
+  ClientStats stats_;
+  std::thread worker_;
+};
+
+Status ClientCoreImpl::Start() {
+  auto request_topic = node_->GetOrCreateTopic(RequestTopicName(ops_.service_name), ops_.request_type);
+  if (!request_topic.ok()) return request_topic.status();
+  auto reply_topic = node_->GetOrCreateTopic(ReplyTopicName(ops_.service_name), ops_.response_type);
+  if (!reply_topic.ok()) return reply_topic.status();
+  auto announce_topic =
+      node_->GetOrCreateTopic(kAnnouncementTopic, dds::TypeSupport(new msg::dds_::ServerAnnouncement_PubSubType()));
+  if (!announce_topic.ok()) return announce_topic.status();
+
+  // Replies for other clients are filtered out (writer side when possible); if
+  // Fast DDS refuses the filter, OnReplies drops them by header.client_id.
+  auto filtered = node_->CreateFilteredTopic(ReplyTopicName(ops_.service_name) + "/" + client_id_, *reply_topic,
+                                             "header.client_id = %0", {SqlString(client_id_)});
+  dds::TopicDescription* reply_description = *reply_topic;
+  if (filtered.ok()) {
+    reply_filter_ = *filtered;
+    reply_description = reply_filter_;
+  }
+  const dds::StatusMask reply_mask = dds::StatusMask::subscription_matched() << dds::StatusMask::data_available();
+  reply_reader_ =
+      node_->subscriber()->create_datareader(reply_description, ServiceReaderQos(), &reply_listener_, reply_mask);
+  if (reply_reader_ == nullptr) return Internal("could not create the reply reader of '" + ops_.service_name + "'");
+  reply_reader_guid_ = ToString(reply_reader_->guid());
+  request_writer_ = node_->publisher()->create_datawriter(*request_topic, ServiceWriterQos(), &writer_listener_,
+                                                           dds::StatusMask::publication_matched());
+  if (request_writer_ == nullptr) return Internal("could not create the request writer of '" + ops_.service_name + "'");
+  request_writer_guid_ = request_writer_->guid();
+  worker_ = std::thread([this] { WorkerLoop(); });
+  announce_reader_ = node_->subscriber()->create_datareader(*announce_topic, AnnouncementReaderQos(),
+                                                             &announce_listener_, dds::StatusMask::data_available());
+  if (announce_reader_ == nullptr) return Internal("could not create the announcement reader");
+  return Status::Ok();
+}
+
+void ClientCoreImpl::OnMatched(std::set<std::string>& set, const eprosima::fastrtps::rtps::InstanceHandle_t& handle,
+                               int32_t change) noexcept {
+  try {
+    const std::string guid = HandleToGuidString(handle);
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (change > 0) set.insert(guid);
+      if (change < 0) set.erase(guid);
+      kicked_ = true;
+    }
+    cv_.notify_all();
+  } catch (...) {
+  }
+}
+
+void ClientCoreImpl::OnAnnouncements(dds::DataReader* reader) noexcept {
+  try {
+    msg::dds_::ServerAnnouncement_ a;
+    dds::SampleInfo info;
+    for (int i = 0; i < 1024 && reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK; ++i) {
+      if (!info.valid_data || a.service_name() != ops_.service_name) continue;
+      std::lock_guard<std::mutex> lock(mu_);
+      if (a.announce_period_ms() == 0) {
+        servers_.erase(a.server_instance());
+      } else {
+        KnownServer& s = servers_[a.server_instance()];
+        s.name = a.server_name();
+        s.request_reader = a.request_reader();
+        s.reply_writer = a.reply_writer();
+        s.period = milliseconds(a.announce_period_ms());
+        s.last_seen = Clock::now();
+      }
+      kicked_ = true;
+    }
+    cv_.notify_all();
+  } catch (...) {
+  }
+}
+
+void ClientCoreImpl::OnReplies(dds::DataReader* reader) noexcept {
+  try {
+    for (int i = 0; i < 1024; ++i) {
+      Buffer buffer(ops_.response_type.create_data(), [this](void* p) { ops_.response_type.delete_data(p); });
+      dds::SampleInfo info;
+      if (reader->take_next_sample(buffer.get(), &info) != ReturnCode_t::RETCODE_OK) break;
+      if (!info.valid_data) continue;
+      std::shared_ptr<PendingCall> call;
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        if (ops_.reply_header(buffer.get()).client_id() != client_id_) {
+          ++stats_.replies_foreign;
+          continue;
+        }
+        const SampleIdentity& id = info.related_sample_identity;
+        auto it = pending_.find(id);
+        if (it != pending_.end()) {
+          call = std::move(it->second);
+          pending_.erase(it);
+          ++stats_.replies_matched;
+          RememberCompleted(id, false);
+        } else if (auto done = completed_.find(id); done != completed_.end()) {
+          ++(done->second ? stats_.replies_unmatched : stats_.replies_duplicate);
+        } else if (id.writer_guid() == request_writer_guid_) {
+          early_[id] = {std::move(buffer), Clock::now()};  // Send() has not filed the call yet
+        } else {
+          ++stats_.replies_unmatched;
+        }
+      }
+      if (call) Complete(call, Status::Ok(), buffer.get());
+    }
+  } catch (...) {
+  }
+}
+
+void ClientCoreImpl::RememberCompleted(const SampleIdentity& id, bool timed_out) {
+  constexpr size_t kRemember = 4096;
+  completed_[id] = timed_out;
+  completed_order_.push_back(id);
+  if (completed_order_.size() > kRemember) {
+    completed_.erase(completed_order_.front());
+    completed_order_.pop_front();
+  }
+}
+
+void ClientCoreImpl::Complete(const std::shared_ptr<PendingCall>& call, const Status& status,
+                              void* response) noexcept {
+  try {
+    call->done(status, response);
+  } catch (...) {
+  }
+}
+
+bool ClientCoreImpl::IsReady(const KnownServer& s, Clock::time_point now) const {
+  const milliseconds lease = options_.server_lease.count() > 0
+                                 ? options_.server_lease
+                                 : std::max(milliseconds(1000), 5 * s.period);
+  return now - s.last_seen <= lease && matched_request_readers_.count(s.request_reader) > 0 &&
+         matched_reply_writers_.count(s.reply_writer) > 0;
+}
+
+std::optional<std::pair<std::string, std::string>> ClientCoreImpl::Resolve(const std::string& target,
+                                                                           Clock::time_point now, bool advance) {
+  std::vector<const std::pair<const std::string, KnownServer>*> ready;
+  for (const auto& entry : servers_) {
+    if ((target == kAnyServer || entry.second.name == target) && IsReady(entry.second, now)) ready.push_back(&entry);
+  }
+  if (ready.empty()) return std::nullopt;
+  const auto* chosen = ready[round_robin_ % ready.size()];
+  if (advance) ++round_robin_;
+  return std::make_pair(chosen->second.name, chosen->first);
+}
+
+void ClientCoreImpl::Call(std::shared_ptr<void> request, const CallOptions& options, Completion done) {
+  auto call = std::make_shared<PendingCall>();
+  call->request = std::move(request);
+  call->target = options.target;
+  call->timeout = options.timeout;
+  call->done = std::move(done);
+  if (call->target != kAnyServer) {
+    Status valid = ValidateServerName(call->target).WithContext("CallOptions.target");
+    if (!valid.ok()) return Complete(call, valid, nullptr);
+  }
+  if (options.timeout <= milliseconds(0)) {
+    return Complete(call, InvalidArgument("CallOptions.timeout: must be > 0 ms, got " +
+                                          std::to_string(options.timeout.count())),
+                    nullptr);
+  }
+  const auto now = Clock::now();
+  call->deadline = now + options.timeout;
+  call->discovery_deadline = now + std::min(options.timeout, options_.discovery_timeout);
+  std::optional<std::pair<std::string, std::string>> server;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stop_) return Complete(call, Unavailable("ServiceClient is shutting down"), nullptr);
+    server = Resolve(call->target, now, true);
+    if (!server) {
+      waiting_.push_back(call);
+      kicked_ = true;
+    }
+  }
+  if (server) {
+    Send(call, server->first, server->second);
+  } else {
+    cv_.notify_all();
+  }
+}
+
+void ClientCoreImpl::Send(const std::shared_ptr<PendingCall>& call, const std::string& name,
+                          const std::string& instance) {
+  call->server = name;
+  call->instance = instance;
+  RequestHeader& header = ops_.request_header(call->request.get());
+  header.client_id(client_id_);
+  header.reply_reader(reply_reader_guid_);
+  header.target_server(name);
+  header.target_instance(instance);
+  eprosima::fastrtps::rtps::WriteParams params;
+  if (!request_writer_->write(call->request.get(), params)) {
+    return Complete(call, Internal("writing the request to server '" + name + "' failed"), nullptr);
+  }
+  Buffer early;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++stats_.requests_sent;
+    auto it = early_.find(params.sample_identity());
+    if (it != early_.end()) {
+      early = std::move(it->second.first);
+      early_.erase(it);
+      ++stats_.replies_matched;
+      RememberCompleted(params.sample_identity(), false);
+    } else {
+      pending_[params.sample_identity()] = call;
+      kicked_ = true;  // the worker may need an earlier wake-up for this deadline
+    }
+  }
+  if (early) {
+    Complete(call, Status::Ok(), early.get());
+  } else {
+    cv_.notify_all();
+  }
+}
+
+void ClientCoreImpl::WorkerLoop() {
+  std::unique_lock<std::mutex> lock(mu_);
+  while (!stop_) {
+    const auto now = Clock::now();
+    std::vector<std::pair<std::shared_ptr<PendingCall>, Status>> failed;
+    std::vector<std::pair<std::shared_ptr<PendingCall>, std::pair<std::string, std::string>>> to_send;
+    auto wake = now + milliseconds(500);
+    for (auto it = pending_.begin(); it != pending_.end();) {
+      if (it->second->deadline <= now) {
+        ++stats_.calls_timed_out;
+        failed.emplace_back(it->second, DeadlineExceeded("no reply from server '" + it->second->server + "' (" +
+                                                         it->second->instance + ") within " +
+                                                         std::to_string(it->second->timeout.count()) + " ms"));
+        RememberCompleted(it->first, true);
+        it = pending_.erase(it);
+      } else {
+        wake = std::min(wake, it->second->deadline);
+        ++it;
+      }
+    }
+    for (auto it = waiting_.begin(); it != waiting_.end();) {
+      if (auto server = Resolve((*it)->target, now, true)) {
+        to_send.emplace_back(*it, *server);
+        it = waiting_.erase(it);
+      } else if ((*it)->discovery_deadline <= now) {
+        ++stats_.calls_no_server;
+        const milliseconds waited = std::min((*it)->timeout, options_.discovery_timeout);
+        failed.emplace_back(*it, Unavailable("no server discovered for service '" + ops_.service_name +
+                                             "' (target '" + (*it)->target + "') within " +
+                                             std::to_string(waited.count()) + " ms"));
+        it = waiting_.erase(it);
+      } else {
+        wake = std::min({wake, (*it)->discovery_deadline, now + milliseconds(100)});
+        ++it;
+      }
+    }
+    for (auto it = early_.begin(); it != early_.end();) {  // replies whose Send() never claimed them
+      if (now - it->second.second > std::chrono::seconds(10)) {
+        ++stats_.replies_unmatched;
+        it = early_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    for (auto it = servers_.begin(); it != servers_.end();) {  // forget long-dead instances
+      it = (now - it->second.last_seen > std::chrono::minutes(1)) ? servers_.erase(it) : std::next(it);
+    }
+    lock.unlock();
+    for (auto& f : failed) Complete(f.first, f.second, nullptr);
+    for (auto& s : to_send) Send(s.first, s.second.first, s.second.second);
+    lock.lock();
+    cv_.wait_until(lock, wake, [this] { return stop_ || kicked_; });
+    kicked_ = false;
+  }
+}
+
+std::vector<ServerInfo> ClientCoreImpl::servers() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<ServerInfo> out;
+  const auto now = Clock::now();
+  for (const auto& entry : servers_) out.push_back({entry.second.name, entry.first, IsReady(entry.second, now)});
+  return out;
+}
+
+bool ClientCoreImpl::WaitForServer(const std::string& target, milliseconds timeout) const {
+  const auto deadline = Clock::now() + timeout;
+  std::unique_lock<std::mutex> lock(mu_);
+  while (true) {
+    const auto now = Clock::now();
+    for (const auto& entry : servers_) {
+      if ((target == kAnyServer || entry.second.name == target) && IsReady(entry.second, now)) return true;
+    }
+    if (now >= deadline || stop_) return false;
+    cv_.wait_until(lock, std::min(deadline, now + milliseconds(100)));
+  }
+}
+
+void ClientCoreImpl::Shutdown() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+  // Deleting an entity waits for its listener callbacks to return.
+  if (announce_reader_ != nullptr) {
+    announce_reader_->set_listener(nullptr);
+    node_->subscriber()->delete_datareader(announce_reader_);
+  }
+  if (reply_reader_ != nullptr) {
+    reply_reader_->set_listener(nullptr);
+    node_->subscriber()->delete_datareader(reply_reader_);
+  }
+  if (request_writer_ != nullptr) {
+    request_writer_->set_listener(nullptr);
+    node_->publisher()->delete_datawriter(request_writer_);
+  }
+  node_->DeleteFilteredTopic(reply_filter_);
+  std::vector<std::shared_ptr<PendingCall>> left;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (auto& p : pending_) left.push_back(p.second);
+    for (auto& w : waiting_) left.push_back(w);
+    pending_.clear();
+    waiting_.clear();
+    early_.clear();
+  }
+  for (auto& call : left) Complete(call, Unavailable("ServiceClient destroyed before the call completed"), nullptr);
+}
+
+}  // namespace
+
+Result<std::unique_ptr<ClientCore>> ClientCore::Create(std::shared_ptr<Node> node, ServiceTypeOps ops,
+                                                       ClientOptions options) {
+  if (node == nullptr) return InvalidArgument("ServiceClient: node is null");
+  if (options.discovery_timeout < milliseconds(0)) {
+    return InvalidArgument("ClientOptions.discovery_timeout: must be >= 0 ms, got " +
+                           std::to_string(options.discovery_timeout.count()));
+  }
+  auto client = std::make_unique<ClientCoreImpl>(std::move(node), std::move(ops), options);
+  VERTEBRA_RETURN_IF_ERROR(client->Start().WithContext("ServiceClient '" + client->client_id() + "'"));
+  return std::unique_ptr<ClientCore>(std::move(client));
+}
+
+}  // namespace vertebra::service::detail

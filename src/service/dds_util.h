@@ -1,0 +1,64 @@
+// Small helpers shared by the service cores (not installed).
+#pragma once
+
+#include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
+
+#include <sstream>
+#include <string>
+
+namespace vertebra::service::detail {
+
+template <typename T>
+std::string ToString(const T& value) {
+  std::ostringstream os;
+  os << value;
+  return os.str();
+}
+
+inline std::string HandleToGuidString(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) {
+  return ToString(eprosima::fastrtps::rtps::iHandle2GUID(handle));
+}
+
+// Single quotes delimit a string parameter of a DDS-SQL filter expression.
+inline std::string SqlString(const std::string& s) { return "'" + s + "'"; }
+
+// Request and reply endpoints: reliable, volatile, keep-all (with Fast DDS's
+// default resource limits), like ROS 2 services but without KEEP_LAST's
+// silent overwrite when a burst of requests arrives.
+inline eprosima::fastdds::dds::DataWriterQos ServiceWriterQos() {
+  eprosima::fastdds::dds::DataWriterQos qos = eprosima::fastdds::dds::DATAWRITER_QOS_DEFAULT;
+  qos.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+  qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(1, 0);
+  qos.durability().kind = eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
+  return qos;
+}
+inline eprosima::fastdds::dds::DataReaderQos ServiceReaderQos() {
+  eprosima::fastdds::dds::DataReaderQos qos = eprosima::fastdds::dds::DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
+  return qos;
+}
+// Announcements: the latest one of each server reaches late-joining clients.
+inline eprosima::fastdds::dds::DataWriterQos AnnouncementWriterQos() {
+  eprosima::fastdds::dds::DataWriterQos qos = eprosima::fastdds::dds::DATAWRITER_QOS_DEFAULT;
+  qos.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.history().kind = eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+  return qos;
+}
+inline eprosima::fastdds::dds::DataReaderQos AnnouncementReaderQos() {
+  eprosima::fastdds::dds::DataReaderQos qos = eprosima::fastdds::dds::DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.history().kind = eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 64;  // unkeyed topic: the depth is shared by all servers
+  return qos;
+}
+
+}  // namespace vertebra::service::detail

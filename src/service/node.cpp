@@ -1,0 +1,175 @@
+#include "vertebra/service/node.h"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace vertebra::service {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+bool FileExists(const std::string& path) { return std::ifstream(path).good(); }
+
+// The built-in equivalent of profile "vertebra_loopback" in config/fastdds_profiles.xml.
+dds::DomainParticipantQos LoopbackParticipantQos(const std::string& name) {
+  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
+  qos.name(name);
+  qos.transport().use_builtin_transports = false;
+  auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+  shm->segment_size(4 * 1024 * 1024);
+  qos.transport().user_transports.push_back(shm);
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList.emplace_back("127.0.0.1");
+  qos.transport().user_transports.push_back(udp);
+
+  auto& builtin = qos.wire_protocol().builtin;
+  eprosima::fastrtps::rtps::Locator_t peer;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
+  peer.port = 0;  // 0: the well-known discovery ports of the first participant ids
+  builtin.initialPeersList.push_back(peer);
+  builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(4, 0);
+  builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(1, 0);
+  builtin.discovery_config.initial_announcements.count = 5;
+  builtin.discovery_config.initial_announcements.period = eprosima::fastrtps::Duration_t(0, 100000000);
+  return qos;
+}
+
+Status LoadProfilesOnce(const std::string& file) {
+  static std::mutex mu;
+  static std::set<std::string> loaded;
+  std::lock_guard<std::mutex> lock(mu);
+  if (loaded.count(file)) return Status::Ok();
+  if (!FileExists(file)) return NotFound("NodeOptions.profiles_file: '" + file + "' does not exist");
+  if (dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+    return InvalidArgument("NodeOptions.profiles_file: Fast DDS could not parse '" + file + "'");
+  }
+  loaded.insert(file);
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status NodeOptions::Validate() const {
+  if (domain_id < 0 || domain_id > 232) {
+    return InvalidArgument("NodeOptions.domain_id: " + std::to_string(domain_id) + " is outside 0..232");
+  }
+  if (!profiles_file.empty() && participant_profile.empty()) {
+    return InvalidArgument("NodeOptions.participant_profile: empty, but profiles_file is set");
+  }
+  return Status::Ok();
+}
+
+std::string DefaultProfilesFile() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("VERTEBRA_CONFIG_DIR")) dirs.emplace_back(env);
+#ifdef VERTEBRA_SOURCE_CONFIG_DIR
+  dirs.emplace_back(VERTEBRA_SOURCE_CONFIG_DIR);
+#endif
+#ifdef VERTEBRA_INSTALL_CONFIG_DIR
+  dirs.emplace_back(VERTEBRA_INSTALL_CONFIG_DIR);
+#endif
+  for (const auto& dir : dirs) {
+    std::string path = dir + "/fastdds_profiles.xml";
+    if (FileExists(path)) return path;
+  }
+  return "";
+}
+
+Result<std::shared_ptr<Node>> Node::Create(const NodeOptions& options) {
+  VERTEBRA_RETURN_IF_ERROR(options.Validate());
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos;
+  if (options.profiles_file.empty()) {
+    qos = LoopbackParticipantQos(options.participant_name);
+  } else {
+    VERTEBRA_RETURN_IF_ERROR(LoadProfilesOnce(options.profiles_file));
+    if (factory->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+      return NotFound("NodeOptions.participant_profile: no participant profile '" + options.participant_profile +
+                      "' in '" + options.profiles_file + "'");
+    }
+  }
+  std::shared_ptr<Node> node(new Node());
+  node->domain_id_ = options.domain_id;
+  node->participant_ = factory->create_participant(options.domain_id, qos);
+  if (node->participant_ == nullptr) {
+    return Internal("Fast DDS could not create a participant on domain " + std::to_string(options.domain_id));
+  }
+  std::ostringstream prefix;
+  prefix << node->participant_->guid().guidPrefix;
+  node->guid_prefix_ = prefix.str();
+  node->publisher_ = node->participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  node->subscriber_ = node->participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (node->publisher_ == nullptr || node->subscriber_ == nullptr) {
+    return Internal("Fast DDS could not create a publisher or subscriber");
+  }
+  return node;
+}
+
+Node::~Node() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+Result<dds::Topic*> Node::GetOrCreateTopic(const std::string& topic_name, dds::TypeSupport type) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = topics_.find(topic_name);
+  if (it != topics_.end()) {
+    if (it->second->get_type_name() != type.get_type_name()) {
+      return FailedPrecondition("topic '" + topic_name + "' exists with type '" + it->second->get_type_name() +
+                                "', requested '" + type.get_type_name() + "'");
+    }
+    return it->second;
+  }
+  const std::string type_name = type.get_type_name();
+  if (participant_->find_type(type_name).empty() && type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    return Internal("could not register type '" + type_name + "'");
+  }
+  dds::Topic* topic = participant_->create_topic(topic_name, type_name, dds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) return Internal("could not create topic '" + topic_name + "'");
+  topics_.emplace(topic_name, topic);
+  return topic;
+}
+
+Result<dds::ContentFilteredTopic*> Node::CreateFilteredTopic(const std::string& base_name, dds::Topic* topic,
+                                                             const std::string& expression,
+                                                             const std::vector<std::string>& parameters) {
+  const std::string name = base_name + "#" + std::to_string(next_id_++);
+  dds::ContentFilteredTopic* filtered =
+      participant_->create_contentfilteredtopic(name, topic, expression, parameters);
+  if (filtered == nullptr) {
+    return Unavailable("Fast DDS rejected content filter '" + expression + "' on topic '" + topic->get_name() + "'");
+  }
+  return filtered;
+}
+
+void Node::DeleteFilteredTopic(dds::ContentFilteredTopic* topic) {
+  if (topic != nullptr) participant_->delete_contentfilteredtopic(topic);
+}
+
+std::string Node::NewLocalId(const std::string& prefix) {
+  return guid_prefix_ + "/" + prefix + std::to_string(next_id_++);
+}
+
+Status Node::ClaimServerName(const std::string& server_name) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!server_names_.insert(server_name).second) {
+    return FailedPrecondition("ServerOptions.server_name: '" + server_name + "' is already served by this node");
+  }
+  return Status::Ok();
+}
+
+void Node::ReleaseServerName(const std::string& server_name) {
+  std::lock_guard<std::mutex> lock(mu_);
+  server_names_.erase(server_name);
+}
+
+}  // namespace vertebra::service

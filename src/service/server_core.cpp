@@ -1,0 +1,294 @@
+// ServiceServer implementation. Threads:
+//  - DDS listener threads only record events (request data available, reply
+//    reader matched) and notify; they never run user code.
+//  - the dispatch thread takes requests, runs the handler, writes replies;
+//  - the announcement thread publishes a ServerAnnouncement_ every period.
+#include "vertebra/service/detail/server_core.h"
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastrtps/rtps/common/WriteParams.h>
+
+#include <unistd.h>
+
+#include <condition_variable>
+#include <set>
+#include <thread>
+
+#include "dds_util.h"
+#include "vertebra/idl/ServiceCommonPubSubTypes.h"
+
+namespace vertebra::service::detail {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using Clock = std::chrono::steady_clock;
+
+class ServerCoreImpl final : public ServerCore {
+ public:
+  ServerCoreImpl(std::shared_ptr<Node> node, ServiceTypeOps ops, ServerOptions options, Handler handler)
+      : node_(std::move(node)), ops_(std::move(ops)), options_(std::move(options)), handler_(std::move(handler)),
+        instance_(node_->guid_prefix() + "/" + options_.server_name), request_listener_(this),
+        reply_listener_(this) {}
+
+  ~ServerCoreImpl() override { Shutdown(); }
+
+  Status Start();
+
+  const std::string& name() const override { return options_.server_name; }
+  const std::string& instance() const override { return instance_; }
+  ServerStats stats() const override {
+    std::lock_guard<std::mutex> lock(mu_);
+    return stats_;
+  }
+
+ private:
+  struct RequestListener final : dds::DataReaderListener {
+    explicit RequestListener(ServerCoreImpl* s) : self(s) {}
+    void on_data_available(dds::DataReader*) override { self->NotifyData(); }
+    ServerCoreImpl* self;
+  };
+  struct ReplyListener final : dds::DataWriterListener {
+    explicit ReplyListener(ServerCoreImpl* s) : self(s) {}
+    void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
+      self->OnReplyMatched(status);
+    }
+    ServerCoreImpl* self;
+  };
+
+  void NotifyData() noexcept {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      data_pending_ = true;
+    }
+    cv_.notify_all();
+  }
+  void OnReplyMatched(const dds::PublicationMatchedStatus& status) noexcept {
+    try {
+      const std::string guid = HandleToGuidString(status.last_subscription_handle);
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        if (status.current_count_change > 0) matched_readers_.insert(guid);
+        if (status.current_count_change < 0) matched_readers_.erase(guid);
+      }
+      cv_.notify_all();
+    } catch (...) {
+      // Nothing may escape into a DDS thread; a missed match only delays a reply.
+    }
+  }
+
+  void DispatchLoop();
+  void HandleOne(const dds::SampleInfo& info);
+  bool WaitForReplyReader(const std::string& reader_guid);
+  void AnnounceLoop();
+  void Announce(uint32_t period_ms);
+  void Shutdown();
+
+  std::shared_ptr<Node> node_;
+  ServiceTypeOps ops_;  // TypeSupport::create_data is non-const
+  const ServerOptions options_;
+  const Handler handler_;
+  const std::string instance_;
+  bool name_claimed_ = false;
+
+  RequestListener request_listener_;
+  ReplyListener reply_listener_;
+  dds::ContentFilteredTopic* request_filter_ = nullptr;
+  dds::DataReader* request_reader_ = nullptr;
+  dds::DataWriter* reply_writer_ = nullptr;
+  dds::DataWriter* announce_writer_ = nullptr;
+  std::string request_reader_guid_, reply_writer_guid_;
+  void* request_ = nullptr;   // sample buffers of the generated types, reused
+  void* response_ = nullptr;
+
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+  bool data_pending_ = false;
+  std::set<std::string> matched_readers_;
+  ServerStats stats_;
+  uint64_t announce_sequence_ = 0;
+  std::thread dispatch_thread_, announce_thread_;
+};
+
+Status ServerCoreImpl::Start() {
+  VERTEBRA_RETURN_IF_ERROR(node_->ClaimServerName(options_.server_name));
+  name_claimed_ = true;
+  auto request_topic = node_->GetOrCreateTopic(RequestTopicName(ops_.service_name), ops_.request_type);
+  if (!request_topic.ok()) return request_topic.status();
+  auto reply_topic = node_->GetOrCreateTopic(ReplyTopicName(ops_.service_name), ops_.response_type);
+  if (!reply_topic.ok()) return reply_topic.status();
+  auto announce_topic =
+      node_->GetOrCreateTopic(kAnnouncementTopic, dds::TypeSupport(new msg::dds_::ServerAnnouncement_PubSubType()));
+  if (!announce_topic.ok()) return announce_topic.status();
+
+  // Only requests addressed to this instance reach the reader; with Fast DDS's
+  // writer-side filtering they are not even sent here.
+  auto filtered = node_->CreateFilteredTopic(RequestTopicName(ops_.service_name) + "/" + options_.server_name,
+                                             *request_topic, "header.target_instance = %0", {SqlString(instance_)});
+  dds::TopicDescription* request_description = *request_topic;
+  if (filtered.ok()) {
+    request_filter_ = *filtered;
+    request_description = request_filter_;
+  }
+  reply_writer_ = node_->publisher()->create_datawriter(*reply_topic, ServiceWriterQos(), &reply_listener_,
+                                                         dds::StatusMask::publication_matched());
+  announce_writer_ = node_->publisher()->create_datawriter(*announce_topic, AnnouncementWriterQos());
+  request_ = ops_.request_type.create_data();
+  response_ = ops_.response_type.create_data();
+  if (reply_writer_ == nullptr || announce_writer_ == nullptr || request_ == nullptr || response_ == nullptr) {
+    return Internal("could not create the reply or announcement writer of service '" + ops_.service_name + "'");
+  }
+  request_reader_ = node_->subscriber()->create_datareader(request_description, ServiceReaderQos(),
+                                                            &request_listener_, dds::StatusMask::data_available());
+  if (request_reader_ == nullptr) {
+    return Internal("could not create the request reader of service '" + ops_.service_name + "'");
+  }
+  request_reader_guid_ = ToString(request_reader_->guid());
+  reply_writer_guid_ = ToString(reply_writer_->guid());
+  dispatch_thread_ = std::thread([this] { DispatchLoop(); });
+  announce_thread_ = std::thread([this] { AnnounceLoop(); });
+  return Status::Ok();
+}
+
+void ServerCoreImpl::DispatchLoop() {
+  constexpr int kMaxBatch = 256;
+  std::unique_lock<std::mutex> lock(mu_);
+  while (!stop_) {
+    // The timeout bounds the cost of a missed notification.
+    cv_.wait_for(lock, std::chrono::milliseconds(200), [this] { return stop_ || data_pending_; });
+    if (stop_) break;
+    data_pending_ = false;
+    lock.unlock();
+    int taken = 0;
+    dds::SampleInfo info;
+    while (taken < kMaxBatch && request_reader_->take_next_sample(request_, &info) == ReturnCode_t::RETCODE_OK) {
+      ++taken;
+      if (info.valid_data) HandleOne(info);
+    }
+    lock.lock();
+    if (taken == kMaxBatch) data_pending_ = true;
+  }
+}
+
+void ServerCoreImpl::HandleOne(const dds::SampleInfo& info) {
+  const RequestHeader& request_header = ops_.request_header(request_);
+  if (request_header.target_instance() != instance_) {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++stats_.requests_ignored;
+    return;
+  }
+  Status status;
+  try {
+    status = handler_(request_, response_);
+  } catch (const std::exception& e) {
+    status = Internal(std::string("handler threw: ") + e.what());
+  } catch (...) {
+    status = Internal("handler threw a non-standard exception");
+  }
+  ReplyHeader& reply_header = ops_.reply_header(response_);
+  reply_header.client_id(request_header.client_id());
+  reply_header.server_name(options_.server_name);
+  reply_header.server_instance(instance_);
+  reply_header.status(static_cast<int32_t>(status.code()));
+  reply_header.error(status.message());
+
+  bool sent = false;
+  if (WaitForReplyReader(request_header.reply_reader())) {
+    eprosima::fastrtps::rtps::WriteParams params;
+    params.related_sample_identity(info.sample_identity);
+    sent = reply_writer_->write(response_, params);
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!status.ok()) ++stats_.handler_errors;
+  if (sent) {
+    ++stats_.requests_handled;
+  } else {
+    ++stats_.replies_unsent;
+  }
+}
+
+// Discovery is asymmetric: the client saw our request reader, but our reply
+// writer may not have matched its reply reader yet, and a volatile reply
+// written before that match would reach nobody.
+bool ServerCoreImpl::WaitForReplyReader(const std::string& reader_guid) {
+  std::unique_lock<std::mutex> lock(mu_);
+  return cv_.wait_for(lock, options_.reply_match_timeout,
+                      [&] { return stop_ || matched_readers_.count(reader_guid) > 0; }) &&
+         !stop_;
+}
+
+void ServerCoreImpl::AnnounceLoop() {
+  const auto period = std::max(options_.announce_period, std::chrono::milliseconds(10));
+  std::unique_lock<std::mutex> lock(mu_);
+  while (!stop_) {
+    lock.unlock();
+    Announce(static_cast<uint32_t>(period.count()));
+    lock.lock();
+    cv_.wait_for(lock, period, [this] { return stop_; });
+  }
+}
+
+void ServerCoreImpl::Announce(uint32_t period_ms) {
+  msg::dds_::ServerAnnouncement_ a;
+  a.service_name(ops_.service_name);
+  a.server_name(options_.server_name);
+  a.server_instance(instance_);
+  a.request_reader(request_reader_guid_);
+  a.reply_writer(reply_writer_guid_);
+  a.announce_period_ms(period_ms);
+  a.announcement_count(announce_sequence_++);
+  a.process_id(static_cast<int32_t>(::getpid()));
+  announce_writer_->write(&a);
+}
+
+void ServerCoreImpl::Shutdown() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (dispatch_thread_.joinable()) dispatch_thread_.join();
+  if (announce_thread_.joinable()) announce_thread_.join();
+  // Period 0 withdraws this instance: clients forget it at once.
+  if (announce_writer_ != nullptr && !request_reader_guid_.empty()) {
+    Announce(0);
+    announce_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 300000000));
+  }
+  if (request_reader_ != nullptr) {
+    request_reader_->set_listener(nullptr);
+    node_->subscriber()->delete_datareader(request_reader_);
+  }
+  if (reply_writer_ != nullptr) {
+    reply_writer_->set_listener(nullptr);
+    node_->publisher()->delete_datawriter(reply_writer_);
+  }
+  if (announce_writer_ != nullptr) node_->publisher()->delete_datawriter(announce_writer_);
+  node_->DeleteFilteredTopic(request_filter_);
+  if (request_ != nullptr) ops_.request_type.delete_data(request_);
+  if (response_ != nullptr) ops_.response_type.delete_data(response_);
+  if (name_claimed_) node_->ReleaseServerName(options_.server_name);
+}
+
+}  // namespace
+
+Result<std::unique_ptr<ServerCore>> ServerCore::Create(std::shared_ptr<Node> node, ServiceTypeOps ops,
+                                                       ServerOptions options, Handler handler) {
+  if (node == nullptr) return InvalidArgument("ServiceServer: node is null");
+  if (!handler) return InvalidArgument("ServiceServer: handler is empty");
+  VERTEBRA_RETURN_IF_ERROR(ValidateServerName(options.server_name).WithContext("ServerOptions.server_name"));
+  if (options.announce_period <= std::chrono::milliseconds(0)) {
+    return InvalidArgument("ServerOptions.announce_period: must be > 0 ms, got " +
+                           std::to_string(options.announce_period.count()));
+  }
+  auto server = std::make_unique<ServerCoreImpl>(std::move(node), std::move(ops), std::move(options),
+                                                 std::move(handler));
+  VERTEBRA_RETURN_IF_ERROR(server->Start().WithContext("ServiceServer '" + server->name() + "'"));
+  return std::unique_ptr<ServerCore>(std::move(server));
+}
+
+}  // namespace vertebra::service::detail
