@@ -74,6 +74,8 @@ class Reader {
 Status CheckKeys(const Reader& r, const YAML::Node& map, const std::string& where,
                  const std::vector<std::string>& allowed) {
   for (const auto& kv : map) {
+    if (!kv.first.IsScalar())
+      return r.Error(where.empty() ? "<top level>" : where, "keys must be plain names, not lists or mappings");
     const std::string key = kv.first.as<std::string>();
     bool ok = false;
     for (const auto& a : allowed) ok = ok || key == a;
@@ -86,11 +88,21 @@ Status CheckKeys(const Reader& r, const YAML::Node& map, const std::string& wher
   return Status::Ok();
 }
 
+// Keys of a name -> value mapping must be scalars.
+Status CheckScalarKeys(const Reader& r, const YAML::Node& map, const std::string& where) {
+  for (const auto& kv : map)
+    if (!kv.first.IsScalar()) return r.Error(where, "keys must be joint names, not lists or mappings");
+  return Status::Ok();
+}
+
 }  // namespace
 
 Result<RoleSpec> ParseRoleFile(const std::string& path) {
   RoleSpec spec;
   spec.path = path;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    return InvalidArgument("role file '" + path + "': is a directory, not a file");
   std::ifstream in(path);
   if (!in) return NotFound("role file '" + path + "': cannot be opened");
   std::stringstream ss;
@@ -173,6 +185,7 @@ Result<RoleSpec> ParseRoleFile(const std::string& path) {
     if (!(spec.max_normal_force > 0.0)) return r.Error("max_normal_force", "must be > 0 [N]");
     if (const YAML::Node lim = root["joint_limits"]) {
       if (!lim.IsMap()) return r.Error("joint_limits", "expected a mapping from joint name to limits");
+      VERTEBRA_RETURN_IF_ERROR(CheckScalarKeys(r, lim, "joint_limits"));
       for (const auto& kv : lim) {
         const std::string name = kv.first.as<std::string>();
         const std::string f = "joint_limits." + name;
@@ -199,6 +212,7 @@ Result<RoleSpec> ParseRoleFile(const std::string& path) {
     }
     if (const YAML::Node lumped = root["lumped_joint_positions"]) {
       if (!lumped.IsMap()) return r.Error("lumped_joint_positions", "expected a mapping from joint name to position");
+      VERTEBRA_RETURN_IF_ERROR(CheckScalarKeys(r, lumped, "lumped_joint_positions"));
       for (const auto& kv : lumped) {
         const std::string name = kv.first.as<std::string>();
         double v;

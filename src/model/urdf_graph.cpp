@@ -1,6 +1,7 @@
 #include "urdf_graph.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -91,6 +92,9 @@ Status PreCheck(const std::string& path, const std::string& text) {
       return XmlError(path, where, "type '" + t + "' is not supported (use fixed, revolute, continuous or prismatic)");
     if (t != "fixed" && t != "revolute" && t != "continuous" && t != "prismatic")
       return XmlError(path, where, "unknown type '" + t + "'");
+    // urdfdom rejects these without saying why.
+    if ((t == "revolute" || t == "prismatic") && j->FirstChildElement("limit") == nullptr)
+      return XmlError(path, where, "type '" + t + "' needs a <limit> element (with effort and velocity)");
   }
   std::vector<std::string> roots;
   for (const auto& l : links)
@@ -119,6 +123,9 @@ Result<UrdfGraph> LoadUrdfGraph(const std::string& path) {
   UrdfGraph g;
   g.path = path;
   {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+      return InvalidArgument("URDF '" + path + "': is a directory, not a file");
     std::ifstream in(path);
     if (!in) return NotFound("URDF '" + path + "': cannot be opened");
     std::stringstream ss;
