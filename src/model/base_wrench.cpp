@@ -1,6 +1,41 @@
 #include "vertebra/model/base_wrench.h"
 
 namespace vertebra {
+namespace {
+
+// CrossMotionTimes and CrossForceTimes (spatial.h), forced inline: in the
+// loops below the compiler otherwise emits calls.
+[[gnu::always_inline]] inline Vec6 Xm(const Vec6& m, const Vec6& n) {
+  // (w; v) x (a; b) = (w x a; w x b + v x a)
+  const double w0 = m[0], w1 = m[1], w2 = m[2], v0 = m[3], v1 = m[4], v2 = m[5];
+  const double a0 = n[0], a1 = n[1], a2 = n[2], b0 = n[3], b1 = n[4], b2 = n[5];
+  Vec6 r;
+  r << w1 * a2 - w2 * a1, w2 * a0 - w0 * a2, w0 * a1 - w1 * a0,
+       w1 * b2 - w2 * b1 + v1 * a2 - v2 * a1,
+       w2 * b0 - w0 * b2 + v2 * a0 - v0 * a2,
+       w0 * b1 - w1 * b0 + v0 * a1 - v1 * a0;
+  return r;
+}
+[[gnu::always_inline]] inline Vec6 Xf(const Vec6& m, const Vec6& f) {
+  // (w; v) x* (t; g) = (w x t + v x g; w x g)
+  const double w0 = m[0], w1 = m[1], w2 = m[2], v0 = m[3], v1 = m[4], v2 = m[5];
+  const double t0 = f[0], t1 = f[1], t2 = f[2], g0 = f[3], g1 = f[4], g2 = f[5];
+  Vec6 r;
+  r << w1 * t2 - w2 * t1 + v1 * g2 - v2 * g1,
+       w2 * t0 - w0 * t2 + v2 * g0 - v0 * g2,
+       w0 * t1 - w1 * t0 + v0 * g1 - v1 * g0,
+       w1 * g2 - w2 * g1, w2 * g0 - w0 * g2, w0 * g1 - w1 * g0;
+  return r;
+}
+
+// CrossForce(m) * M, column by column.
+[[gnu::always_inline]] inline Mat6 CrossForceTimesMatrix(const Vec6& m, const Mat6& M) {
+  Mat6 out;
+  for (int k = 0; k < 6; ++k) out.col(k) = Xf(m, M.col(k));
+  return out;
+}
+
+}  // namespace
 
 Vec6 CalcBaseWrench(const RigidBodyTree& tree, TreeData* d, const Vec6& V_B, const Vec6& A0,
                     const Eigen::Ref<const Eigen::VectorXd>& qd,
@@ -14,21 +49,26 @@ Vec6 CalcBaseWrench(const RigidBodyTree& tree, TreeData* d, const Vec6& V_B, con
     const int q = b.joint.q_index;
     const Vec6 Sqd = d->S[s] * qd[q];
     d->V[s] = d->V[b.parent] + Sqd;
-    d->A[s] = d->A[b.parent] + d->S[s] * qdd[q] + CrossMotionTimes(d->V[s], Sqd);
+    d->A[s] = d->A[b.parent] + d->S[s] * qdd[q] + Xm(d->V[s], Sqd);
   }
   Vec6 G = Vec6::Zero();
   for (int s = 0; s < n; ++s) {
     d->IV[s] = d->I[s] * d->V[s];
-    G += d->I[s] * d->A[s] + CrossForceTimes(d->V[s], d->IV[s]);
+    G += d->I[s] * d->A[s] + Xf(d->V[s], d->IV[s]);
   }
   if (out == nullptr) return G;
 
   out->d_A = d->I_sub[0];
-  out->d_V.setZero();
-  for (int s = 0; s < n; ++s) {
-    const Vec6 V_rel = d->V[s] - V_B;
-    out->d_V += -d->I[s] * CrossMotion(V_rel) + CrossForce(d->V[s]) * d->I[s] +
-                CrossForceJacobianWrtMotion(d->IV[s]);
+  // dG/dV_B = sum_S ( -I_S [V_rel_S]x + [V_S]x* I_S + dJ(I_S V_S) ), with
+  // V_S = V_B + V_rel_S, regrouped (same value, fewer 6x6 products):
+  //   [V_B]x* I_sub[0] + J(sum_S I_S V_S) + sum_{S>0} (M_S + M_S^T),
+  // M_S = [V_rel_S]x* I_S, since -I [u]x = I [u]x*^T = ([u]x* I)^T.
+  Vec6 IV_sum = Vec6::Zero();
+  for (int s = 0; s < n; ++s) IV_sum += d->IV[s];
+  out->d_V = CrossForceTimesMatrix(V_B, d->I_sub[0]) + CrossForceJacobianWrtMotion(IV_sum);
+  for (int s = 1; s < n; ++s) {
+    const Mat6 M = CrossForceTimesMatrix(d->V[s] - V_B, d->I[s]);
+    out->d_V += M + M.transpose();
   }
 
   for (int j = 0; j < tree.num_joints(); ++j) {
@@ -36,7 +76,7 @@ Vec6 CalcBaseWrench(const RigidBodyTree& tree, TreeData* d, const Vec6& V_B, con
     const Vec6& D = d->S[cj];
     const Vec6& Vc = d->V[cj];
     const Vec6& Ac = d->A[cj];
-    const Vec6 DxVc = CrossMotionTimes(D, Vc);
+    const Vec6 DxVc = Xm(D, Vc);
     out->d_qdd.col(j) = d->I_sub[cj] * D;
     Vec6 dq = Vec6::Zero(), dqd = Vec6::Zero();
     for (int s = cj; s < n; ++s) {
@@ -46,14 +86,19 @@ Vec6 CalcBaseWrench(const RigidBodyTree& tree, TreeData* d, const Vec6& V_B, con
       const Vec6& A = d->A[s];
       const Vec6& IV = d->IV[s];
       // d/dqd_j: dV = D, dA = D x V - 2 D x Vc.
-      const Vec6 dA_qd = CrossMotionTimes(D, V) - 2.0 * DxVc;
-      dqd += I * dA_qd + CrossForceTimes(D, IV) + CrossForceTimes(V, I * D);
-      // d/dq_j: the subtree turns about the screw D.
-      const Vec6 dV = CrossMotionTimes(D, V - Vc);
-      const Vec6 dA = CrossMotionTimes(D, A - Ac) - CrossMotionTimes(DxVc, V - Vc);
-      const Vec6 dI_A = CrossForceTimes(D, I * A) - I * CrossMotionTimes(D, A);
-      const Vec6 dI_V = CrossForceTimes(D, IV) - I * CrossMotionTimes(D, V);
-      dq += dI_A + I * dA + CrossForceTimes(dV, IV) + CrossForceTimes(V, dI_V + I * dV);
+      const Vec6 dA_qd = Xm(D, V) - 2.0 * DxVc;
+      dqd += I * dA_qd + Xf(D, IV) + Xf(V, I * D);
+      // d/dq_j: the subtree turns about the screw D, so
+      //   dV = D x (V - Vc),  dA = D x (A - Ac) - (D x Vc) x (V - Vc),
+      //   dI = D x* I - I D x,
+      // and dG = dI A + I dA + dV x* IV + V x* (dI V + I dV). The I terms
+      // combine: dI A + I dA = D x* (I A) + I (dA - D x A) with
+      // dA - D x A = -D x Ac - (D x Vc) x (V - Vc), and dI V + I dV =
+      // D x* IV - I (D x Vc).
+      const Vec6 dV = Xm(D, V - Vc);
+      const Vec6 dA_rot = -Xm(D, Ac) - Xm(DxVc, V - Vc);
+      dq += Xf(D, I * A) + I * dA_rot + Xf(dV, IV) +
+            Xf(V, Xf(D, IV) - I * DxVc);
     }
     out->d_q.col(j) = dq;
     out->d_qd.col(j) = dqd;

@@ -12,9 +12,7 @@ namespace {
 // returns d/dtheta_k (dE_B/dtheta_m * w) for the given w, as a 3x3 matrix
 // whose column k is  sum_m (d^2 E_B / dtheta_k dtheta_m) w  ...  applied to thetad.
 // Here: column k = (d/dtheta_k Edot) thetad, Edot = sum_m dE_m thetad_m.
-Mat3 EdotThetadDerivative(const Vec3& th, const Vec3& thd) {
-  const double cr = std::cos(th.x()), sr = std::sin(th.x());
-  const double cp = std::cos(th.y()), sp = std::sin(th.y());
+Mat3 EdotThetadDerivative(double cr, double sr, double cp, double sp, const Vec3& thd) {
   Mat3 rr, rp, pp;
   rr << 0, 0, 0, 0, -cr, -sr * cp, 0, sr, -cr * cp;
   rp << 0, 0, 0, 0, 0, -cr * sp, 0, 0, sr * sp;
@@ -25,6 +23,38 @@ Mat3 EdotThetadDerivative(const Vec3& th, const Vec3& thd) {
   out.col(2).setZero();
   return out;
 }
+
+// R_IB, E_B and their Euler-angle derivatives from one set of sines and
+// cosines; the same values as RotationFromEulerZyx, EulerRateToOmegaBody,
+// EulerRateToOmegaBodyDerivatives and RotationEulerDerivatives (euler.h).
+struct EulerTerms {
+  explicit EulerTerms(const Vec3& th) {
+    cr = std::cos(th.x()), sr = std::sin(th.x());
+    cp = std::cos(th.y()), sp = std::sin(th.y());
+    const double cy = std::cos(th.z()), sy = std::sin(th.z());
+    R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+         sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+         -sp, cp * sr, cp * cr;
+    E << 1.0, 0.0, -sp,
+         0.0, cr, sr * cp,
+         0.0, -sr, cr * cp;
+    dE[0] << 0.0, 0.0, 0.0,
+             0.0, -sr, cr * cp,
+             0.0, -cr, -sr * cp;
+    dE[1] << 0.0, 0.0, -cp,
+             0.0, 0.0, -sr * sp,
+             0.0, 0.0, -cr * sp;
+    dE[2].setZero();
+    // R = Rz Ry Rx: dR/droll = R [ex]x, dR/dpitch = Rz [ey]x Rz^T R = [Rz ey]x R,
+    // dR/dyaw = [ez]x R.
+    dR[0] = R * Skew(Vec3::UnitX());
+    dR[1] = Skew(Vec3(-sy, cy, 0.0)) * R;
+    dR[2] = Skew(Vec3::UnitZ()) * R;
+  }
+  double cr, sr, cp, sp;
+  Mat3 R, E;
+  std::array<Mat3, 3> dE, dR;
+};
 
 }  // namespace
 
@@ -39,9 +69,10 @@ Vec6 CalcDynamicsResidual(const RigidBodyTree& tree, const DynamicsInput& in, Dy
   CalcTreePositions(tree, d->q, &d->tree);
 
   // Base kinematics from the Euler parameterization (Eq. 4-7).
-  const Mat3 R = RotationFromEulerZyx(in.theta);
-  const Mat3 E = EulerRateToOmegaBody(in.theta);
-  const std::array<Mat3, 3> dE = EulerRateToOmegaBodyDerivatives(in.theta);
+  const EulerTerms et(in.theta);
+  const Mat3& R = et.R;
+  const Mat3& E = et.E;
+  const std::array<Mat3, 3>& dE = et.dE;
   const Mat3 Edot = dE[0] * in.theta_d.x() + dE[1] * in.theta_d.y();
   const Vec3 g_I(0.0, 0.0, -kGravity);
   const Vec3 w = E * in.theta_d;
@@ -73,27 +104,27 @@ Vec6 CalcDynamicsResidual(const RigidBodyTree& tree, const DynamicsInput& in, Dy
   g << R * D_tau - tau_c, R * D_f - F;
   if (jac == nullptr) return g;
 
-  // dg/dG = Rbar T with T = [[1, -[c]x], [0, 1]].
-  const Mat3 cx = Skew(c);
-  auto apply_RT = [&](const Vec6& dG) {
-    Vec6 out;
-    out << R * (dG.head<3>() - cx * dG.tail<3>()), R * dG.tail<3>();
-    return out;
+  // dg/dG = Rbar T with T = [[1, -[c]x], [0, 1]]: top rows R dG_top - (R [c]x) dG_bottom.
+  const Mat3 Rcx = R * Skew(c);
+  auto apply_RT = [&](const auto& dG, auto&& out) __attribute__((always_inline)) {
+    out.template topRows<3>().noalias() = R * dG.template topRows<3>();
+    out.template topRows<3>().noalias() -= Rcx * dG.template bottomRows<3>();
+    out.template bottomRows<3>().noalias() = R * dG.template bottomRows<3>();
   };
   const BaseWrenchDerivatives& wd_ = d->wrench;
   const Mat3 Fx = Skew(F);
 
   // Joints: through G and through the CoM c (in D_tau and in the contact torque).
+  apply_RT(wd_.d_q, jac->d_q);
+  apply_RT(wd_.d_qd, jac->d_q_d);
+  apply_RT(wd_.d_qdd, jac->d_q_dd);
   for (int j = 0; j < nj; ++j) {
     const int cj = tree.body_of_joint(j);
     const Vec6& Sj = d->tree.S[cj];
     const Vec3 dc = (Sj.head<3>().cross(d->tree.mc_sub[cj]) + d->tree.m_sub[cj] * Sj.tail<3>()) /
                     d->tree.mass;
-    Vec6 col = apply_RT(wd_.d_q.col(j));
-    col.head<3>() += R * (G.tail<3>().cross(dc)) - Fx * (R * dc);
-    jac->d_q.col(j) = col;
-    jac->d_q_d.col(j) = apply_RT(wd_.d_qd.col(j));
-    jac->d_q_dd.col(j) = apply_RT(wd_.d_qdd.col(j));
+    const Vec3 Rdc = R * dc;
+    jac->d_q.col(j).head<3>() += (R * G.tail<3>()).cross(Rdc) - F.cross(Rdc);
   }
 
   // Base translation: r enters only through the contact torque about c_I.
@@ -101,44 +132,52 @@ Vec6 CalcDynamicsResidual(const RigidBodyTree& tree, const DynamicsInput& in, Dy
   jac->d_r.topRows<3>() = -Fx;
   // rd: v = R^T rd, vd = R^T rdd - w x v.
   {
-    const Mat3 dv = R.transpose();
-    const Mat3 dvd = -Skew(w) * R.transpose();
-    for (int k = 0; k < 3; ++k) {
-      Vec6 dG = wd_.d_V.rightCols<3>() * dv.col(k) + wd_.d_A.rightCols<3>() * dvd.col(k);
-      jac->d_r_d.col(k) = apply_RT(dG);
-      jac->d_r_dd.col(k) = apply_RT(wd_.d_A.rightCols<3>() * R.transpose().col(k));
-    }
+    // dv/drd = R^T, dvd/drd = -[w]x R^T, dvd/drdd = R^T.
+    const Mat3 Rt = R.transpose();
+    const Mat3 dvd = -Skew(w) * Rt;
+    Eigen::Matrix<double, 6, 3> dG;
+    dG.noalias() = wd_.d_V.rightCols<3>() * Rt;
+    dG.noalias() += wd_.d_A.rightCols<3>() * dvd;
+    apply_RT(dG, jac->d_r_d);
+    dG.noalias() = wd_.d_A.rightCols<3>() * Rt;
+    apply_RT(dG, jac->d_r_dd);
   }
   // Euler rates and accelerations.
   {
-    const Mat3 Vx = Skew(v);
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 dw = E.col(k);
-      const Vec3 dwd = dE[k] * in.theta_d + Edot.col(k);
-      const Vec3 dvd = Vx * dw;
-      Vec6 dG = wd_.d_V.leftCols<3>() * dw + wd_.d_A.leftCols<3>() * dwd +
-                wd_.d_A.rightCols<3>() * dvd;
-      jac->d_theta_d.col(k) = apply_RT(dG);
-      jac->d_theta_dd.col(k) = apply_RT(wd_.d_A.leftCols<3>() * E.col(k));
-    }
+    // Columns k: dw = E e_k, dwd = dE_k thetad + Edot e_k, dvd = [v]x dw.
+    Mat3 dwd;
+    for (int k = 0; k < 3; ++k) dwd.col(k) = dE[k] * in.theta_d;
+    dwd += Edot;
+    const Mat3 dvd = Skew(v) * E;
+    Eigen::Matrix<double, 6, 3> dG;
+    dG.noalias() = wd_.d_V.leftCols<3>() * E;
+    dG.noalias() += wd_.d_A.leftCols<3>() * dwd;
+    dG.noalias() += wd_.d_A.rightCols<3>() * dvd;
+    apply_RT(dG, jac->d_theta_d);
+    dG.noalias() = wd_.d_A.leftCols<3>() * E;
+    apply_RT(dG, jac->d_theta_dd);
   }
   // Euler angles: through R (outer rotation, v, vd, g_B, c_I) and E (w, wd).
   {
-    const std::array<Mat3, 3> dR = RotationEulerDerivatives(in.theta);
-    const Mat3 dEdot_thd = EdotThetadDerivative(in.theta, in.theta_d);
+    const std::array<Mat3, 3>& dR = et.dR;
+    const Mat3 dEdot_thd = EdotThetadDerivative(et.cr, et.sr, et.cp, et.sp, in.theta_d);
+    Eigen::Matrix<double, 6, 3> dVs, dAs;
     for (int k = 0; k < 3; ++k) {
       const Vec3 dw = dE[k] * in.theta_d;
       const Vec3 dwd = dE[k] * in.theta_dd + dEdot_thd.col(k);
       const Vec3 dv = dR[k].transpose() * in.r_d;
       const Vec3 dvd = dR[k].transpose() * in.r_dd - dw.cross(v) - w.cross(dv);
       const Vec3 dgB = dR[k].transpose() * g_I;
-      Vec6 dV, dA;
-      dV << dw, dv;
-      dA << dwd, dvd - dgB;
-      Vec6 col = apply_RT(wd_.d_V * dV + wd_.d_A * dA);
-      col.head<3>() += dR[k] * D_tau - Fx * (dR[k] * c);
-      col.tail<3>() += dR[k] * D_f;
-      jac->d_theta.col(k) = col;
+      dVs.col(k) << dw, dv;
+      dAs.col(k) << dwd, dvd - dgB;
+    }
+    Eigen::Matrix<double, 6, 3> dG;
+    dG.noalias() = wd_.d_V * dVs;
+    dG.noalias() += wd_.d_A * dAs;
+    apply_RT(dG, jac->d_theta);
+    for (int k = 0; k < 3; ++k) {
+      jac->d_theta.col(k).head<3>() += dR[k] * D_tau - Fx * (dR[k] * c);
+      jac->d_theta.col(k).tail<3>() += dR[k] * D_f;
     }
   }
   for (int i = 0; i < kMaxFeet; ++i) {

@@ -16,15 +16,9 @@ inline void JointMotion(const TreeJoint& j, double q, Mat3* R, Vec3* p) {
   }
 }
 
-}  // namespace
-
-void CalcJointFrame(const RigidBodyTree& tree, const TreeData& data, int body, double q,
-                    Mat3* R_BJ, Vec3* r_BJ) {
-  if (body == 0) {
-    R_BJ->setIdentity();
-    r_BJ->setZero();
-    return;
-  }
+// CalcJointFrame for body > 0, inlined into CalcTreePositions.
+[[gnu::always_inline]] inline void JointFrame(const RigidBodyTree& tree, const TreeData& data, int body,
+                                              double q, Mat3* R_BJ, Vec3* r_BJ) {
   const TreeBody& b = tree.body(body);
   const int p = b.parent;
   Mat3 Rm;
@@ -34,6 +28,18 @@ void CalcJointFrame(const RigidBodyTree& tree, const TreeData& data, int body, d
   const Vec3 r_Bpre = data.r_BS[p] + data.R_BS[p] * b.joint.X_parent_pre.translation();
   *R_BJ = R_Bpre * Rm;
   *r_BJ = r_Bpre + R_Bpre * pm;
+}
+
+}  // namespace
+
+void CalcJointFrame(const RigidBodyTree& tree, const TreeData& data, int body, double q,
+                    Mat3* R_BJ, Vec3* r_BJ) {
+  if (body == 0) {
+    R_BJ->setIdentity();
+    r_BJ->setZero();
+    return;
+  }
+  JointFrame(tree, data, body, q, R_BJ, r_BJ);
 }
 
 void CalcTreePositions(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -46,7 +52,7 @@ void CalcTreePositions(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::
     const TreeBody& b = tree.body(s);
     Mat3 R_BJ;
     Vec3 r_BJ;
-    CalcJointFrame(tree, *d, s, q[b.joint.q_index], &R_BJ, &r_BJ);
+    JointFrame(tree, *d, s, q[b.joint.q_index], &R_BJ, &r_BJ);
     const Vec3 a_B = R_BJ * (b.joint.sign * b.joint.axis);
     if (b.joint.type == JointType::kRevolute) {
       d->S[s] << a_B, r_BJ.cross(a_B);
@@ -59,8 +65,12 @@ void CalcTreePositions(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::
   d->mass = 0.0;
   for (int s = 0; s < n; ++s) {
     const TreeBody& b = tree.body(s);
-    d->I[s] = TransformInertia(d->R_BS[s], d->r_BS[s], b.spatial_inertia);
-    d->com[s] = d->r_BS[s] + d->R_BS[s] * b.com;
+    // Equals TransformInertia(R_BS, r_BS, b.spatial_inertia): the body's
+    // inertia about B's origin from its CoM and rotated inertia, with 3x3
+    // products instead of two 6x6 ones.
+    const Mat3& R = d->R_BS[s];
+    d->com[s] = d->r_BS[s] + R * b.com;
+    d->I[s] = SpatialInertia(b.mass, d->com[s], R * b.inertia_com * R.transpose());
     d->I_sub[s] = d->I[s];
     d->mc_sub[s] = b.mass * d->com[s];
     d->m_sub[s] = b.mass;

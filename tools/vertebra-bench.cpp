@@ -1,0 +1,29 @@
+// vertebra-bench: Google Benchmark micro-benchmarks of the model layer (and,
+// later, the solver). Benchmarks register themselves from tools/bench/*.cpp.
+//
+//   vertebra-bench [--benchmark_filter=REGEX] [--benchmark_repetitions=10
+//                  --benchmark_report_aggregates_only=true] ...
+//
+// All --benchmark_* flags are Google Benchmark's own. main() first gives them
+// to benchmark::Initialize, which removes the flags it knows from argv; what
+// is left is ours. Vertebra's own modes (e.g. a solver sweep) plug in at the
+// marked point below, before the micro-benchmarks run.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  std::vector<std::string> rest(argv + 1, argv + argc);
+  // Vertebra-specific flags (none yet) are handled here; anything unknown is an error.
+  if (!rest.empty()) {
+    for (const std::string& a : rest) std::fprintf(stderr, "vertebra-bench: unknown argument '%s'\n", a.c_str());
+    std::fprintf(stderr, "usage: vertebra-bench [--benchmark_* flags]  (see --help)\n");
+    return 2;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
