@@ -1,6 +1,7 @@
 // Micro-benchmarks of the dynamics residual g_d (TRBD and CD trees) and the
 // centroidal momentum matrix, on spot_articulated at a random state with a
 // reused workspace (the solver's pattern: construct once, evaluate often).
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -15,6 +16,11 @@
 
 namespace vertebra {
 namespace {
+
+// Repetition minimum next to Google Benchmark's mean/median/stddev: on a
+// shared machine the minimum is the least disturbed estimate.
+double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+#define VERTEBRA_BENCHMARK(fn) BENCHMARK(fn)->ComputeStatistics("min", Min)
 
 const RobotModel& Spot() {
   static const RobotModelPtr model = [] {
@@ -71,7 +77,7 @@ void BM_TrbdResidualWithJacobian(benchmark::State& st) {
   }
   st.counters["joints"] = tree.num_joints();
 }
-BENCHMARK(BM_TrbdResidualWithJacobian);
+VERTEBRA_BENCHMARK(BM_TrbdResidualWithJacobian);
 
 void BM_TrbdResidualOnly(benchmark::State& st) {
   const RigidBodyTree& tree = Spot().trbd_tree();
@@ -84,7 +90,7 @@ void BM_TrbdResidualOnly(benchmark::State& st) {
   }
   st.counters["joints"] = tree.num_joints();
 }
-BENCHMARK(BM_TrbdResidualOnly);
+VERTEBRA_BENCHMARK(BM_TrbdResidualOnly);
 
 // A_G and dA_G on the full tree: positions, velocities, then the matrix.
 void BM_CdMomentumMatrix(benchmark::State& st) {
@@ -104,7 +110,7 @@ void BM_CdMomentumMatrix(benchmark::State& st) {
   }
   st.counters["joints"] = tree.num_joints();
 }
-BENCHMARK(BM_CdMomentumMatrix);
+VERTEBRA_BENCHMARK(BM_CdMomentumMatrix);
 
 void BM_CdResidualWithJacobian(benchmark::State& st) {
   const RigidBodyTree& tree = Spot().full_tree();
@@ -119,7 +125,7 @@ void BM_CdResidualWithJacobian(benchmark::State& st) {
   }
   st.counters["joints"] = tree.num_joints();
 }
-BENCHMARK(BM_CdResidualWithJacobian);
+VERTEBRA_BENCHMARK(BM_CdResidualWithJacobian);
 
 }  // namespace
 }  // namespace vertebra
