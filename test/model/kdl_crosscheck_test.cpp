@@ -22,6 +22,7 @@
 
 #ifdef VERTEBRA_HAVE_KDL
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <set>
@@ -35,6 +36,7 @@
 #include <kdl/jntarray.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "robots.h"
 #include "vertebra/model/kinematics.h"
@@ -104,6 +106,28 @@ std::vector<Sample> Samples(const RobotModel& model, unsigned seed) {
   return out;
 }
 
+// The role file read directly with yaml-cpp (not through Vertebra's parser):
+// base link, and per foot the foot link and offset (default zero).
+struct RoleFacts {
+  std::string base_link;
+  std::array<std::string, kNumFeet> foot_link;
+  std::array<Vec3, kNumFeet> foot_offset;
+};
+
+RoleFacts ReadRoleFile(const std::string& path) {
+  const YAML::Node root = YAML::LoadFile(path);
+  RoleFacts f;
+  f.base_link = root["base_link"].as<std::string>();
+  for (int foot = 0; foot < kNumFeet; ++foot) {
+    const YAML::Node n = root["legs"][FootName(foot)]["foot"];
+    f.foot_link[foot] = n["link"].as<std::string>();
+    f.foot_offset[foot].setZero();
+    if (n["offset"])
+      for (int i = 0; i < 3; ++i) f.foot_offset[foot][i] = n["offset"][i].as<double>();
+  }
+  return f;
+}
+
 class KdlCrossCheck : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(KdlCrossCheck, FootPositionsAndLegJacobiansMatchKdl) {
@@ -111,6 +135,8 @@ TEST_P(KdlCrossCheck, FootPositionsAndLegJacobiansMatchKdl) {
   ASSERT_TRUE(model);
   KDL::Tree tree;
   ASSERT_TRUE(kdl_parser::treeFromFile(model->urdf_path(), tree)) << model->urdf_path();
+  const RoleFacts role = ReadRoleFile(model->role_path());
+  ASSERT_EQ(role.base_link, model->base_link());
 
   struct Leg {
     KDL::Chain chain;
@@ -119,8 +145,8 @@ TEST_P(KdlCrossCheck, FootPositionsAndLegJacobiansMatchKdl) {
   std::vector<Leg> legs(kNumFeet);
   for (int foot = 0; foot < kNumFeet; ++foot) {
     Leg& leg = legs[foot];
-    ASSERT_TRUE(tree.getChain(model->base_link(), model->leg(foot).foot_link, leg.chain))
-        << FootName(foot) << ": " << model->base_link() << " -> " << model->leg(foot).foot_link;
+    ASSERT_TRUE(tree.getChain(role.base_link, role.foot_link[foot], leg.chain))
+        << FootName(foot) << ": " << role.base_link << " -> " << role.foot_link[foot];
     leg.joints = ChainJoints(leg.chain, tree, *model);
     ASSERT_EQ(leg.joints.size(), leg.chain.getNrOfJoints());
     // Every joint KDL sees on the chain must be one of ours, a torso joint or
@@ -160,7 +186,7 @@ TEST_P(KdlCrossCheck, FootPositionsAndLegJacobiansMatchKdl) {
       KDL::Frame X;
       ASSERT_GE(fk.JntToCart(qk, X), 0);
       const Eigen::Isometry3d X_BF = ToEigen(X);
-      const Vec3 p_kdl = X_BF * model->leg(foot).foot_offset;
+      const Vec3 p_kdl = X_BF * role.foot_offset[foot];
       const Vec3 p_ours = FootPositionInBase(*model, data, foot);
       const double ep = (p_kdl - p_ours).norm();
       worst_p = std::max(worst_p, ep);
@@ -171,7 +197,7 @@ TEST_P(KdlCrossCheck, FootPositionsAndLegJacobiansMatchKdl) {
       KDL::Jacobian jk(leg.chain.getNrOfJoints());
       ASSERT_GE(jac_solver.JntToJac(qk, jk), 0);
       CalcFootJacobian(*model, data, foot, J);
-      const Vec3 d = X_BF.linear() * model->leg(foot).foot_offset;  // tip -> foot point, in B
+      const Vec3 d = X_BF.linear() * role.foot_offset[foot];  // tip -> foot point, in B
       std::vector<char> on_chain(model->num_joints(), 0);
       for (std::size_t k = 0; k < leg.joints.size(); ++k) {
         Vec3 v, w;
