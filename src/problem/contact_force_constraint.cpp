@@ -14,13 +14,8 @@ ConstraintFamily FamilyOf(ContactForceConstraint::Kind k) {
   return ConstraintFamily::kMaxNormalForce;
 }
 
-// u / |u| for u = e + a e_z and d/da of it.
-void UnitTangent(const Vec3& e, double a, Vec3* t, Vec3* dt_da) {
-  const Vec3 u = e + a * Vec3::UnitZ();
-  const double n = u.norm();
-  *t = u / n;
-  *dt_da = (Vec3::UnitZ() - *t * t->z()) / n;
-}
+// [N] smoothing of the friction cone's apex.
+constexpr double kConeEpsilon = 1.0;
 
 }  // namespace
 
@@ -30,11 +25,11 @@ ContactForceConstraint::ContactForceConstraint(Kind kind, const Terrain& terrain
       kind_(kind),
       terrain_(terrain),
       inv_weight_(1.0 / weight),
-      mu_(mu / std::sqrt(2.0)),
+      mu_(mu),
       f_max_(max_normal_force) {
   force_ = PhaseSample::Make(traj->force(foot), t, &params_);
   foot_ = PhaseSample::Make(traj->foot(foot), t, &params_);
-  Finalize(std::vector<RowType>(kind == Kind::kFriction ? 4 : 1, RowType::kInequality));
+  Finalize({RowType::kInequality});
 }
 
 bool ContactForceConstraint::Evaluate(double const* const* p, double* residuals, double** jacobians) const {
@@ -63,23 +58,13 @@ bool ContactForceConstraint::Evaluate(double const* const* p, double* residuals,
       Jp.block<1, 2>(0, 0) = dfn_dxy;
       break;
     case Kind::kFriction: {
-      Vec3 t1, t2, dt1, dt2;
-      UnitTangent(Vec3::UnitX(), h.grad.x(), &t1, &dt1);
-      UnitTangent(Vec3::UnitY(), h.grad.y(), &t2, &dt2);
-      // d t1 / d(x, y) = dt1 * (h_xx, h_xy); d t2 / d(x, y) = dt2 * (h_xy, h_yy).
-      const Eigen::RowVector2d dft1(f.dot(dt1) * h.hess(0, 0), f.dot(dt1) * h.hess(0, 1));
-      const Eigen::RowVector2d dft2(f.dot(dt2) * h.hess(0, 1), f.dot(dt2) * h.hess(1, 1));
-      const double ft[2] = {f.dot(t1), f.dot(t2)};
-      const Vec3* tk[2] = {&t1, &t2};
-      const Eigen::RowVector2d* dftk[2] = {&dft1, &dft2};
-      for (int k = 0; k < 2; ++k)
-        for (int sgn = 0; sgn < 2; ++sgn) {
-          const double s = sgn == 0 ? 1.0 : -1.0;
-          const int row = 2 * k + sgn;
-          residuals[row] = s * ft[k] - mu_ * fn;
-          Jf.row(row) = s * tk[k]->transpose() - mu_ * n.transpose();
-          Jp.block<1, 2>(row, 0) = s * *dftk[k] - mu_ * dfn_dxy;
-        }
+      // Smooth cone: sqrt(|f_t|^2 + eps^2) - mu f.n <= 0 implies |f_t| < mu f.n.
+      const Vec3 ft = f - fn * n;
+      const double s = std::sqrt(ft.squaredNorm() + kConeEpsilon * kConeEpsilon);
+      residuals[0] = s - mu_ * fn;
+      Jf.row(0) = ft.transpose() / s - mu_ * n.transpose();
+      const Eigen::RowVector3d dc_dn = -fn * f.transpose() / s - mu_ * f.transpose();
+      Jp.block<1, 2>(0, 0) = dc_dn * dn;
       break;
     }
   }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <thread>
+#include <cstdlib>
 
 #include <ceres/ceres.h>
 
@@ -123,6 +124,11 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   so.update_state_every_iteration = true;
+  if (const char* e = std::getenv("VX_DOGLEG")) so.trust_region_strategy_type = ceres::DOGLEG;
+  if (const char* e = std::getenv("VX_MONO")) so.use_nonmonotonic_steps = false;
+  if (const char* e = std::getenv("VX_EIGEN")) so.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  if (const char* e = std::getenv("VX_INNER")) so.max_num_iterations = atoi(e);
+  if (const char* e = std::getenv("VX_TR")) so.initial_trust_region_radius = atof(e);
   StopCallback callback(*problem, options, start);
   so.callbacks.push_back(&callback);
 

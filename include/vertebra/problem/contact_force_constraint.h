@@ -1,9 +1,10 @@
 // Contact force of a stance foot at one time (Eq. 4-2), along the terrain
-// normal n(p_x, p_y) and tangents t1 ~ (1, 0, h_x), t2 ~ (0, 1, h_y):
-//   unilateral  c = -f.n / (m g)                          <= 0
-//   friction    c = (+-f.t_k - mu/sqrt(2) f.n) / (m g)   <= 0   (4 rows; the
-//               pyramid is inscribed in the cone |f_t| <= mu f.n)
-//   max normal  c = (f.n - f_max) / (m g)                 <= 0
+// normal n(p_x, p_y), with f_t = f - (f.n) n the tangential part:
+//   unilateral  c = -f.n / (m g)                                  <= 0
+//   friction    c = (sqrt(|f_t|^2 + eps^2) - mu f.n) / (m g)      <= 0
+//               (the exact cone |f_t| <= mu f.n, smoothed at its apex with
+//               eps = 1 N, and conservative: it implies |f_t| < mu f.n)
+//   max normal  c = (f.n - f_max) / (m g)                         <= 0
 // Blocks: the force spline's blocks at t and the foot's stance block.
 #pragma once
 
