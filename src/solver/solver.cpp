@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <thread>
-#include <cstdlib>
 
 #include <ceres/ceres.h>
 
@@ -14,6 +13,10 @@ namespace vertebra {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Penalty growth for families whose violation fell by less than 4x, and its cap.
+constexpr double kRhoFactor = 10.0;
+constexpr double kRhoMax = 1e6;
 
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
@@ -124,11 +127,6 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   so.update_state_every_iteration = true;
-  if (const char* e = std::getenv("VX_DOGLEG")) so.trust_region_strategy_type = ceres::DOGLEG;
-  if (const char* e = std::getenv("VX_MONO")) so.use_nonmonotonic_steps = false;
-  if (const char* e = std::getenv("VX_EIGEN")) so.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-  if (const char* e = std::getenv("VX_INNER")) so.max_num_iterations = atoi(e);
-  if (const char* e = std::getenv("VX_TR")) so.initial_trust_region_radius = atof(e);
   StopCallback callback(*problem, options, start);
   so.callbacks.push_back(&callback);
 
@@ -177,7 +175,7 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
     for (AugmentedLagrangianResidual* al : problem->constraints()) al->UpdateMultipliers();
     for (int f = 0; f < kNumConstraintFamilies; ++f) {
       const double v = it.violations.max[f];
-      if (v > options.tolerance && v > 0.25 * prev.max[f]) rho[f] = std::min(rho[f] * 10.0, 1e8);
+      if (v > options.tolerance && v > 0.25 * prev.max[f]) rho[f] = std::min(rho[f] * kRhoFactor, kRhoMax);
     }
     prev = it.violations;
     result.status = SolveStatus::kInfeasible;
