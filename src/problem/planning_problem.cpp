@@ -1,6 +1,7 @@
 #include "vertebra/problem/planning_problem.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include <ceres/manifold.h>
@@ -56,6 +57,36 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Build(RobotModelPtr mo
     auto lib = GaitLibrary::LoadFile(config.gaits_file);
     if (!lib.ok()) return lib.status().WithContext("field 'gaits_file'");
     library = std::move(lib).value();
+  }
+  // Speed-adaptive cycle: shorten the gait's durations (more cycles) when a
+  // foot's longest stance at the cruise speed would carry the base further
+  // than 80% of the length of its range-of-motion box.
+  if (*gait != GaitType::kStand) {
+    const std::vector<GaitSegment> cycle = library.Cycle(*gait);
+    double stance = 0.0;
+    for (int f = 0; f < kNumFeet; ++f) {
+      // Longest contiguous stance of foot f over two cycles (it may wrap).
+      double run = 0.0;
+      for (int k = 0; k < 2 * static_cast<int>(cycle.size()); ++k) {
+        const GaitSegment& seg = cycle[k % cycle.size()];
+        run = seg.contact[f] ? run + seg.duration : 0.0;
+        stance = std::max(stance, run);
+      }
+    }
+    double box = std::numeric_limits<double>::infinity();
+    for (int f = 0; f < kNumFeet; ++f) box = std::min(box, 2.0 * p->model_->leg(f).rom.half_extents.x());
+    const Eigen::Vector2d goal_xy = config.goal_xy ? *config.goal_xy
+                                                   : Eigen::Vector2d(config.initial_position.head<2>() +
+                                                                     config.distance * Eigen::Vector2d::UnitX());
+    const double dist = config.goal_xy ? (goal_xy - config.initial_position.head<2>()).norm() : std::abs(config.distance);
+    const double moving = config.duration - 0.5 * (library.initial_stance() + library.final_stance());
+    const double v = moving > 0.0 ? dist / moving : 0.0;
+    if (v * stance > 0.8 * box && stance > 0.0) {
+      const double scale = std::max(0.3, 0.8 * box / (v * stance));
+      for (const std::string& name : GaitLibrary::DurationNames(*gait))
+        (void)library.SetDuration(*gait, name, library.duration(*gait, name) * scale);
+      p->cycle_scale_ = scale;
+    }
   }
   auto schedule = GaitSchedule::Generate(*gait, config.duration, library);
   if (!schedule.ok()) return schedule.status().WithContext("fields 'gait'/'duration'");

@@ -132,6 +132,9 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
   rep["sizes"] = {{"variables", r.num_parameters}, {"residuals", r.num_residuals},
                   {"residual_blocks", r.num_residual_blocks}};
   rep["violations"] = ViolationsJson(r.violations);
+  rep["gait"] = {{"name", config.gait}, {"cycles", job.problem->schedule().num_cycles()},
+                 {"cycle_duration_s", job.problem->schedule().cycle_duration()},
+                 {"cycle_scale", job.problem->cycle_scale()}};
   const DenseCheck& d = job.dense;
   rep["dense_check"] = {{"rate_hz", d.rate_hz},
                         {"samples", d.samples},

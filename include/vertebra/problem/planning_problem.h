@@ -3,6 +3,11 @@
 // as an augmented-Lagrangian residual, and the optional costs, in one
 // ceres::Problem that is kept across outer iterations.
 //
+// Gait timing: the gait's durations come from the gait library; when a
+// foot's longest stance at the cruise speed would carry the base further than
+// 80% of its range-of-motion box length, every duration is scaled down by the
+// same factor (at least 0.3) so the cycle repeats more often (cycle_scale()).
+//
 // Initial guess (documented in config/problems/README.md):
 //  - base: from rest at the start pose to rest at the goal; the base
 //    accelerates during the initial all-feet stance, moves at constant speed
@@ -51,6 +56,8 @@ class PlanningProblem {
   const RigidBodyTree& dynamics_tree() const;
   double friction_coefficient() const { return mu_; }
   const Vec3& goal_position() const { return goal_; }
+  // Factor applied to the gait's durations by the speed-adaptive cycle rule (1 = none).
+  double cycle_scale() const { return cycle_scale_; }
 
   const std::vector<AugmentedLagrangianResidual*>& constraints() const { return constraints_; }
   const std::vector<const DynamicsConstraint*>& dynamics_constraints() const { return dynamics_; }
@@ -77,6 +84,7 @@ class PlanningProblem {
   std::vector<const DynamicsConstraint*> dynamics_;
   std::array<double, kNumConstraintFamilies> rho_{};
   double mu_ = 0.8;
+  double cycle_scale_ = 1.0;
   Vec3 start_ = Vec3::Zero(), goal_ = Vec3::Zero();
   double heading_ = 0.0;
   Eigen::Vector2d forward_B_ = Eigen::Vector2d::UnitX();
