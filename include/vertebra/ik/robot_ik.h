@@ -1,0 +1,61 @@
+// Whole-robot position IK (Eq. 3-7): leg joint angles from the base pose,
+// the torso-segment poses relative to the base and the world foot positions.
+// One LegIk per foot (LF RF LH RH), each in the frame of its own segment S.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "vertebra/common/status.h"
+#include "vertebra/ik/leg_ik.h"
+#include "vertebra/model/robot_model.h"
+
+namespace vertebra {
+
+// What the whole-robot IK needs to know about one leg.
+struct RobotIkLeg {
+  LegChain chain;                  // from the segment frame S to the foot point
+  Eigen::VectorXd nominal;         // [rad] nominal leg joint positions, hip to foot
+  std::vector<JointLimits> limits; // one per leg joint
+  std::vector<int> joint_indices;  // positions of the leg joints in the full joint vector
+  int segment = 0;                 // index of S in the caller's segment-pose list (0 = base)
+};
+
+class RobotIk {
+ public:
+  // num_joints: size of the full joint vector (torso + leg joints).
+  static Result<RobotIk> Create(const std::array<RobotIkLeg, kNumFeet>& legs, int num_joints,
+                                const LegIkOptions& options = {});
+  // From a loaded robot: LegInfo::chain/nominal/joints/segment and the joint
+  // limits (continuous joints get infinite bounds).
+  static Result<RobotIk> FromModel(const RobotModel& model, const LegIkOptions& options = {});
+
+  int num_joints() const { return num_joints_; }
+  const LegIk& leg(int foot) const { return legs_[foot]; }
+  int segment(int foot) const { return segment_[foot]; }
+  const std::vector<int>& joint_indices(int foot) const { return joint_indices_[foot]; }
+
+  // r_IB [m] and theta_IB (ZYX roll, pitch, yaw [rad], notation.md): base pose.
+  // X_BS[k]: pose of torso segment k relative to the base B (X_BS[0] is the
+  // base itself, normally identity); must cover every leg's segment index.
+  // r_IF_I [m]: world foot positions, LF RF LH RH.
+  // Writes the leg entries of q_joints (size num_joints(); other entries are
+  // left as they are) and one LegIkResult per foot. Returns InvalidArgument on
+  // size mismatches; otherwise Ok, even when a foot is unreachable (see results).
+  Status CalcLegJointPositions(const Vec3& r_IB, const Vec3& theta_IB,
+                               const std::vector<Eigen::Isometry3d>& X_BS,
+                               const std::array<Vec3, kNumFeet>& r_IF_I,
+                               Eigen::VectorXd* q_joints,
+                               std::array<LegIkResult, kNumFeet>* results) const;
+
+ private:
+  RobotIk() = default;
+  std::vector<LegIk> legs_;  // kNumFeet entries
+  std::array<int, kNumFeet> segment_{};
+  std::array<std::vector<int>, kNumFeet> joint_indices_;
+  int num_joints_ = 0;
+};
+
+}  // namespace vertebra

@@ -1,0 +1,70 @@
+// Forward kinematics of one leg chain (see LegChain in robot_model.h): the
+// foot point r_SF_S [m] in the frame of the torso segment S that carries the
+// leg, its 3 x n position Jacobian J_r_SF [m/rad or m/m] in S, and the bias
+// Jd * qd [m/s^2] in S. All outputs are expressed in S.
+//
+// LegKinematics copies the chain once at construction; after that no call
+// allocates (joint vectors and Jacobians use fixed-capacity Eigen storage).
+#pragma once
+
+#include <array>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "vertebra/common/spatial.h"
+#include "vertebra/common/status.h"
+#include "vertebra/model/robot_model.h"
+
+namespace vertebra {
+
+// Largest number of joints in one leg that the fixed-capacity workspaces hold.
+constexpr int kMaxLegJoints = 6;
+
+// Leg joint vectors (positions [rad] or [m], rates, ...), hip to foot.
+// Dynamic size up to kMaxLegJoints, stored inline: never heap-allocates.
+using LegVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxLegJoints, 1>;
+// 3 x n foot-position Jacobian, stored inline.
+using LegJacobian =
+    Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, kMaxLegJoints>;
+
+// Checks that the chain has 1..kMaxLegJoints joints, nonzero finite axes and
+// finite transforms. The message names the joint index and the offending value.
+Status ValidateLegChain(const LegChain& chain);
+
+class LegKinematics {
+ public:
+  // Validates the chain (ValidateLegChain) and stores a copy with normalised axes.
+  static Result<LegKinematics> Create(const LegChain& chain);
+
+  int num_joints() const { return n_; }
+  const LegChain& chain() const { return chain_; }
+
+  // Foot point r_SF_S [m] for joint positions q (size num_joints()).
+  Vec3 CalcFootPosition(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+  // Foot point r_SF_S [m] and, if J != nullptr, its Jacobian J_r_SF (3 x n),
+  // column i = d r_SF_S / d q_i, in S. J is resized to 3 x num_joints().
+  void CalcFootJacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Vec3* r_SF_S,
+                        LegJacobian* J) const;
+
+  // Bias acceleration Jd(q, qd) * qd [m/s^2] in S: the foot acceleration
+  // relative to S when qdd = 0. Optionally also returns r_SF_S and J.
+  Vec3 CalcFootBias(const Eigen::Ref<const Eigen::VectorXd>& q,
+                    const Eigen::Ref<const Eigen::VectorXd>& qd, Vec3* r_SF_S = nullptr,
+                    LegJacobian* J = nullptr) const;
+
+  // Joint frames at q: origin p_i [m] and unit axis a_i of joint i, in S
+  // (the frame of joint i before its own motion; its axis is invariant under it).
+  void CalcJointAxes(const Eigen::Ref<const Eigen::VectorXd>& q,
+                     std::array<Vec3, kMaxLegJoints>* origin_S,
+                     std::array<Vec3, kMaxLegJoints>* axis_S, Vec3* r_SF_S) const;
+
+ private:
+  LegKinematics() = default;
+  LegChain chain_;
+  int n_ = 0;
+};
+
+}  // namespace vertebra

@@ -1,0 +1,63 @@
+#include "vertebra/ik/damped_least_squares.h"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace vertebra {
+
+Status DlsOptions::Validate() const {
+  if (!(epsilon > 0.0) || !std::isfinite(epsilon) || !(lambda_max >= 0.0) ||
+      !std::isfinite(lambda_max) || !(beta_max >= 0.0) || !std::isfinite(beta_max)) {
+    std::ostringstream m;
+    m << "DlsOptions: epsilon " << epsilon << " must be > 0, lambda_max " << lambda_max
+      << " and beta_max " << beta_max << " must be finite and >= 0";
+    return InvalidArgument(m.str());
+  }
+  return Status::Ok();
+}
+
+DampedLeastSquares::DampedLeastSquares(const DlsOptions& options)
+    : options_(options), svd_(3, kMaxLegJoints, Eigen::ComputeFullU | Eigen::ComputeThinV) {}
+
+const DlsReport& DampedLeastSquares::Factorize(const LegJacobian& J) {
+  svd_.compute(J, Eigen::ComputeFullU | Eigen::ComputeThinV);
+  const auto& s = svd_.singularValues();  // descending
+  rank_ = static_cast<int>(s.size());     // min(3, n)
+  DlsReport& rep = report_;
+  rep = DlsReport();
+  rep.sigma_max = rank_ > 0 ? s[0] : 0.0;
+  rep.sigma_min = rank_ > 0 ? s[rank_ - 1] : 0.0;
+  rep.manipulability = 1.0;
+  for (int i = 0; i < rank_; ++i) rep.manipulability *= s[i];
+  rep.condition_number = rep.sigma_min > 0.0 ? rep.sigma_max / rep.sigma_min
+                                             : std::numeric_limits<double>::infinity();
+  const double eps = options_.epsilon;
+  double lambda2 = 0.0;
+  if (rep.sigma_min < eps) {
+    const double r = rep.sigma_min / eps;
+    lambda2 = (1.0 - r * r) * options_.lambda_max * options_.lambda_max;  // Eq. A-13 damping
+  }
+  rep.lambda = std::sqrt(lambda2);
+  gain_.setZero();
+  for (int i = 0; i < rank_; ++i) {
+    double beta2 = 0.0;
+    if (s[i] < eps) {
+      const double r = s[i] / eps;
+      beta2 = (1.0 - r * r) * options_.beta_max * options_.beta_max;  // Eq. A-14 filter
+      ++rep.num_filtered;
+    }
+    const double denom = s[i] * s[i] + lambda2 + beta2;
+    gain_[i] = denom > 0.0 ? s[i] / denom : 0.0;
+  }
+  return rep;
+}
+
+void DampedLeastSquares::Solve(const Vec3& b, LegVector* x) const {
+  const auto& U = svd_.matrixU();  // 3 x 3, task-space singular vectors u_i
+  const auto& V = svd_.matrixV();  // n x rank, joint-space singular vectors v_i
+  x->setZero(V.rows());
+  for (int i = 0; i < rank_; ++i) x->noalias() += (gain_[i] * U.col(i).dot(b)) * V.col(i);
+}
+
+}  // namespace vertebra

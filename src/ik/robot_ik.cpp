@@ -1,0 +1,92 @@
+#include "vertebra/ik/robot_ik.h"
+
+#include <limits>
+#include <sstream>
+
+#include "vertebra/common/euler.h"
+
+namespace vertebra {
+
+Result<RobotIk> RobotIk::Create(const std::array<RobotIkLeg, kNumFeet>& legs, int num_joints,
+                                const LegIkOptions& options) {
+  RobotIk ik;
+  ik.num_joints_ = num_joints;
+  ik.legs_.reserve(kNumFeet);
+  for (int f = 0; f < kNumFeet; ++f) {
+    const RobotIkLeg& leg = legs[f];
+    Result<LegIk> leg_ik = LegIk::Create(leg.chain, leg.nominal, leg.limits, options);
+    if (!leg_ik.ok()) return leg_ik.status().WithContext(std::string("RobotIk: leg ") + FootName(f));
+    if (static_cast<int>(leg.joint_indices.size()) != leg_ik->num_joints()) {
+      std::ostringstream m;
+      m << "RobotIk: leg " << FootName(f) << ": joint_indices has " << leg.joint_indices.size()
+        << " entries; expected " << leg_ik->num_joints();
+      return InvalidArgument(m.str());
+    }
+    for (int idx : leg.joint_indices) {
+      if (idx < 0 || idx >= num_joints) {
+        std::ostringstream m;
+        m << "RobotIk: leg " << FootName(f) << ": joint index " << idx << " outside [0, "
+          << num_joints << ")";
+        return InvalidArgument(m.str());
+      }
+    }
+    if (leg.segment < 0) {
+      return InvalidArgument(std::string("RobotIk: leg ") + FootName(f) + ": segment < 0");
+    }
+    ik.legs_.push_back(std::move(*leg_ik));
+    ik.segment_[f] = leg.segment;
+    ik.joint_indices_[f] = leg.joint_indices;
+  }
+  return ik;
+}
+
+Result<RobotIk> RobotIk::FromModel(const RobotModel& model, const LegIkOptions& options) {
+  std::array<RobotIkLeg, kNumFeet> legs;
+  for (int f = 0; f < kNumFeet; ++f) {
+    const LegInfo& info = model.leg(f);
+    legs[f].chain = info.chain;
+    legs[f].nominal = info.nominal;
+    legs[f].joint_indices = info.joints;
+    legs[f].segment = info.segment;
+    for (int idx : info.joints) {
+      JointLimits l = model.joint(idx).limits;
+      if (model.joint(idx).continuous) {
+        l.lower = -std::numeric_limits<double>::infinity();
+        l.upper = std::numeric_limits<double>::infinity();
+      }
+      legs[f].limits.push_back(l);
+    }
+  }
+  return Create(legs, model.num_joints(), options);
+}
+
+Status RobotIk::CalcLegJointPositions(const Vec3& r_IB, const Vec3& theta_IB,
+                                      const std::vector<Eigen::Isometry3d>& X_BS,
+                                      const std::array<Vec3, kNumFeet>& r_IF_I,
+                                      Eigen::VectorXd* q_joints,
+                                      std::array<LegIkResult, kNumFeet>* results) const {
+  if (q_joints == nullptr || q_joints->size() != num_joints_) {
+    return InvalidArgument("RobotIk::CalcLegJointPositions: q_joints must have num_joints() entries");
+  }
+  for (int f = 0; f < kNumFeet; ++f) {
+    if (segment_[f] >= static_cast<int>(X_BS.size())) {
+      return InvalidArgument(
+          "RobotIk::CalcLegJointPositions: X_BS does not cover the segment of every leg");
+    }
+  }
+  Eigen::Isometry3d X_IB = Eigen::Isometry3d::Identity();
+  X_IB.linear() = RotationFromEulerZyx(theta_IB);
+  X_IB.translation() = r_IB;
+  const Eigen::Isometry3d X_BI = X_IB.inverse();
+  LegVector q;
+  for (int f = 0; f < kNumFeet; ++f) {
+    // r_SF_S = X_SB * X_BI * r_IF_I.
+    const Vec3 r_SF_S = X_BS[segment_[f]].inverse() * (X_BI * r_IF_I[f]);
+    const LegIkResult res = legs_[f].Solve(r_SF_S, &q);
+    if (results != nullptr) (*results)[f] = res;
+    for (int k = 0; k < q.size(); ++k) (*q_joints)[joint_indices_[f][k]] = q[k];
+  }
+  return Status::Ok();
+}
+
+}  // namespace vertebra
