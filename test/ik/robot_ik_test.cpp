@@ -192,5 +192,87 @@ TEST(RobotIkTest, LegRoundTripOnShippedRobots) {
   }
 }
 
+// Eq. 3-10 end to end on robots with articulated torsos: a smooth motion of
+// base, torso joints and legs; world foot motion and segment motion taken
+// from the full-tree FK (by finite differences in time); RobotIk recovers the
+// known leg joint rates and accelerations.
+TEST(RobotIkTest, LegJointRatesWithMovingTorsoOnShippedRobots) {
+  for (const std::string& id : {std::string("spot_articulated"), std::string("sparc_spined_dog")}) {
+    const RobotModelPtr model = testing::Load(id);
+    ASSERT_NE(model, nullptr);
+    ASSERT_GT(model->num_torso_joints(), 0);
+    auto ik = RobotIk::FromModel(*model);
+    ASSERT_TRUE(ik.ok());
+    const int nj = model->num_joints();
+    auto q_of = [&](double t) {
+      Eigen::VectorXd q = model->nominal_joint_positions();
+      for (int i = 0; i < nj; ++i) q[i] += 0.2 * std::sin(1.1 * t + 0.7 * i) + 0.05 * std::sin(2.3 * t + i);
+      return q;
+    };
+    auto theta_of = [](double t) { return Vec3(0.2 * std::sin(t), 0.15 * std::sin(1.4 * t + 0.5), 0.6 * t); };
+    auto r_of = [](double t) { return Vec3(0.4 * t, 0.1 * std::sin(t), 0.5 + 0.03 * std::sin(2 * t)); };
+    KinematicsData data(*model);
+    auto feet_of = [&](double t) {
+      CalcForwardKinematics(*model, theta_of(t), r_of(t), q_of(t), &data);
+      std::array<Vec3, kNumFeet> p;
+      for (int f = 0; f < kNumFeet; ++f) p[f] = FootPosition(*model, data, f);
+      return p;
+    };
+    auto segments_of = [&](double t) {
+      CalcForwardKinematics(*model, theta_of(t), r_of(t), q_of(t), &data);
+      return SegmentPosesInWorld(*model, data);
+    };
+    // Segment twist in S: omega = vee(R^T Rd), v = R^T rd (central differences).
+    auto twists_of = [&](double t) {
+      const double e = 1e-5;
+      const auto Xm = segments_of(t - e), X0 = segments_of(t), Xp = segments_of(t + e);
+      std::vector<Vec6> V(X0.size());
+      for (size_t k = 0; k < X0.size(); ++k) {
+        const Mat3 W = X0[k].linear().transpose() * (Xp[k].linear() - Xm[k].linear()) / (2 * e);
+        V[k] << 0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)),
+            X0[k].linear().transpose() * (Xp[k].translation() - Xm[k].translation()) / (2 * e);
+      }
+      return V;
+    };
+    double max_qd_err = 0.0, max_qdd_err = 0.0, max_segment_omega = 0.0;
+    for (int k = 0; k < 20; ++k) {
+      const double t = 0.13 * k, h = 1e-4, H = 1e-3;
+      const auto X = segments_of(t);
+      const auto V = twists_of(t), Vm = twists_of(t - H), Vp = twists_of(t + H);
+      std::vector<SegmentMotion> seg(X.size());
+      for (size_t s = 0; s < X.size(); ++s) {
+        seg[s].X_IS = X[s];
+        seg[s].V_IS_S = V[s];
+        seg[s].A_IS_S = (Vp[s] - Vm[s]) / (2 * H);
+        max_segment_omega = std::max(max_segment_omega, V[s].head<3>().norm());
+      }
+      const auto p0 = feet_of(t), pm = feet_of(t - h), pp = feet_of(t + h);
+      std::array<Vec3, kNumFeet> pd, pdd;
+      for (int f = 0; f < kNumFeet; ++f) {
+        pd[f] = (pp[f] - pm[f]) / (2 * h);
+        pdd[f] = (pp[f] - 2 * p0[f] + pm[f]) / (h * h);
+      }
+      const Eigen::VectorXd q = q_of(t);
+      const Eigen::VectorXd qd_true = (q_of(t + h) - q_of(t - h)) / (2 * h);
+      const Eigen::VectorXd qdd_true = (q_of(t + h) - 2 * q + q_of(t - h)) / (h * h);
+      Eigen::VectorXd qd = Eigen::VectorXd::Zero(nj), qdd = Eigen::VectorXd::Zero(nj);
+      std::array<DifferentialIkReport, kNumFeet> reports;
+      ASSERT_TRUE(ik->CalcLegJointRates(seg, p0, pd, pdd, q, &qd, &qdd, &reports).ok());
+      for (int f = 0; f < kNumFeet; ++f) {
+        ASSERT_EQ(reports[f].dls.lambda, 0.0) << id;
+        for (int j : model->leg(f).joints) {
+          max_qd_err = std::max(max_qd_err, std::abs(qd[j] - qd_true[j]));
+          max_qdd_err = std::max(max_qdd_err, std::abs(qdd[j] - qdd_true[j]));
+        }
+      }
+    }
+    std::printf("[ measured ] %-17s segment |omega| up to %.2f rad/s: max |qd - true| = %.1e rad/s, "
+                "max |qdd - true| = %.1e rad/s^2\n", id.c_str(), max_segment_omega, max_qd_err, max_qdd_err);
+    EXPECT_GT(max_segment_omega, 0.3);
+    EXPECT_LT(max_qd_err, 1e-6) << id;
+    EXPECT_LT(max_qdd_err, 1e-4) << id;
+  }
+}
+
 }  // namespace
 }  // namespace vertebra

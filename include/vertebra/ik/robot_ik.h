@@ -1,6 +1,8 @@
-// Whole-robot position IK (Eq. 3-7): leg joint angles from the base pose,
+// Whole-robot IK. Positions (Eq. 3-7): leg joint angles from the base pose,
 // the torso-segment poses relative to the base and the world foot positions.
-// One LegIk per foot (LF RF LH RH), each in the frame of its own segment S.
+// Rates (Eq. 3-10): leg joint velocities and accelerations from the world foot
+// motion and the motion of each torso segment. One LegIk and one
+// LegDifferentialIk per foot (LF RF LH RH), each in the frame of its segment S.
 #pragma once
 
 #include <array>
@@ -9,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "vertebra/common/status.h"
+#include "vertebra/ik/differential_ik.h"
 #include "vertebra/ik/leg_ik.h"
 #include "vertebra/model/robot_model.h"
 
@@ -27,13 +30,16 @@ class RobotIk {
  public:
   // num_joints: size of the full joint vector (torso + leg joints).
   static Result<RobotIk> Create(const std::array<RobotIkLeg, kNumFeet>& legs, int num_joints,
-                                const LegIkOptions& options = {});
+                                const LegIkOptions& options = {},
+                                const DlsOptions& dls_options = {});
   // From a loaded robot: LegInfo::chain/nominal/joints/segment and the joint
   // limits (continuous joints get infinite bounds).
-  static Result<RobotIk> FromModel(const RobotModel& model, const LegIkOptions& options = {});
+  static Result<RobotIk> FromModel(const RobotModel& model, const LegIkOptions& options = {},
+                                   const DlsOptions& dls_options = {});
 
   int num_joints() const { return num_joints_; }
   const LegIk& leg(int foot) const { return legs_[foot]; }
+  const LegDifferentialIk& leg_rates(int foot) const { return rates_[foot]; }
   int segment(int foot) const { return segment_[foot]; }
   const std::vector<int>& joint_indices(int foot) const { return joint_indices_[foot]; }
 
@@ -50,9 +56,24 @@ class RobotIk {
                                Eigen::VectorXd* q_joints,
                                std::array<LegIkResult, kNumFeet>* results) const;
 
+  // segments[k]: motion of torso segment k (world pose, twist and its rate, in
+  // S; see SegmentMotion), covering every leg's segment index. r_IF_I [m],
+  // rd_IF_I [m/s], rdd_IF_I [m/s^2]: world foot motion. q_joints: full joint
+  // vector holding the leg positions (e.g. from CalcLegJointPositions).
+  // Writes the leg entries of qd_joints [rad/s] and, if not null, qdd_joints
+  // [rad/s^2] (both size num_joints()), and one report per foot if not null.
+  Status CalcLegJointRates(const std::vector<SegmentMotion>& segments,
+                           const std::array<Vec3, kNumFeet>& r_IF_I,
+                           const std::array<Vec3, kNumFeet>& rd_IF_I,
+                           const std::array<Vec3, kNumFeet>& rdd_IF_I,
+                           const Eigen::VectorXd& q_joints, Eigen::VectorXd* qd_joints,
+                           Eigen::VectorXd* qdd_joints,
+                           std::array<DifferentialIkReport, kNumFeet>* reports) const;
+
  private:
   RobotIk() = default;
-  std::vector<LegIk> legs_;  // kNumFeet entries
+  std::vector<LegIk> legs_;               // kNumFeet entries
+  std::vector<LegDifferentialIk> rates_;  // kNumFeet entries
   std::array<int, kNumFeet> segment_{};
   std::array<std::vector<int>, kNumFeet> joint_indices_;
   int num_joints_ = 0;
