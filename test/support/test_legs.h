@@ -80,6 +80,17 @@ inline TestLeg SpotLikeLeg() {
   return leg;
 }
 
+// The Spot-like right-front leg: the left one mirrored in the xz plane, with
+// the HAA axis along -x (as some URDFs define it), which flips the HAA root.
+inline TestLeg SpotLikeRightLeg() {
+  TestLeg leg = SpotLikeLeg();
+  leg.name = "spot_like_RF";
+  leg.chain.joints[0].X_prev_joint = Translation(0.29785, -0.055, 0.0);
+  leg.chain.joints[1].X_prev_joint = Translation(0.0, -0.110945, 0.0);
+  leg.chain.joints[0].axis = -Vec3::UnitX();
+  return leg;
+}
+
 // ANYmal-like left-front leg: offsets along x and y at every joint, the foot
 // not straight below the knee.
 inline TestLeg AnymalLikeLeg() {
@@ -145,7 +156,7 @@ inline TestLeg SkewedKneeLeg() {
 }
 
 inline std::vector<TestLeg> ClosedFormLegs() {
-  return {SpotLikeLeg(), AnymalLikeLeg(), HyqLikeHindLeg(), PlanarLeg()};
+  return {SpotLikeLeg(), SpotLikeRightLeg(), AnymalLikeLeg(), HyqLikeHindLeg(), PlanarLeg()};
 }
 
 inline LegVector SampleInBox(const TestLeg& leg, std::mt19937& rng) {
