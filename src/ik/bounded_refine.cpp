@@ -37,6 +37,7 @@ RefineReport RefineBounded(const LegKinematics& kin, const Vec3& target_S, const
   double mu = 1e-9;  // [m^2/rad^2] LM damping
   LegVector g(n), step(n), q_try(n);
   int free_idx[kMaxLegJoints];
+  bool converged = false;
 
   for (int it = 0; it < max_iterations; ++it) {
     report.iterations = it;
@@ -48,7 +49,8 @@ RefineReport RefineBounded(const LegKinematics& kin, const Vec3& target_S, const
     }
     double gfree = 0.0;
     for (int k = 0; k < m; ++k) gfree = std::max(gfree, std::abs(g[free_idx[k]]));
-    if (m == 0 || gfree < 1e-30) break;
+    // Stationary on the free set: |g| [m^2/rad] tiny relative to |e| [m].
+    if (m == 0 || gfree <= 1e-13 * std::sqrt(cost)) break;
 
     SmallMat H(m, m);
     LegVector b(m);
@@ -75,6 +77,7 @@ RefineReport RefineBounded(const LegKinematics& kin, const Vec3& target_S, const
       const Vec3 e_try = kin.CalcFootPosition(q_try) - target_S;
       const double cost_try = e_try.squaredNorm();
       if (cost_try < cost) {
+        converged = cost - cost_try <= 1e-15 * cost;  // no more relative progress
         *q = q_try;
         kin.CalcFootJacobian(*q, &r, &J);
         e = r - target_S;
@@ -85,7 +88,7 @@ RefineReport RefineBounded(const LegKinematics& kin, const Vec3& target_S, const
         mu *= 10.0;
       }
     }
-    if (!accepted) break;
+    if (!accepted || converged) break;
   }
   report.distance = std::sqrt(cost);
   g.noalias() = J.transpose() * e;

@@ -228,12 +228,14 @@ LegIkResult LegIk::Solve(const Vec3& r_SF_S, LegVector* q, const LegVector* seed
   if (!geometric_clamp && !outside && result.distance <= tol) return result;
 
   // Closest reachable answer: bounded refinement from the nominal-branch
-  // answer, compared with refinements from the other closed-form branches and
-  // from fixed starts (nominal posture, middle and corners of the limit box). The nominal-branch answer is kept unless another
-  // is closer by more than the tolerance.
+  // answer. When that ends against a limit (the limits make the problem
+  // multi-modal), it is compared with refinements from the other closed-form
+  // branches and from fixed starts (nominal posture, middle and corners of the
+  // limit box); the nominal-branch answer is kept unless another is closer by
+  // more than the tolerance.
   internal::RefineReport best = internal::RefineBounded(
       kin_, r_SF_S, lower_, upper_, options_.max_refine_iterations, tol, q);
-  if (best.distance > tol) {
+  if (best.distance > tol && best.at_bound && options_.multi_start) {
     LegVector q_try(num_joints());
     const int num_haa = method_ == LegIkMethod::kClosedFormHaaHfeKfe ? 2 : 1;
     const int num_starts = 2 * num_haa + internal::NumRangeStarts(num_joints());

@@ -41,6 +41,9 @@ struct LegIkOptions {
   int max_refine_iterations = 100;
   // Numeric fallback (Ceres): iterations per start.
   int max_numeric_iterations = 200;
+  // When the refined answer ends against a joint limit, also refine from the
+  // other closed-form branches and a few fixed starts, and keep the closest.
+  bool multi_start = true;
   // Skip the closed form even where it applies (for tests and comparisons).
   bool force_numeric = false;
 };
