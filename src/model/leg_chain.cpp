@@ -1,5 +1,6 @@
 #include "vertebra/model/leg_chain.h"
 
+#include <cassert>
 #include <cmath>
 #include <sstream>
 
@@ -63,6 +64,7 @@ void LegKinematics::CalcJointAxes(const Eigen::Ref<const Eigen::VectorXd>& q,
                                   std::array<Vec3, kMaxLegJoints>* origin_S,
                                   std::array<Vec3, kMaxLegJoints>* axis_S,
                                   Vec3* r_SF_S) const {
+  assert(q.size() == n_ && "LegKinematics: q must have num_joints() entries");
   Eigen::Isometry3d X_S = Eigen::Isometry3d::Identity();  // frame after joint i-1, in S
   for (int i = 0; i < n_; ++i) {
     const LegChainJoint& j = chain_.joints[i];
@@ -75,6 +77,7 @@ void LegKinematics::CalcJointAxes(const Eigen::Ref<const Eigen::VectorXd>& q,
 }
 
 Vec3 LegKinematics::CalcFootPosition(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  assert(q.size() == n_ && "LegKinematics: q must have num_joints() entries");
   Eigen::Isometry3d X_S = Eigen::Isometry3d::Identity();
   for (int i = 0; i < n_; ++i) {
     X_S = X_S * chain_.joints[i].X_prev_joint * JointMotion(chain_.joints[i], q[i]);
@@ -106,6 +109,7 @@ void LegKinematics::CalcFootJacobian(const Eigen::Ref<const Eigen::VectorXd>& q,
 Vec3 LegKinematics::CalcFootBias(const Eigen::Ref<const Eigen::VectorXd>& q,
                                  const Eigen::Ref<const Eigen::VectorXd>& qd, Vec3* r_SF_S,
                                  LegJacobian* J_out) const {
+  assert(qd.size() == n_ && "LegKinematics: qd must have num_joints() entries");
   std::array<Vec3, kMaxLegJoints> p, a, col;
   Vec3 r;
   CalcJointAxes(q, &p, &a, &r);

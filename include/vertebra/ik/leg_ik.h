@@ -8,16 +8,24 @@
 //    signs, offsets, knee direction): closed form (kClosedFormHaaHfeKfe);
 //  - two revolute joints with parallel axes: planar closed form (kClosedFormPlanar);
 //  - anything else: numeric solve with Ceres, joint limits as bounds (kNumeric).
-// Branch rule (closed forms): the solution lies on the same side as the nominal
-// posture, i.e. HAA takes the root of the lateral-offset circle on the nominal
-// side, and the knee bends to the side it bends at nominal; every angle is then
-// taken modulo 2 pi closest to its nominal value (or inside the limits).
+// Branch rule (closed forms): the answer lies on the branch that contains the
+// nominal posture. Of the two HAA roots q0 = phi +- acos(C / rho) of the
+// lateral-offset circle, HAA takes the sign the nominal posture has (the side
+// of the HAA plane the foot is on), and the knee bends to the side it bends at
+// nominal (sign of sin(beta), beta the thigh-to-shank angle). Every angle is
+// then taken modulo 2 pi closest to its nominal value (or inside the limits).
+// Near nominal this is the branch closest to nominal; unlike a per-target
+// "closest" test it never switches branch along a trajectory that stays inside
+// the workspace.
 //
 // An unreachable or limit-violating target gives the closest reachable answer
-// (a local minimiser of |FK(q) - r_SF_S| with q inside the limits), flags and
-// the remaining distance. The output is always finite.
+// (a local minimiser of |FK(q) - r_SF_S| with q inside the limits, by bounded
+// Levenberg-Marquardt from the clamped closed-form answer), flags and the
+// remaining distance. The output is always finite.
 //
-// The closed-form paths do not allocate. The numeric path allocates inside Ceres.
+// Cost and memory: the closed-form paths take about 1-3 us and never allocate,
+// also when a target is flagged (then 20 us to 1 ms for the refinement). The
+// numeric path allocates inside Ceres (about 40 us per reachable target).
 #pragma once
 
 #include <vector>
@@ -37,7 +45,7 @@ const char* LegIkMethodName(LegIkMethod method);
 struct LegIkOptions {
   // A target counts as reached when |FK(q) - target| <= reach_tolerance [m].
   double reach_tolerance = 1e-9;
-  // Bounded Gauss-Newton refinement used after a clamp (unreachable or limits).
+  // Bounded Levenberg-Marquardt refinement used after a clamp (unreachable or limits).
   int max_refine_iterations = 100;
   // Numeric fallback (Ceres): iterations per start.
   int max_numeric_iterations = 200;
