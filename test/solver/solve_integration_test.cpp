@@ -48,7 +48,7 @@ struct TimedJob {
   double wall_s = 0.0;
 };
 
-TimedJob Run(const ProblemConfig& c) {
+TimedJob SolveTimed(const ProblemConfig& c) {
   PlanJobOptions o;
   o.model = SpotArticulated();
   TimedJob r;
@@ -127,12 +127,12 @@ void ExpectNotSuccess(const TimedJob& r) {
 
 TEST(SolveIntegration, TrotOneMetreInTwoSecondsArticulated) {
   const ProblemConfig c = Config("trot", 1.0, 2.0, false);
-  ExpectSuccessWithinTolerance(Run(c), c);
+  ExpectSuccessWithinTolerance(SolveTimed(c), c);
 }
 
 TEST(SolveIntegration, TrotOneMetreInTwoSecondsRigid) {
   const ProblemConfig c = Config("trot", 1.0, 2.0, true);
-  const TimedJob r = Run(c);
+  const TimedJob r = SolveTimed(c);
   ExpectSuccessWithinTolerance(r, c);
   // Rigid mode creates no torso-joint variables.
   ASSERT_NE(r.job.problem, nullptr);
@@ -141,7 +141,7 @@ TEST(SolveIntegration, TrotOneMetreInTwoSecondsRigid) {
 
 TEST(SolveIntegration, BoundArticulated) {
   const ProblemConfig c = Config("bound", 1.5, 3.0, false);
-  const TimedJob r = Run(c);
+  const TimedJob r = SolveTimed(c);
   ExpectSuccessWithinTolerance(r, c);
   ASSERT_NE(r.job.problem, nullptr);
   EXPECT_EQ(r.job.problem->trajectory().num_torso_joints(), SpotArticulated()->num_torso_joints());
@@ -149,21 +149,21 @@ TEST(SolveIntegration, BoundArticulated) {
 
 TEST(SolveIntegration, BoundRigid) {
   const ProblemConfig c = Config("bound", 1.5, 3.0, true);
-  ExpectSuccessWithinTolerance(Run(c), c);
+  ExpectSuccessWithinTolerance(SolveTimed(c), c);
 }
 
 TEST(SolveIntegration, TrotOverBlock) {
   ProblemConfig c = Config("trot", 2.5, 3.0, false);
   c.terrain = "block";
   c.terrain_params.values = {{"start", 1.0}, {"length", 1.0}, {"height", 0.1}};
-  ExpectSuccessWithinTolerance(Run(c), c);
+  ExpectSuccessWithinTolerance(SolveTimed(c), c);
 }
 
 TEST(SolveIntegration, TrotAcrossGap) {
   ProblemConfig c = Config("trot", 2.5, 3.0, false);
   c.terrain = "gap";
   c.terrain_params.values = {{"start", 1.0}, {"width", 0.2}, {"depth", 0.5}};
-  const TimedJob r = Run(c);
+  const TimedJob r = SolveTimed(c);
   ExpectSuccessWithinTolerance(r, c);
   // No stance foot inside the gap: at the middle of every stance the foot is
   // on the terrain (terrain_stance within tolerance) and the terrain there is
@@ -186,7 +186,7 @@ TEST(SolveIntegration, InfeasibleRequestIsNeverSuccess) {
   // 20 m in 1 s: far above any quadruped's speed.
   ProblemConfig c = Config("trot", 20.0, 1.0, false);
   c.max_time = 20.0;
-  const TimedJob r = Run(c);
+  const TimedJob r = SolveTimed(c);
   std::printf("[   info   ] trot 20 m in 1 s: %s\n", Summary(r).c_str());
   ExpectNotSuccess(r);
   EXPECT_EQ(r.job.exit_code, kExitInfeasible) << Summary(r);
@@ -200,7 +200,7 @@ TEST(SolveIntegration, InfeasibleAfterSolvingIsNeverSuccess) {
   c.max_outer_iterations = 4;
   c.max_inner_iterations = 30;
   c.max_time = 20.0;
-  const TimedJob r = Run(c);
+  const TimedJob r = SolveTimed(c);
   std::printf("[   info   ] trot 6.5 m in 1 s: %s\n", Summary(r).c_str());
   ASSERT_NE(r.job.problem, nullptr) << "expected the request to reach the solver: " << Summary(r);
   ExpectNotSuccess(r);
@@ -210,7 +210,7 @@ TEST(SolveIntegration, MaxTimeIsRespectedAndBestIterateIsWritten) {
   // The headline case of the thesis sweep, far from solvable in 1 s.
   ProblemConfig c = Config("bound", 4.0, 3.0, false);
   c.max_time = 1.0;
-  const TimedJob r = Run(c);
+  const TimedJob r = SolveTimed(c);
   std::printf("[   info   ] bound 4 m in 3 s with max_time 1 s: RunPlanJob wall %.3f s, solve_time_s %.3f s, "
               "exit %d, %d outer, %d inner\n",
               r.wall_s, r.job.solve.solve_time_s, r.job.exit_code, r.job.solve.outer_iterations,

@@ -1,0 +1,327 @@
+// vertebra-bench --sweep (thesis Figure 5-2); see sweep.h.
+#include "sweep.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "vertebra/problem/gait.h"
+#include "vertebra/solver/plan_job.h"
+
+namespace {
+
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+using vertebra::ProblemConfig;
+
+std::string Trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r\n");
+  if (a == std::string::npos) return "";
+  const auto b = s.find_last_not_of(" \t\r\n");
+  return s.substr(a, b - a + 1);
+}
+
+// "Model name" from lscpu, else "model name" from /proc/cpuinfo.
+std::string CpuModel() {
+  if (FILE* p = popen("lscpu 2>/dev/null", "r")) {
+    char line[512];
+    std::string model;
+    while (std::fgets(line, sizeof line, p)) {
+      const std::string l(line);
+      if (l.rfind("Model name:", 0) == 0 && model.empty()) model = Trim(l.substr(11));
+    }
+    pclose(p);
+    if (!model.empty()) return model;
+  }
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string l; std::getline(in, l);)
+    if (l.rfind("model name", 0) == 0) {
+      const auto c = l.find(':');
+      if (c != std::string::npos) return Trim(l.substr(c + 1));
+    }
+  return "unknown";
+}
+
+std::string Now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S%z", std::localtime(&t));
+  return buf;
+}
+
+struct Run {
+  std::string gait;
+  double distance = 0.0;
+  double duration = 0.0;
+  bool rigid = false;
+  int exit_code = 0;
+  std::string status;     // success, infeasible, time_limit, cancelled, rejected_infeasible, bad_input
+  std::string message;
+  int outer = 0, inner = 0;
+  double solve_time_s = 0.0;  // SolveResult::solve_time_s (the solve only)
+  double wall_s = 0.0;        // RunPlanJob: build + solve + dense check
+  double max_violation = NAN;  // worst family, natural units
+  std::string worst_family;
+  int variables = 0, residuals = 0;
+};
+
+Run Solve(const vertebra::RobotModelPtr& model, const std::string& robot, const std::string& gait, double distance,
+          double duration, bool rigid, double max_time, int threads) {
+  ProblemConfig c;
+  c.robot = robot;
+  c.gait = gait;
+  c.distance = distance;
+  c.duration = duration;
+  c.rigid = rigid;
+  c.terrain = "flat";
+  c.max_time = max_time;
+  c.threads = threads;
+  vertebra::PlanJobOptions o;
+  o.model = model;
+  Run r;
+  r.gait = gait;
+  r.distance = distance;
+  r.duration = duration;
+  r.rigid = rigid;
+  const auto t0 = Clock::now();
+  vertebra::PlanJobResult job = vertebra::RunPlanJob(c, o);
+  r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.exit_code = job.exit_code;
+  r.message = job.message;
+  r.status = job.report.value("status", std::string(job.problem ? "unknown" : "rejected"));
+  if (job.problem) {
+    r.outer = job.solve.outer_iterations;
+    r.inner = job.solve.inner_iterations;
+    r.solve_time_s = job.solve.solve_time_s;
+    r.variables = job.solve.num_parameters;
+    r.residuals = job.solve.num_residuals;
+    int worst = -1;
+    for (int f = 0; f < vertebra::kNumConstraintFamilies; ++f)
+      if (job.solve.violations.count[f] > 0 && (worst < 0 || job.solve.violations.max[f] > job.solve.violations.max[worst]))
+        worst = f;
+    if (worst >= 0) {
+      r.max_violation = job.solve.violations.max[worst];
+      r.worst_family = vertebra::FamilyName(static_cast<vertebra::ConstraintFamily>(worst));
+    }
+  }
+  return r;
+}
+
+json ToJson(const Run& r) {
+  json j = {{"gait", r.gait},
+            {"distance_m", r.distance},
+            {"duration_s", r.duration},
+            {"mode", r.rigid ? "rigid" : "articulated"},
+            {"exit_code", r.exit_code},
+            {"status", r.status},
+            {"success", r.exit_code == vertebra::kExitSuccess},
+            {"message", r.message},
+            {"outer_iterations", r.outer},
+            {"inner_iterations", r.inner},
+            {"solve_time_s", r.solve_time_s},
+            {"wall_time_s", r.wall_s},
+            {"variables", r.variables},
+            {"residuals", r.residuals}};
+  if (std::isfinite(r.max_violation)) {
+    j["max_violation"] = r.max_violation;
+    j["worst_family"] = r.worst_family;
+  } else {
+    j["max_violation"] = nullptr;
+  }
+  return j;
+}
+
+void PrintHeader() {
+  std::printf("%-7s %8s %6s %-12s %-20s %5s %6s %9s %9s %11s  %s\n", "gait", "dist[m]", "T[s]", "mode", "status",
+              "outer", "inner", "solve[s]", "wall[s]", "max_viol", "worst family");
+  std::fflush(stdout);
+}
+
+void PrintRow(const Run& r) {
+  char viol[32];
+  if (std::isfinite(r.max_violation))
+    std::snprintf(viol, sizeof viol, "%.3g", r.max_violation);
+  else
+    std::snprintf(viol, sizeof viol, "-");
+  std::printf("%-7s %8.2f %6.2f %-12s %-20s %5d %6d %9.3f %9.3f %11s  %s\n", r.gait.c_str(), r.distance, r.duration,
+              r.rigid ? "rigid" : "articulated", r.status.c_str(), r.outer, r.inner, r.solve_time_s, r.wall_s, viol,
+              r.worst_family.c_str());
+  std::fflush(stdout);
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+int RunSweep(int argc, char** argv) {
+  CLI::App app{"vertebra-bench --sweep: feasibility sweep of thesis Figure 5-2 (gaits x final distances, "
+               "T = 3 s, flat ground, rigid and articulated torso), the headline case (articulated bound, "
+               "4 m in 3 s) timed alone, and optionally the horizon scaling of a 0.8 m/s trot.\n"
+               "Exit codes: 0 every run completed (whatever the solve statuses); 2 bad input."};
+  app.allow_windows_style_options(false);
+  bool sweep_flag = false, horizon_scaling = false, no_grid = false;
+  std::string out = "results.json", robot = "spot_articulated";
+  std::vector<std::string> gaits = {"walk", "trot", "pace", "bound", "gallop"};
+  std::vector<double> distances = {1, 2, 3, 4, 5, 6, 7};
+  double duration = 3.0, max_time = 30.0;
+  int headline_runs = 5, threads = 0;
+  app.add_flag("--sweep", sweep_flag, "run the sweep (the dispatch flag of vertebra-bench)");
+  app.add_option("--out", out, "JSON results file")->capture_default_str();
+  app.add_option("--gaits", gaits, "comma-separated gaits")->delimiter(',')->capture_default_str();
+  app.add_option("--distances", distances, "comma-separated final distances [m]")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--duration", duration, "horizon T of the grid [s]")->capture_default_str();
+  app.add_option("--max-time", max_time, "wall-clock budget per solve [s]")->capture_default_str();
+  app.add_option("--headline-runs", headline_runs, "runs of the headline case (median reported); 0 skips it")
+      ->capture_default_str();
+  app.add_flag("--horizon-scaling", horizon_scaling, "also run trot at 0.8 m/s for T = 1.5, 3, 6, 12 s");
+  app.add_flag("--no-grid", no_grid, "skip the gait x distance grid");
+  app.add_option("--robot", robot, "robot id; the rigid mode is the same robot with --rigid")->capture_default_str();
+  app.add_option("--threads", threads, "Ceres threads per solve (0: number of cores)")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  auto bad = [](const std::string& m) {
+    std::cerr << "vertebra-bench --sweep: " << m << "\n";
+    return 2;
+  };
+  for (const std::string& g : gaits) {
+    auto t = vertebra::GaitTypeFromName(g);
+    if (!t.ok()) return bad("--gaits: " + t.status().message());
+  }
+  for (double d : distances)
+    if (!std::isfinite(d) || d < 0.0 || d > 100.0) return bad("--distances: each must be in [0, 100] m");
+  if (!std::isfinite(duration) || !(duration > 0.0) || duration > 60.0)
+    return bad("--duration: must be in (0, 60] s");
+  if (!std::isfinite(max_time) || !(max_time > 0.0)) return bad("--max-time: must be a finite number > 0");
+  if (headline_runs < 0 || headline_runs > 1000) return bad("--headline-runs: must be in 0..1000");
+  if (threads < 0 || threads > 256) return bad("--threads: must be in 0..256");
+  {
+    std::ofstream probe(out, std::ios::app);
+    if (!probe) return bad("--out: cannot write '" + out + "'");
+  }
+  auto model = vertebra::LoadRobot(robot);
+  if (!model.ok()) return bad("--robot: " + model.status().message());
+
+  const std::string cpu = CpuModel();
+  std::printf("CPU: %s (%u hardware threads)\n", cpu.c_str(), std::thread::hardware_concurrency());
+  std::printf("robot %s, flat ground, max_time %.1f s per solve, threads %d (0 = all), started %s\n",
+              robot.c_str(), max_time, threads, Now().c_str());
+  std::fflush(stdout);
+
+  json results;
+  results["schema_version"] = 1;
+  results["cpu_model"] = cpu;
+  results["hardware_threads"] = std::thread::hardware_concurrency();
+  results["started"] = Now();
+  results["robot"] = robot;
+  results["model_hash"] = (*model)->hash();
+  results["terrain"] = "flat";
+  results["max_time_s"] = max_time;
+  results["threads"] = threads;
+  auto write = [&]() -> bool {
+    std::ofstream f(out);
+    if (!f) return false;
+    f << results.dump(2) << "\n";
+    return static_cast<bool>(f);
+  };
+
+  // Grid (Figure 5-2): for each gait and distance, rigid then articulated.
+  if (!no_grid) {
+    std::printf("\n== Figure 5-2 grid: T = %.2f s, gaits x distances, rigid and articulated\n", duration);
+    PrintHeader();
+    json grid = json::array();
+    for (const std::string& g : gaits)
+      for (double d : distances)
+        for (bool rigid : {true, false}) {
+          const Run r = Solve(*model, robot, g, d, duration, rigid, max_time, threads);
+          PrintRow(r);
+          grid.push_back(ToJson(r));
+          results["grid"] = grid;
+          if (!write()) return bad("--out: cannot write '" + out + "'");
+        }
+    // Summary: the largest distance solved per gait and mode.
+    std::printf("\nlargest distance solved (success) per gait:\n%-7s %12s %12s\n", "gait", "rigid", "articulated");
+    json summary = json::object();
+    for (const std::string& g : gaits) {
+      double best[2] = {NAN, NAN};
+      for (const json& j : grid)
+        if (j["gait"] == g && j["success"].get<bool>()) {
+          const int m = j["mode"] == "rigid" ? 0 : 1;
+          const double d = j["distance_m"].get<double>();
+          if (!(d <= best[m])) best[m] = d;
+        }
+      auto cell = [](double v) { return std::isfinite(v) ? std::to_string(v).substr(0, 4) + " m" : std::string("none"); };
+      std::printf("%-7s %12s %12s\n", g.c_str(), cell(best[0]).c_str(), cell(best[1]).c_str());
+      summary[g] = {{"rigid", std::isfinite(best[0]) ? json(best[0]) : json(nullptr)},
+                    {"articulated", std::isfinite(best[1]) ? json(best[1]) : json(nullptr)}};
+    }
+    results["largest_distance_solved_m"] = summary;
+    std::fflush(stdout);
+  }
+
+  // Headline case alone: articulated bound, 4 m in 3 s.
+  if (headline_runs > 0) {
+    std::printf("\n== headline: articulated bound, 4 m in 3 s, %d runs\n", headline_runs);
+    PrintHeader();
+    json runs = json::array();
+    std::vector<double> solve_times, wall_times;
+    int successes = 0;
+    for (int i = 0; i < headline_runs; ++i) {
+      const Run r = Solve(*model, robot, "bound", 4.0, 3.0, false, max_time, threads);
+      PrintRow(r);
+      runs.push_back(ToJson(r));
+      solve_times.push_back(r.solve_time_s);
+      wall_times.push_back(r.wall_s);
+      successes += r.exit_code == vertebra::kExitSuccess ? 1 : 0;
+    }
+    const double med = Median(solve_times), med_wall = Median(wall_times);
+    std::printf("headline median solve time %.3f s (wall %.3f s; min %.3f, max %.3f), %d/%d successful\n", med,
+                med_wall, *std::min_element(solve_times.begin(), solve_times.end()),
+                *std::max_element(solve_times.begin(), solve_times.end()), successes, headline_runs);
+    results["headline"] = {{"gait", "bound"},          {"distance_m", 4.0},      {"duration_s", 3.0},
+                           {"mode", "articulated"},    {"runs", runs},           {"median_solve_time_s", med},
+                           {"median_wall_time_s", med_wall}, {"successes", successes}};
+    if (!write()) return bad("--out: cannot write '" + out + "'");
+    std::fflush(stdout);
+  }
+
+  // Horizon scaling: trot at 0.8 m/s average speed.
+  if (horizon_scaling) {
+    std::printf("\n== horizon scaling: articulated trot at 0.8 m/s (distance = 0.8 T)\n");
+    PrintHeader();
+    json scaling = json::array();
+    for (double T : {1.5, 3.0, 6.0, 12.0}) {
+      const Run r = Solve(*model, robot, "trot", 0.8 * T, T, false, max_time, threads);
+      PrintRow(r);
+      std::printf("        variables %d, residuals %d\n", r.variables, r.residuals);
+      scaling.push_back(ToJson(r));
+    }
+    results["horizon_scaling"] = scaling;
+    std::fflush(stdout);
+  }
+  results["finished"] = Now();
+  if (!write()) return bad("--out: cannot write '" + out + "'");
+  std::printf("\nwrote %s\n", out.c_str());
+  return 0;
+}
