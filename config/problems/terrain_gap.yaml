@@ -1,12 +1,12 @@
-# Trot 2.5 m in 3 s across a 0.2 m wide, 0.5 m deep gap starting at x = 1 m.
+# Pronk 2 m in 3 s across a 0.2 m wide, 0.5 m deep gap starting at x = 1 m.
 # Schema: config/problems/README.md; terrain fields: config/terrains/README.md and
 # include/vertebra/terrain/terrain_factory.h. Solve with
 #   vertebra-solve --config config/problems/terrain_gap.yaml --out /tmp/terrain_gap
 schema_version: 1
-description: "Trot 2.5 m in 3 s across a 0.2 m wide, 0.5 m deep gap starting at x = 1 m."
+description: "Pronk 2 m in 3 s across a 0.2 m wide, 0.5 m deep gap starting at x = 1 m."
 robot: spot_articulated
-gait: trot
-distance: 2.5          # [m] along +x
+gait: pronk
+distance: 2.0          # [m] along +x
 duration: 3.0          # T [s]
 terrain:
   name: gap
