@@ -118,6 +118,7 @@ if(VERTEBRA_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/vertebra-be
   add_executable(vertebra-bench tools/vertebra-bench.cpp ${VERTEBRA_BENCH_SOURCES})
   target_link_libraries(vertebra-bench PRIVATE vertebra benchmark::benchmark
     CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_include_directories(vertebra-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools)
   install(TARGETS vertebra-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

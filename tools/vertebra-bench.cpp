@@ -1,5 +1,6 @@
-// vertebra-bench: Google Benchmark micro-benchmarks of the model layer (and,
-// later, the solver). Benchmarks register themselves from tools/bench/*.cpp.
+// vertebra-bench: Google Benchmark micro-benchmarks (model, IK) and, with
+// --sweep, the solver sweep of thesis Figure 5-2. Benchmarks register
+// themselves from tools/bench/*.cpp.
 //
 //   vertebra-bench [--benchmark_filter=REGEX] [--benchmark_repetitions=10
 //                  --benchmark_report_aggregates_only=true] ...
@@ -14,7 +15,12 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/sweep.h"  // tools/ is on the include path
+
 int main(int argc, char** argv) {
+  // The solver sweep (thesis Figure 5-2) has its own flags; see --sweep --help.
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--sweep") return RunSweep(argc, argv);
   benchmark::Initialize(&argc, argv);
   std::vector<std::string> rest(argv + 1, argv + argc);
   // Vertebra-specific flags (none yet) are handled here; anything unknown is an error.

@@ -116,6 +116,10 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Build(RobotModelPtr mo
   p->start_ = Vec3(xy0.x(), xy0.y(), p->terrain_->Height(xy0.x(), xy0.y()) + h0);
   p->goal_ = Vec3(xyf.x(), xyf.y(), p->terrain_->Height(xyf.x(), xyf.y()) + h0);
 
+  if (*gait == GaitType::kStand && (p->goal_ - p->start_).head<2>().norm() > 1e-6)
+    return FailedPrecondition("infeasible: gait 'stand' keeps every foot on the ground, so the base cannot travel " +
+                              std::to_string((p->goal_ - p->start_).head<2>().norm()) +
+                              " m; set distance to 0 or choose a moving gait");
   // Up-front feasibility: average speed against a Froude-number bound
   // v^2 / (g h) <= 10 (fast gallops of quadrupeds stay below it).
   const double speed = (p->goal_ - p->start_).head<2>().norm() / config.duration;

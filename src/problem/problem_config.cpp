@@ -132,6 +132,11 @@ Status LoadProblemFile(const std::string& path, ProblemConfig* c) {
       if (!n) return Status::Ok();
       return r.String(n, f, v);
     };
+    if (root["schema_version"]) {
+      double version;
+      VERTEBRA_RETURN_IF_ERROR(r.Double(root["schema_version"], "schema_version", &version));
+      if (version != 1.0) return r.Error("schema_version", "unsupported version (expected 1)");
+    }
     VERTEBRA_RETURN_IF_ERROR(str(root["robot"], "robot", &c->robot));
     VERTEBRA_RETURN_IF_ERROR(boolean(root["rigid"], "rigid", &c->rigid));
     VERTEBRA_RETURN_IF_ERROR(str(root["gait"], "gait", &c->gait));

@@ -91,7 +91,7 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
     auto loaded = LoadRobot(config.robot);
     if (!loaded.ok()) {
       job.exit_code = kExitBadInput;
-      job.message = "field 'robot': " + loaded.status().message();
+      job.message = loaded.status().message();
       return job;
     }
     model = *loaded;

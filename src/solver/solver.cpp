@@ -18,6 +18,7 @@ using Clock = std::chrono::steady_clock;
 constexpr double kRhoFactor = 10.0;
 constexpr double kRhoMax = 1e6;
 
+
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
@@ -132,6 +133,18 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
 
   FamilyViolations prev = MeasureViolations(*problem);
   result.violations = prev;
+  // The best iterate (smallest worst violation) is restored if the solve
+  // does not succeed.
+  std::vector<double*> blocks;
+  cp.GetParameterBlocks(&blocks);
+  auto snapshot = [&](std::vector<double>* out) {
+    out->clear();
+    for (double* b : blocks) out->insert(out->end(), b, b + cp.ParameterBlockSize(b));
+  };
+  std::vector<double> best;
+  snapshot(&best);
+  double best_worst = prev.Worst();
+  FamilyViolations best_violations = prev;
   for (int outer = 1; outer <= options.max_outer_iterations; ++outer) {
     const double remaining = options.max_time_s - Seconds(start, Clock::now());
     if (remaining <= 0.0) {
@@ -158,6 +171,11 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
       result.status = SolveStatus::kSuccess;
       break;
     }
+    if (it.violations.Worst() < best_worst) {
+      best_worst = it.violations.Worst();
+      best_violations = it.violations;
+      snapshot(&best);
+    }
     if (callback.reason_ == SolveStatus::kCancelled) {
       result.status = SolveStatus::kCancelled;
       break;
@@ -179,6 +197,15 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
     }
     prev = it.violations;
     result.status = SolveStatus::kInfeasible;
+  }
+  if (result.status != SolveStatus::kSuccess && result.violations.Worst() > best_worst) {
+    std::size_t k = 0;
+    for (double* b : blocks) {
+      const int n = cp.ParameterBlockSize(b);
+      std::copy(best.begin() + k, best.begin() + k + n, b);
+      k += n;
+    }
+    result.violations = best_violations;
   }
   result.solve_time_s = Seconds(start, Clock::now());
   if (result.message.empty()) {
