@@ -3,9 +3,9 @@
 # include/vertebra/terrain/terrain_factory.h. Solve with
 #   vertebra-solve --config config/problems/terrain_gap.yaml --out /tmp/terrain_gap
 schema_version: 1
-description: "Pronk 2 m in 3 s across a 0.2 m wide, 0.5 m deep gap starting at x = 1 m."
+description: "Gallop 2 m in 3 s across a 0.2 m wide, 0.5 m deep gap starting at x = 1 m."
 robot: spot_articulated
-gait: pronk
+gait: gallop
 distance: 2.0          # [m] along +x
 duration: 3.0          # T [s]
 terrain:

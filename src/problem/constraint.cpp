@@ -12,6 +12,7 @@ const char* FamilyName(ConstraintFamily f) {
     case ConstraintFamily::kRangeOfMotion: return "range_of_motion";
     case ConstraintFamily::kTerrainStance: return "terrain_stance";
     case ConstraintFamily::kTerrainSwing: return "terrain_swing";
+    case ConstraintFamily::kTerrainSlope: return "terrain_slope";
     case ConstraintFamily::kUnilateralForce: return "unilateral_force";
     case ConstraintFamily::kFriction: return "friction";
     case ConstraintFamily::kMaxNormalForce: return "max_normal_force";
@@ -35,7 +36,8 @@ const char* FamilyUnit(ConstraintFamily f) {
     case ConstraintFamily::kTorsoPosition: return "rad | m";
     case ConstraintFamily::kTorsoVelocity: return "rad/s | m/s";
     case ConstraintFamily::kTorsoAcceleration: return "rad/s^2 | m/s^2";
-    case ConstraintFamily::kBaseAttitude: return "rad";
+    case ConstraintFamily::kBaseAttitude:
+    case ConstraintFamily::kTerrainSlope: return "rad";
     default: return "m";
   }
 }

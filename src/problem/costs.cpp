@@ -102,3 +102,26 @@ bool AccelerationJumpCost::Evaluate(double const* const* p, double* residuals, d
 }
 
 }  // namespace vertebra
+
+namespace vertebra {
+
+SwingFootAccelerationCost::SwingFootAccelerationCost(double weight, Trajectory* traj, int foot, double t)
+    : k_(weight / kGravity) {
+  foot_ = PhaseSample::Make(traj->foot(foot), t, &params_);
+  set_num_residuals(3);
+  for (int s : params_.sizes()) mutable_parameter_block_sizes()->push_back(s);
+}
+
+bool SwingFootAccelerationCost::Evaluate(double const* const* p, double* residuals, double** jacobians) const {
+  Vec3 a;
+  foot_.Eval(p, nullptr, nullptr, &a);
+  for (int i = 0; i < 3; ++i) residuals[i] = k_ * a[i];
+  if (jacobians) {
+    ZeroJacobians(3, parameter_block_sizes(), jacobians);
+    const double J[9] = {k_, 0, 0, 0, k_, 0, 0, 0, k_};
+    AddPhaseJacobian(foot_, 3, nullptr, nullptr, J, jacobians);
+  }
+  return true;
+}
+
+}  // namespace vertebra

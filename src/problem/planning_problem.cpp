@@ -207,7 +207,24 @@ void PlanningProblem::SetInitialGuess() {
     auto foothold = [&](int phase) {
       // The first stance is where the robot stands at t = 0.
       const double tm = phase == 0 ? 0.0 : ph.StartTime(phase) + 0.5 * ph.durations[phase];
-      Vec3 p = GuessBasePosition(tm, nullptr) + Rz * r_BF;
+      const Vec3 base = GuessBasePosition(tm, nullptr);
+      Vec3 p = base + Rz * r_BF;
+      // Avoid walls and pits: the nearest point along the heading where the
+      // ground is flat enough and within reach of the nominal foot height.
+      const Vec3 along = Rz * Vec3(forward_B_.x(), forward_B_.y(), 0.0);
+      const double ground = base.z() - m.nominal_base_height();
+      auto acceptable = [&](const Vec3& q) {
+        const HeightDerivatives h = terrain_->CalcHeightDerivatives(q.x(), q.y());
+        return std::atan(h.grad.norm()) < 0.5 * config_.max_stance_slope &&
+               std::abs(h.h - ground) < m.leg(i).rom.half_extents.z();
+      };
+      for (int step = 0; step <= 40; ++step) {
+        const double d = 0.01 * ((step + 1) / 2) * (step % 2 == 0 ? 1.0 : -1.0);
+        if (acceptable(p + d * along)) {
+          p += d * along;
+          break;
+        }
+      }
       p.z() = terrain_->Height(p.x(), p.y());
       return p;
     };
@@ -282,8 +299,11 @@ Status PlanningProblem::Assemble() {
     for (int k = 0; k < ph.num_phases(); ++k) {
       const double a = ph.StartTime(k), b = a + ph.durations[k];
       if (ph.InContact(k)) {
-        if (k > 0 || !ph.first_in_contact)
+        if (k > 0 || !ph.first_in_contact) {
           AddConstraint(std::make_unique<TerrainStanceConstraint>(*terrain_, &tr, i, 0.5 * (a + b)));
+          AddConstraint(std::make_unique<TerrainSlopeConstraint>(*terrain_, config_.max_stance_slope, &tr, i,
+                                                                 0.5 * (a + b)));
+        }
         const int P = config_.stance_force_pieces;
         for (int s = 0; s <= 2 * P; ++s) {
           const double t = std::clamp(a + (b - a) * s / (2.0 * P), a + kInside, b - kInside);
@@ -294,9 +314,14 @@ Status PlanningProblem::Assemble() {
         }
       } else {
         const int n = std::max(2, static_cast<int>(std::ceil((b - a) / config_.contact_dt)));
-        for (int s = 1; s < n; ++s)
-          AddConstraint(std::make_unique<TerrainSwingConstraint>(*terrain_, config_.swing_clearance, &tr, i,
-                                                                 a + (b - a) * s / n));
+        for (int s = 1; s < n; ++s) {
+          const double t = a + (b - a) * s / n;
+          AddConstraint(std::make_unique<TerrainSwingConstraint>(*terrain_, config_.swing_clearance, &tr, i, t));
+          if (config_.swing_smoothness > 0.0) {
+            auto* c = new SwingFootAccelerationCost(config_.swing_smoothness, &tr, i, t);
+            problem_->AddResidualBlock(c, nullptr, c->parameters().blocks());
+          }
+        }
       }
     }
   }

@@ -62,10 +62,15 @@ Status ProblemConfig::Validate() const {
   if (roll_max > 1.5 || pitch_max > 1.5) return FieldError("bounds.roll_max", "roll and pitch bounds must be below 1.5 rad");
   VERTEBRA_RETURN_IF_ERROR(Finite("bounds.foot_separation_min", foot_separation_min));
   VERTEBRA_RETURN_IF_ERROR(Finite("bounds.swing_clearance", swing_clearance));
-  for (const char* f : {"costs.force_smoothness", "costs.base_smoothness", "costs.acceleration_jump"}) {
+  VERTEBRA_RETURN_IF_ERROR(Positive("bounds.max_stance_slope", max_stance_slope));
+  if (max_stance_slope >= 1.5) return FieldError("bounds.max_stance_slope", "must be below 1.5 rad");
+  for (const char* f : {"costs.force_smoothness", "costs.base_smoothness", "costs.acceleration_jump",
+                        "costs.swing_smoothness"}) {
     const std::string name(f);
-    const double v = name == "costs.force_smoothness" ? force_smoothness
-                     : name == "costs.base_smoothness" ? base_smoothness : acceleration_jump;
+    const double v = name == "costs.force_smoothness"   ? force_smoothness
+                     : name == "costs.base_smoothness"  ? base_smoothness
+                     : name == "costs.swing_smoothness" ? swing_smoothness
+                                                        : acceleration_jump;
     if (!std::isfinite(v) || v < 0.0) return FieldError(f, "must be a finite number >= 0");
   }
   for (std::size_t i = 0; i < reference.size(); ++i) {
@@ -210,7 +215,9 @@ Status LoadProblemFile(const std::string& path, ProblemConfig* c) {
     }
     if (const YAML::Node n = root["bounds"]) {
       VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, n, "bounds",
-          {"base_height_min", "base_height_max", "roll_max", "pitch_max", "foot_separation_min", "swing_clearance"}));
+          {"base_height_min", "base_height_max", "roll_max", "pitch_max", "foot_separation_min", "swing_clearance",
+           "max_stance_slope"}));
+      VERTEBRA_RETURN_IF_ERROR(num(n["max_stance_slope"], "bounds.max_stance_slope", &c->max_stance_slope));
       VERTEBRA_RETURN_IF_ERROR(num(n["base_height_min"], "bounds.base_height_min", &c->base_height_min));
       VERTEBRA_RETURN_IF_ERROR(num(n["base_height_max"], "bounds.base_height_max", &c->base_height_max));
       VERTEBRA_RETURN_IF_ERROR(num(n["roll_max"], "bounds.roll_max", &c->roll_max));
@@ -219,7 +226,9 @@ Status LoadProblemFile(const std::string& path, ProblemConfig* c) {
       VERTEBRA_RETURN_IF_ERROR(num(n["swing_clearance"], "bounds.swing_clearance", &c->swing_clearance));
     }
     if (const YAML::Node n = root["costs"]) {
-      VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, n, "costs", {"force_smoothness", "base_smoothness", "acceleration_jump"}));
+      VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, n, "costs", {"force_smoothness", "base_smoothness", "acceleration_jump",
+                                                           "swing_smoothness"}));
+      VERTEBRA_RETURN_IF_ERROR(num(n["swing_smoothness"], "costs.swing_smoothness", &c->swing_smoothness));
       VERTEBRA_RETURN_IF_ERROR(num(n["acceleration_jump"], "costs.acceleration_jump", &c->acceleration_jump));
       VERTEBRA_RETURN_IF_ERROR(num(n["force_smoothness"], "costs.force_smoothness", &c->force_smoothness));
       VERTEBRA_RETURN_IF_ERROR(num(n["base_smoothness"], "costs.base_smoothness", &c->base_smoothness));

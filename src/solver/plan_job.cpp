@@ -63,9 +63,10 @@ nlohmann::json ProblemConfigToJson(const ProblemConfig& c) {
                          {"stance_force_pieces", c.stance_force_pieces}};
   j["bounds"] = {{"base_height_min", c.base_height_min}, {"base_height_max", c.base_height_max},
                  {"roll_max", c.roll_max}, {"pitch_max", c.pitch_max},
-                 {"foot_separation_min", c.foot_separation_min}, {"swing_clearance", c.swing_clearance}};
+                 {"foot_separation_min", c.foot_separation_min}, {"swing_clearance", c.swing_clearance},
+                 {"max_stance_slope", c.max_stance_slope}};
   j["costs"] = {{"force_smoothness", c.force_smoothness}, {"base_smoothness", c.base_smoothness},
-                {"acceleration_jump", c.acceleration_jump}};
+                {"acceleration_jump", c.acceleration_jump}, {"swing_smoothness", c.swing_smoothness}};
   j["solver"] = {{"tolerance", c.tolerance}, {"max_outer_iterations", c.max_outer_iterations},
                  {"max_inner_iterations", c.max_inner_iterations}, {"max_time", c.max_time},
                  {"threads", c.threads}, {"sparse_library", c.sparse_library}};

@@ -22,6 +22,7 @@ enum class ConstraintFamily : int {
   kRangeOfMotion,       // foot inside its box in the segment frame [m]
   kTerrainStance,       // stance foot on the terrain [m]
   kTerrainSwing,        // swing foot above the terrain [m]
+  kTerrainSlope,        // stance foot on ground no steeper than the bound [rad]
   kUnilateralForce,     // normal force >= 0 [N]
   kFriction,            // inside the friction pyramid [N]
   kMaxNormalForce,      // normal force <= max [N]

@@ -72,3 +72,21 @@ class AccelerationJumpCost final : public ceres::CostFunction {
 };
 
 }  // namespace vertebra
+
+namespace vertebra {
+
+// w * pdd / g for a swing foot at one time: keeps swing paths smooth between
+// the times their constraints are checked.
+class SwingFootAccelerationCost final : public ceres::CostFunction {
+ public:
+  SwingFootAccelerationCost(double weight, Trajectory* trajectory, int foot, double t);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  const ParameterList& parameters() const { return params_; }
+
+ private:
+  double k_;
+  ParameterList params_;
+  PhaseSample foot_;
+};
+
+}  // namespace vertebra

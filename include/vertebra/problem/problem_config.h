@@ -58,11 +58,13 @@ struct ProblemConfig {
   double pitch_max = 0.6;          // [rad]
   double foot_separation_min = 0.05;  // [m] front foot ahead of the hind foot, per side
   double swing_clearance = 0.0;    // [m] minimum swing-foot height above the terrain
+  double max_stance_slope = 0.6;   // [rad] steepest ground a stance foot may stand on
 
   // Costs (dimensionless weights; 0 disables).
   double force_smoothness = 1e-3;
   double base_smoothness = 1e-3;
-  double acceleration_jump = 1e-2;  // jump of base/torso accelerations at spline nodes
+  double acceleration_jump = 1e-2;
+  double swing_smoothness = 1e-2;   // swing-foot acceleration at sampled times  // jump of base/torso accelerations at spline nodes
   std::vector<ReferencePoint> reference;  // optional reference base path
   double reference_position_weight = 1.0;   // [1/m]
   double reference_orientation_weight = 0.5;  // [1/rad]

@@ -3,6 +3,9 @@
 //      c = (p_z - h(p_x, p_y)) / 0.01 m = 0, one row per stance phase.
 //  - TerrainSwingConstraint: a swing foot stays above the terrain at sampled
 //    times (not only at nodes),  c = (h(p_x, p_y) + clearance - p_z) / 0.01 m <= 0.
+//  - TerrainSlopeConstraint: a stance foot stands where the ground is no
+//    steeper than alpha_max (not on the walls of a gap or a step),
+//      c = (atan |grad h(p_x, p_y)| - alpha_max) / 0.1 rad <= 0.
 #pragma once
 
 #include "vertebra/problem/constraint.h"
@@ -20,6 +23,18 @@ class TerrainStanceConstraint final : public Constraint {
 
  private:
   const Terrain& terrain_;
+  PhaseSample foot_;
+};
+
+class TerrainSlopeConstraint final : public Constraint {
+ public:
+  static constexpr double kScale = 0.1;  // [rad]
+  TerrainSlopeConstraint(const Terrain& terrain, double max_slope, Trajectory* trajectory, int foot, double t);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  const Terrain& terrain_;
+  double max_slope_;
   PhaseSample foot_;
 };
 
