@@ -1,5 +1,7 @@
 #include "vertebra/solver/plan_io.h"
 
+#include "../common/atomic_file.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -289,22 +291,7 @@ Status WritePlanJson(const std::string& path, const Trajectory& trajectory, cons
       return InvalidArgument("refusing to write " + path + ": cannot serialize the plan: " + e.what());
     }
     text += '\n';
-    const std::string tmp = path + ".tmp";
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) return NotFound(path + ": cannot open " + tmp + " for writing");
-      out.write(text.data(), static_cast<std::streamsize>(text.size()));
-      out.close();
-      if (!out) {
-        std::remove(tmp.c_str());
-        return Internal(path + ": write to " + tmp + " failed");
-      }
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-      std::remove(tmp.c_str());
-      return Internal(path + ": cannot rename " + tmp + " into place");
-    }
-    return Status::Ok();
+    return internal::WriteFileAtomically(path, text);
   } catch (const std::exception& e) {
     return Internal(path + ": unexpected error while writing the plan: " + e.what());
   } catch (...) {

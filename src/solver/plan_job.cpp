@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "../common/atomic_file.h"
 #include "vertebra/solver/plan_io.h"
 #include "vertebra/solver/trajectory_csv.h"
 
@@ -161,11 +162,7 @@ Status WritePlanOutputs(const PlanJobResult& job, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return InvalidArgument("--out: cannot create directory '" + dir + "': " + ec.message());
-  {
-    std::ofstream out(dir + "/report.json");
-    if (!out) return InvalidArgument("--out: cannot write '" + dir + "/report.json'");
-    out << job.report.dump(2) << "\n";
-  }
+  VERTEBRA_RETURN_IF_ERROR(internal::WriteFileAtomically(dir + "/report.json", job.report.dump(2) + "\n"));
   if (!job.problem) return Status::Ok();
   const PlanningProblem& p = *job.problem;
   std::vector<std::string> torso_names;

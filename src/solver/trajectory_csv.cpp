@@ -1,5 +1,7 @@
 #include "vertebra/solver/trajectory_csv.h"
 
+#include "../common/atomic_file.h"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -107,9 +109,7 @@ Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
     // Rows k = 0 .. n-1 at k / rate, all < T by more than 1e-6 of a period, then T.
     const long n = std::max(1L, static_cast<long>(std::ceil(T * rate_hz - 1e-6)));
 
-    const std::string tmp = path + ".tmp";
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return NotFound(path + ": cannot open " + tmp + " for writing");
+    std::string out;
     std::string line;
     const std::vector<std::string> header = TrajectoryCsvHeader(torso_joint_names);
     for (size_t c = 0; c < header.size(); ++c) {
@@ -117,7 +117,7 @@ Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
       line += header[c];
     }
     line += '\n';
-    out << line;
+    out += line;
 
     TrajectorySample s;
     for (long k = 0; k <= n; ++k) {
@@ -147,18 +147,9 @@ Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
         line += s.contact[i] ? ",1" : ",0";
       }
       line += '\n';
-      out << line;
+      out += line;
     }
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      return Internal(path + ": write to " + tmp + " failed");
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-      std::remove(tmp.c_str());
-      return Internal(path + ": cannot rename " + tmp + " into place");
-    }
-    return Status::Ok();
+    return internal::WriteFileAtomically(path, out);
   } catch (const std::exception& e) {
     return Internal(path + ": unexpected error while writing the trajectory: " + e.what());
   } catch (...) {
