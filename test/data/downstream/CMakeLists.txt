@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.22)
+project(downstream CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(vertebra REQUIRED)
+add_executable(ds main.cpp)
+target_link_libraries(ds PRIVATE vertebra::vertebra)
