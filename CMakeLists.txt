@@ -85,7 +85,7 @@ if(VERTEBRA_HAVE_SERVICE)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${VERTEBRA_GENERATED_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(vertebra_service PUBLIC fastrtps fastcdr)
+  target_link_libraries(vertebra_service PUBLIC vertebra fastrtps fastcdr PRIVATE yaml-cpp)
   target_compile_definitions(vertebra_service PRIVATE
     VERTEBRA_SOURCE_CONFIG_DIR="${VERTEBRA_SOURCE_CONFIG_DIR}"
     VERTEBRA_INSTALL_CONFIG_DIR="${VERTEBRA_INSTALL_CONFIG_DIR}")
@@ -96,6 +96,15 @@ if(VERTEBRA_HAVE_SERVICE)
   add_executable(vertebra-echo-server tools/service/vertebra-echo-server.cpp)
   target_link_libraries(vertebra-echo-server PRIVATE vertebra_service CLI11::CLI11)
   install(TARGETS vertebra-echo-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+  # The planner server and client (tools/service/, not tools/vertebra-*.cpp:
+  # those are core tools that do not link the service library).
+  foreach(tool vertebra-server vertebra-client)
+    add_executable(${tool} tools/service/${tool}.cpp)
+    target_link_libraries(${tool} PRIVATE vertebra_service vertebra CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json)
+    target_compile_options(${tool} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+    install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endforeach()
 endif()
 
 # ---------------------------------------------------------------------- tools

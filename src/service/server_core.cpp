@@ -1,7 +1,9 @@
 // ServiceServer implementation. Threads:
 //  - DDS listener threads only record events (request data available, reply
 //    reader matched) and notify; they never run user code.
-//  - the dispatch thread takes requests, runs the handler, writes replies;
+//  - the dispatch thread takes requests and runs the handler; a synchronous
+//    handler's reply is written there, an asynchronous handler's reply
+//    (PendingReply) from whichever thread completes it;
 //  - the announcement thread publishes a ServerAnnouncement_ every period.
 #include "vertebra/service/detail/server_core.h"
 
@@ -14,23 +16,67 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <set>
+#include <shared_mutex>
 #include <thread>
 
 #include "dds_util.h"
 #include "vertebra/idl/ServiceCommonPubSubTypes.h"
 
 namespace vertebra::service::detail {
+
+class ServerCoreImpl;
+
+// Shared by every PendingReply of one server; detached (core = nullptr) when
+// the server shuts down, so that late replies do nothing.
+struct ReplyChannel {
+  std::shared_mutex mu;
+  ServerCoreImpl* core = nullptr;
+};
+
+class ReplyState {
+ public:
+  ReplyState(std::shared_ptr<ReplyChannel> channel, std::string client_id, std::string reply_reader,
+             eprosima::fastrtps::rtps::SampleIdentity id)
+      : channel_(std::move(channel)), client_id_(std::move(client_id)), reply_reader_(std::move(reply_reader)),
+        id_(id) {}
+  ~ReplyState();
+  ReplyState(const ReplyState&) = delete;
+  ReplyState& operator=(const ReplyState&) = delete;
+
+  bool Send(const Status& status, void* response);
+  bool sent() const { return claimed_.load(); }
+  const std::string& client_id() const { return client_id_; }
+
+ private:
+  std::shared_ptr<ReplyChannel> channel_;
+  const std::string client_id_, reply_reader_;
+  const eprosima::fastrtps::rtps::SampleIdentity id_;
+  std::atomic<bool> claimed_{false};
+};
+
+bool PendingReply::Send(const Status& status, void* response) const {
+  return state_ != nullptr && state_->Send(status, response);
+}
+bool PendingReply::sent() const { return state_ != nullptr && state_->sent(); }
+const std::string& PendingReply::client_id() const {
+  static const std::string kEmpty;
+  return state_ != nullptr ? state_->client_id() : kEmpty;
+}
+
 namespace {
 
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 using Clock = std::chrono::steady_clock;
 
+}  // namespace
+
 class ServerCoreImpl final : public ServerCore {
  public:
-  ServerCoreImpl(std::shared_ptr<Node> node, ServiceTypeOps ops, ServerOptions options, Handler handler)
+  ServerCoreImpl(std::shared_ptr<Node> node, ServiceTypeOps ops, ServerOptions options, AsyncHandler handler)
       : node_(std::move(node)), ops_(std::move(ops)), options_(std::move(options)), handler_(std::move(handler)),
         instance_(node_->guid_prefix() + "/" + options_.server_name), request_listener_(this),
         reply_listener_(this) {}
@@ -38,6 +84,13 @@ class ServerCoreImpl final : public ServerCore {
   ~ServerCoreImpl() override { Shutdown(); }
 
   Status Start();
+
+  // Writes one reply (any thread). Needs the channel's shared lock.
+  bool WriteReply(const std::string& client_id, const std::string& reply_reader,
+                  const eprosima::fastrtps::rtps::SampleIdentity& id, const Status& status, void* response);
+  // A fresh response sample (for replies the handler never filled); delete with DeleteResponse.
+  void* NewResponse() { return ops_.response_type.create_data(); }
+  void DeleteResponse(void* p) { ops_.response_type.delete_data(p); }
 
   const std::string& name() const override { return options_.server_name; }
   const std::string& instance() const override { return instance_; }
@@ -91,8 +144,9 @@ class ServerCoreImpl final : public ServerCore {
   std::shared_ptr<Node> node_;
   ServiceTypeOps ops_;  // TypeSupport::create_data is non-const
   const ServerOptions options_;
-  const Handler handler_;
+  const AsyncHandler handler_;
   const std::string instance_;
+  std::shared_ptr<ReplyChannel> channel_ = std::make_shared<ReplyChannel>();
   bool name_claimed_ = false;
 
   RequestListener request_listener_;
@@ -102,8 +156,7 @@ class ServerCoreImpl final : public ServerCore {
   dds::DataWriter* reply_writer_ = nullptr;
   dds::DataWriter* announce_writer_ = nullptr;
   std::string request_reader_guid_, reply_writer_guid_;
-  void* request_ = nullptr;   // sample buffers of the generated types, reused
-  void* response_ = nullptr;
+  void* request_ = nullptr;   // sample buffer of the generated type, reused
 
   mutable std::mutex mu_;
   std::condition_variable cv_;
@@ -139,8 +192,7 @@ Status ServerCoreImpl::Start() {
                                                          dds::StatusMask::publication_matched());
   announce_writer_ = node_->publisher()->create_datawriter(*announce_topic, AnnouncementWriterQos());
   request_ = ops_.request_type.create_data();
-  response_ = ops_.response_type.create_data();
-  if (reply_writer_ == nullptr || announce_writer_ == nullptr || request_ == nullptr || response_ == nullptr) {
+  if (reply_writer_ == nullptr || announce_writer_ == nullptr || request_ == nullptr) {
     return Internal("could not create the reply or announcement writer of service '" + ops_.service_name + "'");
   }
   request_reader_ = node_->subscriber()->create_datareader(request_description, ServiceReaderQos(),
@@ -150,6 +202,10 @@ Status ServerCoreImpl::Start() {
   }
   request_reader_guid_ = ToString(request_reader_->guid());
   reply_writer_guid_ = ToString(reply_writer_->guid());
+  {
+    std::unique_lock<std::shared_mutex> lock(channel_->mu);
+    channel_->core = this;
+  }
   dispatch_thread_ = std::thread([this] { DispatchLoop(); });
   announce_thread_ = std::thread([this] { AnnounceLoop(); });
   return Status::Ok();
@@ -182,26 +238,37 @@ void ServerCoreImpl::HandleOne(const dds::SampleInfo& info) {
     ++stats_.requests_ignored;
     return;
   }
-  Status status;
+  PendingReply reply(std::make_shared<ReplyState>(channel_, request_header.client_id(),
+                                                  request_header.reply_reader(), info.sample_identity));
+  Status thrown;
   try {
-    status = handler_(request_, response_);
+    handler_(request_, reply);
   } catch (const std::exception& e) {
-    status = Internal(std::string("handler threw: ") + e.what());
+    thrown = Internal(std::string("handler threw: ") + e.what());
   } catch (...) {
-    status = Internal("handler threw a non-standard exception");
+    thrown = Internal("handler threw a non-standard exception");
   }
-  ReplyHeader& reply_header = ops_.reply_header(response_);
-  reply_header.client_id(request_header.client_id());
+  if (!thrown.ok() && !reply.sent()) {
+    void* response = NewResponse();
+    reply.Send(thrown, response);
+    DeleteResponse(response);
+  }
+}
+
+bool ServerCoreImpl::WriteReply(const std::string& client_id, const std::string& reply_reader,
+                                const eprosima::fastrtps::rtps::SampleIdentity& id, const Status& status,
+                                void* response) {
+  ReplyHeader& reply_header = ops_.reply_header(response);
+  reply_header.client_id(client_id);
   reply_header.server_name(options_.server_name);
   reply_header.server_instance(instance_);
   reply_header.status(static_cast<int32_t>(status.code()));
   reply_header.error(status.message());
-
   bool sent = false;
-  if (WaitForReplyReader(request_header.reply_reader())) {
+  if (WaitForReplyReader(reply_reader)) {
     eprosima::fastrtps::rtps::WriteParams params;
-    params.related_sample_identity(info.sample_identity);
-    sent = reply_writer_->write(response_, params);
+    params.related_sample_identity(id);
+    sent = reply_writer_->write(response, params);
   }
   std::lock_guard<std::mutex> lock(mu_);
   if (!status.ok()) ++stats_.handler_errors;
@@ -210,6 +277,7 @@ void ServerCoreImpl::HandleOne(const dds::SampleInfo& info) {
   } else {
     ++stats_.replies_unsent;
   }
+  return sent;
 }
 
 // Discovery is asymmetric: the client saw our request reader, but our reply
@@ -254,6 +322,11 @@ void ServerCoreImpl::Shutdown() {
   cv_.notify_all();
   if (dispatch_thread_.joinable()) dispatch_thread_.join();
   if (announce_thread_.joinable()) announce_thread_.join();
+  {
+    // Waits for replies being written (they return promptly: stop_ is set).
+    std::unique_lock<std::shared_mutex> lock(channel_->mu);
+    channel_->core = nullptr;
+  }
   // Period 0 withdraws this instance: clients forget it at once.
   if (announce_writer_ != nullptr && !request_reader_guid_.empty()) {
     Announce(0);
@@ -270,14 +343,36 @@ void ServerCoreImpl::Shutdown() {
   if (announce_writer_ != nullptr) node_->publisher()->delete_datawriter(announce_writer_);
   node_->DeleteFilteredTopic(request_filter_);
   if (request_ != nullptr) ops_.request_type.delete_data(request_);
-  if (response_ != nullptr) ops_.response_type.delete_data(response_);
   if (name_claimed_) node_->ReleaseServerName(options_.server_name);
 }
 
-}  // namespace
+ReplyState::~ReplyState() {
+  if (claimed_.load()) return;
+  try {
+    std::shared_lock<std::shared_mutex> lock(channel_->mu);
+    if (channel_->core == nullptr) return;
+    void* response = channel_->core->NewResponse();
+    if (response == nullptr) return;
+    claimed_ = true;
+    channel_->core->WriteReply(client_id_, reply_reader_, id_,
+                               Internal("the server dropped the request without answering it"), response);
+    channel_->core->DeleteResponse(response);
+  } catch (...) {
+  }
+}
 
-Result<std::unique_ptr<ServerCore>> ServerCore::Create(std::shared_ptr<Node> node, ServiceTypeOps ops,
-                                                       ServerOptions options, Handler handler) {
+bool ReplyState::Send(const Status& status, void* response) {
+  if (response == nullptr || claimed_.exchange(true)) return false;
+  try {
+    std::shared_lock<std::shared_mutex> lock(channel_->mu);
+    return channel_->core != nullptr && channel_->core->WriteReply(client_id_, reply_reader_, id_, status, response);
+  } catch (...) {
+    return false;
+  }
+}
+
+Result<std::unique_ptr<ServerCore>> ServerCore::CreateAsync(std::shared_ptr<Node> node, ServiceTypeOps ops,
+                                                            ServerOptions options, AsyncHandler handler) {
   if (node == nullptr) return InvalidArgument("ServiceServer: node is null");
   if (!handler) return InvalidArgument("ServiceServer: handler is empty");
   VERTEBRA_RETURN_IF_ERROR(ValidateServerName(options.server_name).WithContext("ServerOptions.server_name"));
@@ -289,6 +384,28 @@ Result<std::unique_ptr<ServerCore>> ServerCore::Create(std::shared_ptr<Node> nod
                                                  std::move(handler));
   VERTEBRA_RETURN_IF_ERROR(server->Start().WithContext("ServiceServer '" + server->name() + "'"));
   return std::unique_ptr<ServerCore>(std::move(server));
+}
+
+Result<std::unique_ptr<ServerCore>> ServerCore::Create(std::shared_ptr<Node> node, ServiceTypeOps ops,
+                                                       ServerOptions options, Handler handler) {
+  if (!handler) return InvalidArgument("ServiceServer: handler is empty");
+  // A synchronous handler is an asynchronous one that always answers at once,
+  // into a response buffer reused by the (single) dispatch thread.
+  auto buffer = std::shared_ptr<void>(ops.response_type.create_data(),
+                                      [type = ops.response_type](void* p) mutable { type.delete_data(p); });
+  if (buffer == nullptr) return Internal("ServiceServer: could not create a response sample");
+  AsyncHandler async = [handler = std::move(handler), buffer](const void* request, PendingReply reply) {
+    Status status;
+    try {
+      status = handler(request, buffer.get());
+    } catch (const std::exception& e) {
+      status = Internal(std::string("handler threw: ") + e.what());
+    } catch (...) {
+      status = Internal("handler threw a non-standard exception");
+    }
+    reply.Send(status, buffer.get());
+  };
+  return CreateAsync(std::move(node), std::move(ops), std::move(options), std::move(async));
 }
 
 }  // namespace vertebra::service::detail

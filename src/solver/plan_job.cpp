@@ -55,6 +55,18 @@ nlohmann::json ProblemConfigToJson(const ProblemConfig& c) {
   nlohmann::json terrain = {{"name", c.terrain}};
   for (const auto& [k, v] : c.terrain_params.values) terrain[k] = v;
   if (!c.terrain_params.file.empty()) terrain["file"] = c.terrain_params.file;
+  if (const auto& g = c.terrain_params.grid) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int j = 0; j < g->rows; ++j) {
+      nlohmann::json row = nlohmann::json::array();
+      for (int i = 0; i < g->cols; ++i) {
+        const std::size_t k = static_cast<std::size_t>(j) * g->cols + i;
+        row.push_back(k < g->heights.size() ? g->heights[k] : 0.0);
+      }
+      rows.push_back(row);
+    }
+    terrain["grid"] = {{"origin", {g->origin_x, g->origin_y}}, {"resolution", g->resolution}, {"heights", rows}};
+  }
   j["terrain"] = terrain;
   if (c.friction_coefficient) j["friction_coefficient"] = *c.friction_coefficient;
   j["discretization"] = {{"base_node_dt", c.base_node_dt}, {"dynamics_dt", c.dynamics_dt},

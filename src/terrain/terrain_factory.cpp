@@ -74,6 +74,8 @@ Result<std::unique_ptr<Terrain>> MakeTerrain(const std::string& name, const Terr
   std::optional<double> mu;
   if (name != "height_map" && !params.file.empty())
     return InvalidArgument("terrain '" + name + "': field 'file' is only accepted by height_map");
+  if (name != "height_map" && params.grid)
+    return InvalidArgument("terrain '" + name + "': an inline height map is only accepted by height_map");
   if (name == "flat") {
     FlatTerrain::Params p;
     VERTEBRA_RETURN_IF_ERROR(ApplyFields(name, params, {{"height", &p.height, Any, "a number"}}, &mu));
@@ -145,6 +147,15 @@ Result<std::unique_ptr<Terrain>> MakeTerrain(const std::string& name, const Terr
   }
   if (name == "height_map") {
     VERTEBRA_RETURN_IF_ERROR(ApplyFields(name, params, {}, &mu));
+    if (params.grid && !params.file.empty())
+      return InvalidArgument("terrain 'height_map': give either field 'file' or an inline grid, not both");
+    if (params.grid) {
+      const HeightMapGrid& g = *params.grid;
+      Result<std::unique_ptr<HeightMapTerrain>> map =
+          HeightMapTerrain::Create(g.origin_x, g.origin_y, g.resolution, g.rows, g.cols, g.heights);
+      if (!map.ok()) return map.status().WithContext("terrain 'height_map'");
+      return Finish(std::move(map).value(), mu);
+    }
     if (params.file.empty())
       return InvalidArgument("terrain 'height_map': field 'file' is missing, expected a YAML height map path");
     Result<std::unique_ptr<HeightMapTerrain>> map = HeightMapTerrain::LoadFile(params.file);

@@ -11,6 +11,11 @@
 // the response body; the server fills the reply header (client id, server
 // name, status = the handler's Status, error message). A handler that throws
 // produces a kInternal reply; nothing escapes into DDS.
+//
+// CreateAsync takes a handler that gets a Responder instead of filling the
+// response in place: it may answer at once or hand the Responder to another
+// thread (a worker pool) and answer later. Requests keep being taken while
+// earlier ones are pending. A Responder dropped unanswered sends kInternal.
 #pragma once
 
 #include <memory>
@@ -20,6 +25,26 @@
 
 namespace vertebra::service {
 
+// The right to answer one request (copyable; the first Reply wins).
+template <typename Service>
+class Responder {
+ public:
+  using Response = typename Service::Response;
+  Responder() = default;
+  explicit Responder(detail::PendingReply reply) : reply_(std::move(reply)) {}
+  // Sends `response` with its header filled from `status` (any thread). False
+  // if already answered, the server is gone, or the client is unreachable.
+  bool Reply(const Status& status, Response response = Response()) const {
+    return reply_.Send(status, &response);
+  }
+  bool answered() const { return reply_.sent(); }
+  bool valid() const { return reply_.valid(); }
+  const std::string& client_id() const { return reply_.client_id(); }
+
+ private:
+  detail::PendingReply reply_;
+};
+
 template <typename Service>
 class ServiceServer {
  public:
@@ -27,6 +52,20 @@ class ServiceServer {
   using Response = typename Service::Response;
   // `response` starts value-initialized; its header is overwritten after the call.
   using Handler = std::function<Status(const Request& request, Response& response)>;
+  // `request` is valid only during the call: copy what a later reply needs.
+  using AsyncHandler = std::function<void(const Request& request, Responder<Service> responder)>;
+
+  static Result<std::unique_ptr<ServiceServer>> CreateAsync(std::shared_ptr<Node> node, ServerOptions options,
+                                                            AsyncHandler handler) {
+    if (!handler) return InvalidArgument("ServiceServer: handler is empty");
+    auto erased = [handler = std::move(handler)](const void* request, detail::PendingReply reply) {
+      handler(*static_cast<const Request*>(request), Responder<Service>(std::move(reply)));
+    };
+    auto core = detail::ServerCore::CreateAsync(std::move(node), MakeServiceTypeOps<Service>(),
+                                                std::move(options), std::move(erased));
+    if (!core.ok()) return core.status();
+    return std::unique_ptr<ServiceServer>(new ServiceServer(std::move(core).value()));
+  }
 
   // Starts serving: announces itself and answers requests addressed to
   // options.server_name (or resolved from "any" by clients).

@@ -45,6 +45,8 @@ class HeightMapTerrain final : public Terrain {
   int rows() const { return rows_; }
   int cols() const { return cols_; }
   double resolution() const { return res_; }
+  double origin_x() const { return x0_; }
+  double origin_y() const { return y0_; }
   double sample(int i, int j) const { return f_[Index(i, j)]; }  // heights[j][i] [m]
 
  private:

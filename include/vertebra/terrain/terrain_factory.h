@@ -23,9 +23,20 @@
 
 namespace vertebra {
 
+// A height map given inline instead of by file (layout as HeightMapTerrain::Create:
+// heights[j * cols + i] is the sample at x = origin_x + i * resolution,
+// y = origin_y + j * resolution). Used by the DDS service, which never reads
+// files named by a request.
+struct HeightMapGrid {
+  double origin_x = 0.0, origin_y = 0.0, resolution = 0.0;
+  int rows = 0, cols = 0;
+  std::vector<double> heights;
+};
+
 struct TerrainParams {
   std::map<std::string, double> values;  // field name -> value; missing fields keep defaults
   std::string file;                      // height map path (height_map only), as given
+  std::shared_ptr<const HeightMapGrid> grid;  // inline height map (height_map only; instead of file)
 };
 
 Result<std::unique_ptr<Terrain>> MakeTerrain(const std::string& name,

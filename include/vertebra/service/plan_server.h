@@ -1,0 +1,76 @@
+// PlanServer: serves vertebra/plan and vertebra/cancel on a Node and
+// publishes rt/vertebra/plan_progress (used by tools/service/vertebra-server).
+//
+// Threads and flow:
+//  - the Plan ServiceServer's dispatch thread validates each request
+//    (PlanRequestToConfig plus the server's robots) and answers bad ones at
+//    once (code 2, naming the field); a valid one goes into a bounded queue,
+//    or is answered "busy" (code 5) when the queue is full or the server is
+//    shutting down. The reply is sent later through the request's Responder.
+//  - `workers` worker threads take queued requests and run RunPlanJob with a
+//    cancel flag and a progress callback, then reply (plan.json,
+//    report.json, trajectory.csv as vertebra-solve writes them).
+//  - a watchdog sets the cancel flag of a running request at its deadline
+//    (the reply is code 4 with the best iterate) and answers queued requests
+//    whose deadline passed (code 4, no plan).
+//  - the Cancel ServiceServer (synchronous) removes a queued request
+//    (answered code 6) or sets a running one's cancel flag.
+// Shutdown() stops accepting, cancels everything, waits for every reply.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vertebra/service/node.h"
+
+namespace vertebra::service {
+
+struct PlanServerConfig {
+  std::string name = "vertebra";        // server name on the domain (ValidateServerName)
+  int domain = 0;
+  std::vector<std::string> robots = {"spot_articulated", "spot_rigid"};  // robot ids to load
+  int workers = 0;                      // solver worker threads; 0: number of cores
+  int queue_capacity = 16;              // requests waiting for a worker; more are "busy"
+  double default_deadline_s = 300.0;    // deadline of a request that gives 0
+  int threads_per_job = 1;              // solver threads of a job; caps options.threads (0 -> this)
+  int announce_ms = 200;
+  std::string profiles_file;            // Fast DDS XML profiles; empty: DefaultProfilesFile()
+  std::string participant_profile = "vertebra_loopback";
+
+  Status Validate() const;
+  // YAML keys: the member names above. Errors name the file and the key.
+  static Result<PlanServerConfig> LoadYaml(const std::string& path);
+};
+
+struct PlanServerStats {
+  uint64_t received = 0, bad_requests = 0, busy = 0, solved = 0, cancelled = 0, deadlines = 0;
+};
+
+class PlanServer {
+ public:
+  using Log = std::function<void(const std::string& line)>;
+  // Loads the robots and starts serving on `node`. `log` gets one line per request.
+  static Result<std::unique_ptr<PlanServer>> Create(std::shared_ptr<Node> node, const PlanServerConfig& config,
+                                                    Log log = nullptr);
+  ~PlanServer();  // Shutdown()
+  PlanServer(const PlanServer&) = delete;
+  PlanServer& operator=(const PlanServer&) = delete;
+
+  // Stops accepting (new requests get code 5), answers queued requests with
+  // code 6, cancels running solves (code 6 with their best iterate), waits
+  // for every reply, and stops serving. Idempotent.
+  void Shutdown();
+
+  const std::string& instance() const;
+  PlanServerStats stats() const;
+
+  class Impl;
+
+ private:
+  explicit PlanServer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vertebra::service

@@ -1,0 +1,574 @@
+#include "vertebra/service/plan_server.h"
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "vertebra/model/robot_model.h"
+#include "vertebra/service/plan_service.h"
+#include "vertebra/solver/plan_job.h"
+
+namespace vertebra::service {
+
+namespace dds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+Status PlanServerConfig::Validate() const {
+  VERTEBRA_RETURN_IF_ERROR(ValidateServerName(name).WithContext("name"));
+  if (domain < 0 || domain > 232) return InvalidArgument("domain: " + std::to_string(domain) + " is outside 0..232");
+  if (robots.empty()) return InvalidArgument("robots: must name at least one robot");
+  if (workers < 0 || workers > 256) return InvalidArgument("workers: must be in 0..256");
+  if (queue_capacity < 0 || queue_capacity > 100000) return InvalidArgument("queue_capacity: must be in 0..100000");
+  if (!std::isfinite(default_deadline_s) || default_deadline_s <= 0 || default_deadline_s > kMaxDeadlineS)
+    return InvalidArgument("default_deadline_s: must be in (0, 3600]");
+  if (threads_per_job < 1 || threads_per_job > 256) return InvalidArgument("threads_per_job: must be in 1..256");
+  if (announce_ms < 10 || announce_ms > 10000) return InvalidArgument("announce_ms: must be in 10..10000");
+  return Status::Ok();
+}
+
+Result<PlanServerConfig> PlanServerConfig::LoadYaml(const std::string& path) {
+  PlanServerConfig c;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    return NotFound(path + ": cannot be opened");
+  } catch (const YAML::Exception& e) {
+    return InvalidArgument(path + ": not valid YAML: " + e.what());
+  }
+  if (!root.IsMap()) return InvalidArgument(path + ": expected a mapping at the top level");
+  const std::set<std::string> known = {"name", "domain", "robots", "workers", "queue_capacity", "default_deadline_s",
+                                       "threads_per_job", "announce_ms", "profiles_file", "participant_profile"};
+  std::string key;
+  try {
+    for (const auto& kv : root) {
+      key = kv.first.as<std::string>();
+      if (!known.count(key)) return InvalidArgument(path + ": unknown key '" + key + "'");
+      const YAML::Node& v = kv.second;
+      if (key == "name") c.name = v.as<std::string>();
+      if (key == "domain") c.domain = v.as<int>();
+      if (key == "robots") c.robots = v.as<std::vector<std::string>>();
+      if (key == "workers") c.workers = v.as<int>();
+      if (key == "queue_capacity") c.queue_capacity = v.as<int>();
+      if (key == "default_deadline_s") c.default_deadline_s = v.as<double>();
+      if (key == "threads_per_job") c.threads_per_job = v.as<int>();
+      if (key == "announce_ms") c.announce_ms = v.as<int>();
+      if (key == "profiles_file") {
+        c.profiles_file = v.as<std::string>();
+        if (!c.profiles_file.empty() && c.profiles_file[0] != '/')
+          c.profiles_file = (std::filesystem::path(path).parent_path() / c.profiles_file).string();
+      }
+      if (key == "participant_profile") c.participant_profile = v.as<std::string>();
+    }
+  } catch (const YAML::Exception& e) {
+    return InvalidArgument(path + ": key '" + key + "': " + e.what());
+  }
+  Status valid = c.Validate();
+  if (!valid.ok()) return valid.WithContext(path);
+  return c;
+}
+
+namespace {
+
+enum class CancelReason : int { kNone = 0, kUser = 1, kDeadline = 2, kShutdown = 3 };
+
+struct Job {
+  std::string key, client_id, request_id;
+  ProblemConfig config;
+  RobotModelPtr model;
+  Responder<PlanService> responder;
+  std::atomic<bool> cancel{false};
+  std::atomic<int> reason{0};
+  Clock::time_point received, deadline, started;
+  double deadline_s = 0;
+  bool running = false;  // guarded by Impl::mu_
+};
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+std::string Fixed(double v, int digits = 3) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(digits) << v;
+  return os.str();
+}
+
+StatusCode HeaderCode(int32_t code) {
+  switch (code) {
+    case kPlanInternal: return StatusCode::kInternal;
+    case kPlanBadRequest: return StatusCode::kInvalidArgument;
+    case kPlanBusy: return StatusCode::kUnavailable;
+    default: return StatusCode::kOk;
+  }
+}
+
+}  // namespace
+
+class PlanServer::Impl {
+ public:
+  Impl(std::shared_ptr<Node> node, PlanServerConfig config, Log log)
+      : node_(std::move(node)), config_(std::move(config)), log_(std::move(log)) {}
+  ~Impl() { Shutdown(); }
+
+  Status Start();
+  void Shutdown();
+  const std::string& instance() const { return instance_; }
+  PlanServerStats stats() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return stats_;
+  }
+
+ private:
+  void OnPlan(const PlanService::Request& request, Responder<PlanService> responder);
+  Status OnCancel(const CancelService::Request& request, CancelService::Response& response);
+  void WorkerLoop();
+  void WatchdogLoop();
+  void RunJob(const std::shared_ptr<Job>& job);
+  void Reply(const std::shared_ptr<Job>& job, PlanService::Response response);
+  void ReplyNow(const Responder<PlanService>& responder, const std::string& client_id, const std::string& request_id,
+                int32_t code, const std::string& field, const std::string& message, Clock::time_point received);
+  void Publish(const Job& job, uint32_t state, const OuterIteration* it) noexcept;
+  void LogLine(const std::string& line) noexcept {
+    try {
+      if (log_) log_(line);
+    } catch (...) {
+    }
+  }
+
+  std::shared_ptr<Node> node_;
+  const PlanServerConfig config_;
+  const Log log_;
+  std::map<std::string, RobotModelPtr> models_;
+  std::string robot_list_;
+  std::string instance_;
+  std::unique_ptr<ServiceServer<PlanService>> plan_server_;
+  std::unique_ptr<ServiceServer<CancelService>> cancel_server_;
+  dds::DataWriter* progress_writer_ = nullptr;
+  std::mutex progress_mu_;
+
+  mutable std::mutex mu_;
+  std::condition_variable cv_;        // workers: queue or stop
+  std::condition_variable watch_cv_;  // watchdog
+  bool accepting_ = false, stop_workers_ = false, stop_watchdog_ = false, shut_down_ = false;
+  std::deque<std::shared_ptr<Job>> queue_;
+  std::map<std::string, std::shared_ptr<Job>> active_;  // queued or running, by key
+  std::vector<std::thread> workers_;
+  std::thread watchdog_;
+  std::atomic<uint64_t> next_id_{0};
+  PlanServerStats stats_;
+};
+
+Status PlanServer::Impl::Start() {
+  for (const std::string& id : config_.robots) {
+    auto model = LoadRobot(id);
+    if (!model.ok()) return model.status().WithContext("robots: '" + id + "'");
+    models_[id] = *model;
+  }
+  for (const auto& m : models_) robot_list_ += (robot_list_.empty() ? "" : ", ") + m.first;
+
+  {
+    PlanProgress probe;  // registers the TypeObject (content filters of clients)
+    (void)probe;
+  }
+  auto topic = node_->GetOrCreateTopic(kPlanProgressTopic, dds::TypeSupport(new msg::dds_::PlanProgress_PubSubType()));
+  if (!topic.ok()) return topic.status();
+  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 50000000);
+  qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 32;
+  progress_writer_ = node_->publisher()->create_datawriter(*topic, qos);
+  if (progress_writer_ == nullptr) return Internal("could not create the progress writer");
+
+  const int workers = config_.workers > 0 ? config_.workers
+                                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    accepting_ = true;
+  }
+  for (int i = 0; i < workers; ++i) workers_.emplace_back([this] { WorkerLoop(); });
+  watchdog_ = std::thread([this] { WatchdogLoop(); });
+
+  ServerOptions options;
+  options.server_name = config_.name;
+  options.announce_period = std::chrono::milliseconds(config_.announce_ms);
+  auto cancel = ServiceServer<CancelService>::Create(
+      node_, options, [this](const CancelService::Request& rq, CancelService::Response& rs) { return OnCancel(rq, rs); });
+  if (!cancel.ok()) return cancel.status();
+  cancel_server_ = std::move(cancel).value();
+  auto plan = ServiceServer<PlanService>::CreateAsync(
+      node_, options, [this](const PlanService::Request& rq, Responder<PlanService> r) { OnPlan(rq, std::move(r)); });
+  if (!plan.ok()) return plan.status();
+  plan_server_ = std::move(plan).value();
+  instance_ = plan_server_->instance();
+  LogLine("serving '" + config_.name + "' (" + instance_ + ") on domain " + std::to_string(node_->domain_id()) +
+          ": robots " + robot_list_ + "; " + std::to_string(workers) + " workers, queue " +
+          std::to_string(config_.queue_capacity) + ", " + std::to_string(config_.threads_per_job) +
+          " solver thread(s) per job");
+  return Status::Ok();
+}
+
+void PlanServer::Impl::Publish(const Job& job, uint32_t state, const OuterIteration* it) noexcept {
+  try {
+    PlanProgress p;
+    p.client_id(job.client_id);
+    p.request_id(job.request_id);
+    p.server_name(config_.name);
+    p.state(state);
+    if (it != nullptr) {
+      p.outer_iteration(static_cast<uint32_t>(it->outer));
+      p.inner_iterations(static_cast<uint32_t>(it->inner_iterations));
+      p.cost(it->cost);
+      p.worst_violation(it->violations.Worst());
+    }
+    p.elapsed_s(Seconds(Clock::now() - job.received));
+    std::lock_guard<std::mutex> lock(progress_mu_);
+    if (progress_writer_ != nullptr) progress_writer_->write(&p);
+  } catch (...) {
+  }
+}
+
+void PlanServer::Impl::ReplyNow(const Responder<PlanService>& responder, const std::string& client_id,
+                                const std::string& request_id, int32_t code, const std::string& field,
+                                const std::string& message, Clock::time_point received) {
+  PlanService::Response r;
+  r.request_id(request_id);
+  r.code(code);
+  r.error_field(field);
+  r.message(message);
+  responder.Reply(Status(HeaderCode(code), HeaderCode(code) == StatusCode::kOk ? "" : message), std::move(r));
+  LogLine("request " + client_id + " " + request_id + " kind=plan status=" + std::to_string(code) + " (" +
+          PlanCodeName(code) + ") time=" + Fixed(Seconds(Clock::now() - received)) + "s" +
+          (message.empty() ? "" : ": " + message));
+}
+
+void PlanServer::Impl::OnPlan(const PlanService::Request& request, Responder<PlanService> responder) {
+  const auto received = Clock::now();
+  const std::string& client_id = request.header().client_id();
+  std::string request_id = request.request_id();
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++stats_.received;
+  }
+  std::string field;
+  auto config = PlanRequestToConfig(request, &field);
+  if (!config.ok()) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      ++stats_.bad_requests;
+    }
+    return ReplyNow(responder, client_id, request_id, kPlanBadRequest, field, config.status().message(), received);
+  }
+  auto model = models_.find(config->robot);
+  if (model == models_.end()) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      ++stats_.bad_requests;
+    }
+    return ReplyNow(responder, client_id, request_id, kPlanBadRequest, "robot",
+                    "field 'robot': '" + config->robot + "' is not loaded by server '" + config_.name +
+                        "' (loaded: " + robot_list_ + ")",
+                    received);
+  }
+  if (config->threads <= 0 || config->threads > config_.threads_per_job) config->threads = config_.threads_per_job;
+  if (request_id.empty()) request_id = "server-" + std::to_string(next_id_++);
+
+  auto job = std::make_shared<Job>();
+  job->client_id = client_id;
+  job->request_id = request_id;
+  job->key = client_id + "\n" + request_id;
+  job->config = std::move(config).value();
+  job->model = model->second;
+  job->responder = responder;
+  job->received = received;
+  job->deadline_s = request.deadline_s() > 0 ? request.deadline_s() : config_.default_deadline_s;
+  job->deadline = received + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(job->deadline_s));
+
+  int32_t refuse = kPlanOk;
+  std::string why;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!accepting_) {
+      refuse = kPlanBusy;
+      why = "server '" + config_.name + "' is shutting down";
+    } else if (active_.count(job->key)) {
+      refuse = kPlanBadRequest;
+      why = "field 'request_id': '" + request_id + "' is already queued or running for this client";
+    } else if (queue_.size() >= static_cast<size_t>(config_.queue_capacity)) {
+      refuse = kPlanBusy;
+      why = "server '" + config_.name + "' is busy: " + std::to_string(queue_.size()) + " requests queued (capacity " +
+            std::to_string(config_.queue_capacity) + ")";
+    }
+    if (refuse == kPlanBusy) ++stats_.busy;
+    if (refuse == kPlanBadRequest) ++stats_.bad_requests;
+    if (refuse == kPlanOk) {
+      queue_.push_back(job);
+      active_[job->key] = job;
+    }
+  }
+  if (refuse != kPlanOk) {
+    return ReplyNow(responder, client_id, request_id, refuse, refuse == kPlanBadRequest ? "request_id" : "", why,
+                    received);
+  }
+  Publish(*job, kPlanQueued, nullptr);
+  cv_.notify_one();
+  watch_cv_.notify_all();
+}
+
+Status PlanServer::Impl::OnCancel(const CancelService::Request& request, CancelService::Response& response) {
+  const auto received = Clock::now();
+  if (request.request_id().empty() || request.request_id().size() > kMaxIdLength)
+    return InvalidArgument("field 'request_id': must have 1.." + std::to_string(kMaxIdLength) + " characters");
+  std::vector<std::shared_ptr<Job>> dequeued;
+  uint32_t state = 0;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (auto& [key, job] : active_) {
+      if (job->request_id != request.request_id()) continue;
+      if (!request.plan_client_id().empty() && job->client_id != request.plan_client_id()) continue;
+      int expected = 0;
+      job->reason.compare_exchange_strong(expected, static_cast<int>(CancelReason::kUser));
+      job->cancel = true;
+      if (job->running) {
+        state = std::max<uint32_t>(state, kPlanRunning);
+      } else {
+        state = std::max<uint32_t>(state, kPlanQueued);
+        dequeued.push_back(job);
+      }
+    }
+    for (const auto& job : dequeued) {
+      active_.erase(job->key);
+      queue_.erase(std::remove(queue_.begin(), queue_.end(), job), queue_.end());
+      ++stats_.cancelled;
+    }
+  }
+  for (const auto& job : dequeued) {
+    ReplyNow(job->responder, job->client_id, job->request_id, kPlanCancelled, "", "cancelled while queued",
+             job->received);
+  }
+  response.found(state != 0);
+  response.state(state);
+  LogLine("request " + request.header().client_id() + " cancel:" + request.request_id() + " kind=cancel status=0 (" +
+          (state == 0 ? "not found" : state == kPlanRunning ? "running, cancelling" : "queued, cancelled") +
+          ") time=" + Fixed(Seconds(Clock::now() - received)) + "s");
+  return Status::Ok();
+}
+
+void PlanServer::Impl::WatchdogLoop() {
+  std::unique_lock<std::mutex> lock(mu_);
+  while (!stop_watchdog_) {
+    const auto now = Clock::now();
+    auto wake = now + std::chrono::milliseconds(200);
+    std::vector<std::shared_ptr<Job>> expired;
+    for (auto& [key, job] : active_) {
+      if (job->deadline <= now) {
+        if (job->cancel.load()) continue;
+        int expected = 0;
+        job->reason.compare_exchange_strong(expected, static_cast<int>(CancelReason::kDeadline));
+        job->cancel = true;
+        if (!job->running) expired.push_back(job);
+      } else {
+        wake = std::min(wake, job->deadline);
+      }
+    }
+    for (const auto& job : expired) {
+      active_.erase(job->key);
+      queue_.erase(std::remove(queue_.begin(), queue_.end(), job), queue_.end());
+      ++stats_.deadlines;
+    }
+    if (!expired.empty()) {
+      lock.unlock();
+      for (const auto& job : expired) {
+        ReplyNow(job->responder, job->client_id, job->request_id, kPlanTimeLimit, "",
+                 "deadline of " + Fixed(job->deadline_s) + " s reached while queued; no iterate", job->received);
+      }
+      lock.lock();
+      continue;
+    }
+    watch_cv_.wait_until(lock, wake);
+  }
+}
+
+void PlanServer::Impl::WorkerLoop() {
+  while (true) {
+    std::shared_ptr<Job> job;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      cv_.wait(lock, [this] { return stop_workers_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stop_workers_
+      job = queue_.front();
+      queue_.pop_front();
+      job->running = true;
+      job->started = Clock::now();
+    }
+    try {
+      RunJob(job);
+    } catch (const std::exception& e) {
+      ReplyNow(job->responder, job->client_id, job->request_id, kPlanInternal, "",
+               std::string("internal error: ") + e.what(), job->received);
+    } catch (...) {
+      ReplyNow(job->responder, job->client_id, job->request_id, kPlanInternal, "", "internal error", job->received);
+    }
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      active_.erase(job->key);
+    }
+  }
+}
+
+void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
+  Publish(*job, kPlanRunning, nullptr);
+  PlanJobOptions options;
+  options.model = job->model;
+  options.cancel = &job->cancel;
+  Job* raw = job.get();
+  options.on_outer_iteration = [this, raw](const OuterIteration& it) { Publish(*raw, kPlanRunning, &it); };
+  PlanJobResult result;
+  if (!job->cancel.load()) result = RunPlanJob(job->config, options);
+
+  PlanService::Response r;
+  r.request_id(job->request_id);
+  const auto reason = static_cast<CancelReason>(job->reason.load());
+  int32_t code = result.exit_code;
+  std::string message = result.message;
+  if (job->cancel.load() && !result.problem && result.exit_code == kExitBadInput && result.message.empty()) {
+    code = kPlanCancelled;  // cancelled before the solve began
+    message = "cancelled";
+  }
+  if (code == kExitCancelled || code == kPlanCancelled) {
+    if (reason == CancelReason::kDeadline) {
+      code = kPlanTimeLimit;
+      message = "deadline of " + Fixed(job->deadline_s) + " s reached; best iterate returned";
+    } else if (reason == CancelReason::kShutdown) {
+      message = "cancelled: server '" + config_.name + "' is shutting down";
+    } else {
+      message = "cancelled by request";
+    }
+  }
+  if (code == kExitBadInput) {
+    const std::string key = "field '";
+    const size_t a = message.find(key);
+    if (a != std::string::npos) {
+      const size_t b = message.find('\'', a + key.size());
+      if (b != std::string::npos) r.error_field(message.substr(a + key.size(), b - a - key.size()));
+    }
+    if (r.error_field().empty()) r.error_field("request");
+  }
+  if (result.problem) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path dir = fs::temp_directory_path(ec) /
+                         ("vertebra-server-" + std::to_string(::getpid()) + "-" + std::to_string(next_id_++));
+    Status w = WritePlanOutputs(result, dir.string());
+    if (w.ok()) {
+      r.has_plan(true);
+      r.plan_json(ReadFile((dir / "plan.json").string()));
+      r.report_json(ReadFile((dir / "report.json").string()));
+      r.trajectory_csv(ReadFile((dir / "trajectory.csv").string()));
+    } else {
+      code = kPlanInternal;
+      message = "writing the outputs failed: " + w.message();
+    }
+    fs::remove_all(dir, ec);
+    r.outer_iterations(static_cast<uint32_t>(result.solve.outer_iterations));
+    r.worst_violation(result.solve.violations.Worst());
+  } else if (!result.report.is_null()) {
+    r.report_json(result.report.dump(2) + "\n");
+  }
+  r.code(code);
+  r.message(message);
+  r.queue_time_s(Seconds(job->started - job->received));
+  r.solve_time_s(Seconds(Clock::now() - job->started));
+  Publish(*job, kPlanDone, nullptr);
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (code == kPlanOk || code == kPlanInfeasible) ++stats_.solved;
+    if (code == kPlanCancelled) ++stats_.cancelled;
+    if (code == kPlanTimeLimit) ++stats_.deadlines;
+    if (code == kPlanBadRequest) ++stats_.bad_requests;
+  }
+  const double queue_s = r.queue_time_s(), solve_s = r.solve_time_s();
+  job->responder.Reply(Status(HeaderCode(code), HeaderCode(code) == StatusCode::kOk ? "" : message), std::move(r));
+  LogLine("request " + job->client_id + " " + job->request_id + " kind=plan status=" + std::to_string(code) + " (" +
+          PlanCodeName(code) + ") time=" + Fixed(Seconds(Clock::now() - job->received)) + "s queue=" + Fixed(queue_s) +
+          "s solve=" + Fixed(solve_s) + "s" + (message.empty() ? "" : ": " + message));
+}
+
+void PlanServer::Impl::Shutdown() {
+  std::vector<std::shared_ptr<Job>> dequeued;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (shut_down_) return;
+    shut_down_ = true;
+    accepting_ = false;
+    dequeued.assign(queue_.begin(), queue_.end());
+    queue_.clear();
+    for (const auto& job : dequeued) active_.erase(job->key);
+    for (auto& [key, job] : active_) {
+      int expected = 0;
+      job->reason.compare_exchange_strong(expected, static_cast<int>(CancelReason::kShutdown));
+      job->cancel = true;
+    }
+    stop_workers_ = true;
+  }
+  cv_.notify_all();
+  for (const auto& job : dequeued) {
+    ReplyNow(job->responder, job->client_id, job->request_id, kPlanCancelled, "",
+             "cancelled while queued: server '" + config_.name + "' is shutting down", job->received);
+  }
+  for (auto& w : workers_)
+    if (w.joinable()) w.join();
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_watchdog_ = true;
+  }
+  watch_cv_.notify_all();
+  if (watchdog_.joinable()) watchdog_.join();
+  plan_server_.reset();
+  cancel_server_.reset();
+  {
+    std::lock_guard<std::mutex> lock(progress_mu_);
+    if (progress_writer_ != nullptr) node_->publisher()->delete_datawriter(progress_writer_);
+    progress_writer_ = nullptr;
+  }
+}
+
+Result<std::unique_ptr<PlanServer>> PlanServer::Create(std::shared_ptr<Node> node, const PlanServerConfig& config,
+                                                       Log log) {
+  if (node == nullptr) return InvalidArgument("PlanServer: node is null");
+  VERTEBRA_RETURN_IF_ERROR(config.Validate());
+  auto impl = std::make_unique<Impl>(std::move(node), config, std::move(log));
+  Status started = impl->Start();
+  if (!started.ok()) return started;
+  return std::unique_ptr<PlanServer>(new PlanServer(std::move(impl)));
+}
+
+PlanServer::PlanServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+PlanServer::~PlanServer() { impl_->Shutdown(); }
+void PlanServer::Shutdown() { impl_->Shutdown(); }
+const std::string& PlanServer::instance() const { return impl_->instance(); }
+PlanServerStats PlanServer::stats() const { return impl_->stats(); }
+
+}  // namespace vertebra::service

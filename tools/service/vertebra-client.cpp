@@ -1,0 +1,293 @@
+// vertebra-client: the command-line client of vertebra-server.
+//
+//   vertebra-client [--domain N] plan --gait bound --distance 2.5 --duration 3 --out DIR
+//       [--config problem.yaml] [--robot ID] [--terrain NAME] [--rigid] [--max-time S] [--rate HZ]
+//       [--deadline S] [--target NAME|any] [--timeout S] [--request-id ID] [--threads N] [--progress]
+//   vertebra-client [--domain N] cancel --id ID [--client-id CLIENT]
+//   vertebra-client [--domain N] servers
+//   vertebra-client [--domain N] bench-plan --requests N --concurrency C [problem flags]
+//
+// `plan` takes the problem flags of vertebra-solve and writes the same files
+// (trajectory.csv, plan.json, report.json) to --out.
+// Exit codes: 0 success; 2 bad request (the server's error names the field);
+// 3 infeasible; 4 time budget or deadline reached (best iterate written when
+// there is one); 5 server busy; 6 cancelled; 7 no server discovered;
+// 8 no reply within --timeout; 1 internal error.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <csignal>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "vertebra/service/vertebra_client.h"
+
+namespace {
+
+using namespace vertebra;
+using namespace vertebra::service;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kExitNoServer = 7;
+constexpr int kExitNoReply = 8;
+
+struct ProblemFlags {
+  std::string config_file, robot, gait, terrain;
+  double distance = NAN, duration = NAN, max_time = NAN, rate = NAN;
+  bool rigid = false;
+  int threads = -1;
+
+  void Add(CLI::App* app) {
+    app->add_option("--config", config_file, "YAML problem file (config/problems/*.yaml)");
+    app->add_option("--robot", robot, "robot id the server has loaded (default spot_articulated)");
+    app->add_option("--gait", gait, "stand, walk, trot, pace, bound, gallop or pronk");
+    app->add_option("--distance", distance, "distance to travel along the heading [m]");
+    app->add_option("--duration", duration, "horizon T [s]");
+    app->add_option("--terrain", terrain, "flat, block, stairs, gap, slope, chimney or height_map");
+    app->add_flag("--rigid", rigid, "no torso-joint variables (torso locked at nominal)");
+    app->add_option("--max-time", max_time, "solver wall-clock budget [s]");
+    app->add_option("--rate", rate, "trajectory.csv sample rate [Hz] (default 100)");
+    app->add_option("--threads", threads, "solver threads (capped by the server; default: server's)");
+  }
+  // Like vertebra-solve; returns 0 or the exit code after printing the error.
+  int Build(const CLI::App& app, ProblemConfig* config) const {
+    if (!config_file.empty()) {
+      Status s = LoadProblemFile(config_file, config);
+      if (!s.ok()) {
+        std::cerr << "vertebra-client: " << s.message() << "\n";
+        return 2;
+      }
+    }
+    if (!robot.empty()) config->robot = robot;
+    if (!gait.empty()) config->gait = gait;
+    if (!terrain.empty()) {
+      config->terrain = terrain;
+      config->terrain_params = {};
+    }
+    if (rigid) config->rigid = true;
+    if (!std::isnan(distance)) config->distance = distance;
+    if (!std::isnan(duration)) config->duration = duration;
+    if (!std::isnan(max_time)) config->max_time = max_time;
+    if (!std::isnan(rate)) config->output_rate = rate;
+    if (threads >= 0) config->threads = threads;
+    for (auto [name, v] : {std::pair<const char*, double>{"--distance", distance}, {"--duration", duration},
+                           {"--max-time", max_time}, {"--rate", rate}}) {
+      if (app.count(name) && !std::isfinite(v)) {
+        std::cerr << "vertebra-client: " << name << ": must be a finite number\n";
+        return 2;
+      }
+    }
+    return 0;
+  }
+};
+
+int ExitForStatus(const Status& s) {
+  std::cerr << "vertebra-client: " << s.message() << "\n";
+  if (s.code() == StatusCode::kUnavailable) {
+    std::cerr << "vertebra-client: no vertebra-server discovered on this domain; is one running "
+                 "(vertebra-server --config config/server.yaml --domain N) with the same --domain?\n";
+    return kExitNoServer;
+  }
+  if (s.code() == StatusCode::kDeadlineExceeded) return kExitNoReply;
+  if (s.code() == StatusCode::kInvalidArgument || s.code() == StatusCode::kNotFound) return 2;
+  return 1;
+}
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Client of vertebra-server (DDS planner service).\n"
+               "Exit codes: 0 success; 2 bad request; 3 infeasible; 4 time budget or deadline reached; "
+               "5 server busy; 6 cancelled; 7 no server discovered; 8 no reply in time; 1 internal error."};
+  app.require_subcommand(1);
+  NodeOptions node_options;
+  bool builtin_qos = false;
+  double discovery_s = 5.0;
+  app.add_option("--domain", node_options.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--profiles", node_options.profiles_file, "Fast DDS XML profiles file (default: shipped file)");
+  app.add_option("--profile-name", node_options.participant_profile, "participant profile in the XML file");
+  app.add_flag("--builtin-qos", builtin_qos, "ignore XML profiles; use the built-in loopback QoS");
+  app.add_option("--discovery-timeout", discovery_s, "how long to wait for a server [s]");
+
+  ProblemFlags problem;
+  std::string out_dir, target = kAnyServer, request_id;
+  double deadline_s = 0, timeout_s = 0;
+  bool progress = false;
+  CLI::App* plan = app.add_subcommand("plan", "plan one motion and write trajectory.csv, plan.json, report.json");
+  problem.Add(plan);
+  plan->add_option("--out", out_dir, "output directory")->required();
+  plan->add_option("--deadline", deadline_s, "server-side deadline from receipt [s] (0: server default)");
+  plan->add_option("--target", target, "server name or 'any'");
+  plan->add_option("--timeout", timeout_s, "give up waiting for the reply after [s] (default deadline + 30)");
+  plan->add_option("--request-id", request_id, "request id (for cancel); default generated");
+  plan->add_flag("--progress", progress, "print the server's progress (one line per outer iteration)");
+
+  std::string cancel_id, cancel_client;
+  CLI::App* cancel = app.add_subcommand("cancel", "cancel a queued or running plan request");
+  cancel->add_option("--id", cancel_id, "request id")->required();
+  cancel->add_option("--client-id", cancel_client, "client id of the request (default: any client)");
+
+  app.add_subcommand("servers", "list the live plan servers");
+
+  ProblemFlags bench_problem;
+  int bench_requests = 20, bench_concurrency = 2;
+  CLI::App* bench = app.add_subcommand("bench-plan", "plan throughput: N requests, C in flight");
+  bench_problem.Add(bench);
+  bench->add_option("--requests", bench_requests, "number of requests")->check(CLI::Range(1, 1000000));
+  bench->add_option("--concurrency", bench_concurrency, "requests in flight")->check(CLI::Range(1, 1024));
+  bench->add_option("--target", target, "server name or 'any'");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (!(discovery_s > 0 && discovery_s < 3600)) {
+    std::cerr << "vertebra-client: --discovery-timeout: must be in (0, 3600) s\n";
+    return 2;
+  }
+  if (plan->parsed() && (!std::isfinite(deadline_s) || deadline_s < 0 || !std::isfinite(timeout_s) || timeout_s < 0)) {
+    std::cerr << "vertebra-client: --deadline and --timeout must be finite numbers >= 0\n";
+    return 2;
+  }
+  try {
+    if (builtin_qos) {
+      node_options.profiles_file.clear();
+    } else if (node_options.profiles_file.empty()) {
+      node_options.profiles_file = DefaultProfilesFile();
+    }
+    VertebraClientOptions options;
+    options.node = node_options;
+    options.node.participant_name = "vertebra-client";
+    options.discovery_timeout = std::chrono::milliseconds(static_cast<int64_t>(discovery_s * 1000));
+    auto client = VertebraClient::Create(options);
+    if (!client.ok()) return ExitForStatus(client.status());
+    VertebraClient& c = **client;
+
+    if (plan->parsed()) {
+      ProblemConfig config;
+      if (int code = problem.Build(*plan, &config)) return code;
+      if (progress) {
+        Status s = c.SubscribeProgress([](const PlanProgress& p) {
+          if (p.state() == kPlanRunning && p.outer_iteration() + p.inner_iterations() > 0) {
+            std::cerr << "progress " << p.request_id() << " @" << p.server_name() << ": outer " << p.outer_iteration()
+                      << "  inner " << p.inner_iterations() << "  cost " << std::setprecision(4) << p.cost()
+                      << "  worst violation " << std::scientific << std::setprecision(1) << p.worst_violation()
+                      << std::defaultfloat << "  t " << std::fixed << std::setprecision(3) << p.elapsed_s() << " s"
+                      << std::defaultfloat << std::endl;
+          }
+        });
+        if (!s.ok()) std::cerr << "vertebra-client: progress unavailable: " << s.message() << "\n";
+      }
+      PlanCallOptions call;
+      call.target = target;
+      call.deadline_s = deadline_s;
+      call.request_id = request_id;
+      if (timeout_s > 0) call.timeout = std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));
+      auto reply = c.Plan(config, call).get();
+      if (!reply.ok()) return ExitForStatus(reply.status());
+      const PlanReply& r = *reply;
+      if (r.code == kPlanBadRequest) {
+        std::cerr << "vertebra-client: server '" << r.server_name << "' rejected the request: " << r.message << "\n";
+        return 2;
+      }
+      if (r.code == kPlanBusy || r.code == kPlanInternal) {
+        std::cerr << "vertebra-client: server '" << r.server_name << "': " << PlanCodeName(r.code) << ": " << r.message
+                  << "\n";
+        return r.code;
+      }
+      Status w = WritePlanReply(r, out_dir);
+      if (!w.ok()) {
+        std::cerr << "vertebra-client: " << w.message() << "\n";
+        return 2;
+      }
+      std::cerr << "vertebra-client: server '" << r.server_name << "': " << PlanCodeName(r.code) << ": " << r.message;
+      if (r.has_plan)
+        std::cerr << " (" << r.outer_iterations << " outer iterations; queue " << r.queue_time_s << " s, solve "
+                  << r.solve_time_s << " s; worst violation " << r.worst_violation << ")";
+      else
+        std::cerr << " (no plan)";
+      std::cerr << "\n";
+      return r.code;
+    }
+
+    if (cancel->parsed()) {
+      auto r = c.Cancel(cancel_id, cancel_client, options.discovery_timeout).get();
+      if (!r.ok()) return ExitForStatus(r.status());
+      std::cout << (r->found ? "cancelled " : "not found ") << cancel_id << " (asked " << r->servers_asked.size()
+                << " server(s))\n";
+      return r->found ? 0 : 1;
+    }
+
+    if (app.got_subcommand("servers")) {
+      c.WaitForServers(1, options.discovery_timeout);
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let the others announce too
+      const auto servers = c.PlanServers();
+      if (servers.empty()) {
+        return ExitForStatus(Unavailable("no plan server discovered on domain " +
+                                         std::to_string(node_options.domain_id)));
+      }
+      for (const auto& s : servers) std::cout << s << "\n";
+      return 0;
+    }
+
+    if (bench->parsed()) {
+      ProblemConfig config;
+      if (int code = bench_problem.Build(*bench, &config)) return code;
+      if (!c.WaitForServers(1, options.discovery_timeout)) {
+        return ExitForStatus(Unavailable("no plan server discovered"));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      std::mutex mu;
+      std::map<int32_t, int> codes;
+      std::map<std::string, int> by_server;
+      std::vector<double> latencies;
+      std::atomic<int> next{0};
+      const auto start = Clock::now();
+      std::vector<std::thread> threads;
+      for (int t = 0; t < bench_concurrency; ++t) {
+        threads.emplace_back([&] {
+          while (next.fetch_add(1) < bench_requests) {
+            PlanCallOptions call;
+            call.target = target;
+            const auto t0 = Clock::now();
+            auto r = c.Plan(config, call).get();
+            const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+            std::lock_guard<std::mutex> lock(mu);
+            latencies.push_back(dt);
+            if (!r.ok()) {
+              ++codes[r.status().code() == StatusCode::kUnavailable ? kExitNoServer : kExitNoReply];
+            } else {
+              ++codes[r->code];
+              ++by_server[r->server_name];
+            }
+          }
+        });
+      }
+      for (auto& t : threads) t.join();
+      const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+      std::cout << "requests " << bench_requests << "  concurrency " << bench_concurrency << "  wall " << wall
+                << " s  throughput " << bench_requests / wall << " plans/s\n";
+      std::cout << "latency median " << Percentile(latencies, 0.5) << " s  p99 " << Percentile(latencies, 0.99)
+                << " s\n";
+      for (const auto& [code, n] : codes) std::cout << "code " << code << " (" << PlanCodeName(code) << "): " << n << "\n";
+      for (const auto& [name, n] : by_server) std::cout << "server " << name << ": " << n << "\n";
+      return codes.count(kPlanOk) && codes[kPlanOk] == bench_requests ? 0 : 1;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "vertebra-client: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 1;
+}
