@@ -24,7 +24,12 @@ foreach(layer ${VERTEBRA_TEST_LAYERS})
       VERTEBRA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       VERTEBRA_CONFIG_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/config"
       VERTEBRA_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    if(layer STREQUAL "service")
+      # "service." prefix: `ctest -R service` selects the DDS tests.
+      gtest_discover_tests(${target} TEST_PREFIX "service." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+    else()
+      gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    endif()
   endif()
 endforeach()
 
@@ -39,8 +44,10 @@ endif()
 if(TARGET vertebra_service_tests)
   target_link_libraries(vertebra_service_tests PRIVATE vertebra_service)
   target_compile_definitions(vertebra_service_tests PRIVATE
-    VERTEBRA_ECHO_SERVER_EXE="$<TARGET_FILE:vertebra-echo-server>")
-  add_dependencies(vertebra_service_tests vertebra-echo-server)
+    VERTEBRA_ECHO_SERVER_EXE="$<TARGET_FILE:vertebra-echo-server>"
+    VERTEBRA_SERVER_EXE="$<TARGET_FILE:vertebra-server>"
+    VERTEBRA_CLIENT_EXE="$<TARGET_FILE:vertebra-client>")
+  add_dependencies(vertebra_service_tests vertebra-echo-server vertebra-server vertebra-client)
 endif()
 
 # Command-line tests (exit codes, messages) are shell scripts under test/cli.

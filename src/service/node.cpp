@@ -159,17 +159,18 @@ std::string Node::NewLocalId(const std::string& prefix) {
   return guid_prefix_ + "/" + prefix + std::to_string(next_id_++);
 }
 
-Status Node::ClaimServerName(const std::string& server_name) {
+Status Node::ClaimServerName(const std::string& service, const std::string& server_name) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (!server_names_.insert(server_name).second) {
-    return FailedPrecondition("ServerOptions.server_name: '" + server_name + "' is already served by this node");
+  if (!server_names_.insert(service + "\n" + server_name).second) {
+    return FailedPrecondition("ServerOptions.server_name: '" + server_name + "' already serves '" + service +
+                              "' on this node");
   }
   return Status::Ok();
 }
 
-void Node::ReleaseServerName(const std::string& server_name) {
+void Node::ReleaseServerName(const std::string& service, const std::string& server_name) {
   std::lock_guard<std::mutex> lock(mu_);
-  server_names_.erase(server_name);
+  server_names_.erase(service + "\n" + server_name);
 }
 
 }  // namespace vertebra::service

@@ -169,7 +169,7 @@ class ServerCoreImpl final : public ServerCore {
 };
 
 Status ServerCoreImpl::Start() {
-  VERTEBRA_RETURN_IF_ERROR(node_->ClaimServerName(options_.server_name));
+  VERTEBRA_RETURN_IF_ERROR(node_->ClaimServerName(ops_.service_name, options_.server_name));
   name_claimed_ = true;
   auto request_topic = node_->GetOrCreateTopic(RequestTopicName(ops_.service_name), ops_.request_type);
   if (!request_topic.ok()) return request_topic.status();
@@ -343,7 +343,7 @@ void ServerCoreImpl::Shutdown() {
   if (announce_writer_ != nullptr) node_->publisher()->delete_datawriter(announce_writer_);
   node_->DeleteFilteredTopic(request_filter_);
   if (request_ != nullptr) ops_.request_type.delete_data(request_);
-  if (name_claimed_) node_->ReleaseServerName(options_.server_name);
+  if (name_claimed_) node_->ReleaseServerName(ops_.service_name, options_.server_name);
 }
 
 ReplyState::~ReplyState() {

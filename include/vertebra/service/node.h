@@ -71,10 +71,12 @@ class Node {
   // "<guid prefix>/<prefix><n>", unique among ids this node hands out.
   std::string NewLocalId(const std::string& prefix);
 
-  // Claims `server_name` on this node: one server per name per participant,
-  // so "<guid prefix>/<name>" identifies a server instance on the domain.
-  Status ClaimServerName(const std::string& server_name);
-  void ReleaseServerName(const std::string& server_name);
+  // Claims `server_name` for `service` on this node: one server per name and
+  // service per participant, so "<guid prefix>/<name>" identifies a server
+  // instance of a service on the domain (one process may serve several
+  // services under one name, e.g. vertebra/plan and vertebra/cancel).
+  Status ClaimServerName(const std::string& service, const std::string& server_name);
+  void ReleaseServerName(const std::string& service, const std::string& server_name);
 
  private:
   Node() = default;

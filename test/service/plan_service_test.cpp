@@ -1,0 +1,489 @@
+// End-to-end tests of the planner service over real Fast DDS: vertebra-server
+// runs as a separate process (UDP loopback profile, so servers may be killed
+// and restarted), clients are VertebraClients in this process (each on its
+// own participant) or vertebra-client processes; one domain per test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "service/child_process.h"
+#include "vertebra/model/robot_model.h"
+#include "vertebra/service/vertebra_client.h"
+#include "vertebra/solver/plan_job.h"
+
+namespace vertebra::service {
+namespace {
+
+using std::chrono::milliseconds;
+using Clock = std::chrono::steady_clock;
+using vertebra::test::ChildProcess;
+
+const char* kProfile = "vertebra_udp_loopback";
+std::string ConfigDir() { return VERTEBRA_CONFIG_DIR_FOR_TESTS; }
+std::string ProfilesFile() { return ConfigDir() + "/fastdds_profiles.xml"; }
+
+int TestDomain() {
+  static int counter = 0;
+  return 10 + static_cast<int>((::getpid() * 13 + 5 + counter++) % 220);
+}
+
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Small, fast problems (well under a second each on one thread).
+ProblemConfig Stand() {
+  ProblemConfig c;
+  c.gait = "stand";
+  c.distance = 0.0;
+  c.duration = 1.0;
+  c.max_time = 20;
+  c.threads = 1;
+  return c;
+}
+ProblemConfig SmallTrot() {
+  ProblemConfig c;
+  c.gait = "trot";
+  c.distance = 0.3;
+  c.duration = 1.0;
+  c.max_time = 20;
+  c.threads = 1;
+  return c;
+}
+// Takes many seconds: a long-horizon gallop with a tight tolerance.
+ProblemConfig LongGallop() {
+  ProblemConfig c;
+  c.gait = "gallop";
+  c.distance = 8.0;
+  c.duration = 8.0;
+  c.tolerance = 1e-9;
+  c.max_outer_iterations = 200;
+  c.max_time = 120;
+  c.threads = 1;
+  return c;
+}
+
+class PlanServiceTest : public ::testing::Test {
+ protected:
+  void SetUp() override { domain_ = TestDomain(); }
+
+  std::unique_ptr<ChildProcess> StartServer(const std::string& name, int workers = 2, int queue = 16) {
+    std::vector<std::string> argv = {VERTEBRA_SERVER_EXE, "--config", ConfigDir() + "/server.yaml",
+                                     "--domain", std::to_string(domain_), "--name", name,
+                                     "--workers", std::to_string(workers), "--queue", std::to_string(queue),
+                                     "--profiles", ProfilesFile(), "--profile-name", kProfile,
+                                     "--lifetime-s", "120"};
+    auto child = std::make_unique<ChildProcess>(argv);
+    EXPECT_TRUE(child->started());
+    return child;
+  }
+
+  std::unique_ptr<VertebraClient> MakeClient() {
+    VertebraClientOptions options;
+    options.node.domain_id = domain_;
+    options.node.profiles_file = ProfilesFile();
+    options.node.participant_profile = kProfile;
+    options.discovery_timeout = milliseconds(15000);
+    auto client = VertebraClient::Create(options);
+    EXPECT_TRUE(client.ok()) << client.status().message();
+    return client.ok() ? std::move(client).value() : nullptr;
+  }
+
+  int RunClientCli(const std::vector<std::string>& args, std::string* output) {
+    std::string cmd = std::string(VERTEBRA_CLIENT_EXE) + " --domain " + std::to_string(domain_) + " --profiles " +
+                      ProfilesFile() + " --profile-name " + kProfile;
+    for (const auto& a : args) cmd += " '" + a + "'";
+    cmd += " 2>&1";
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    if (pipe == nullptr) return -1;
+    char buf[4096];
+    std::string out;
+    while (size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+    const int status = ::pclose(pipe);
+    if (output) *output = out;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  std::string TempDir(const std::string& name) {
+    auto dir = std::filesystem::temp_directory_path() /
+               ("vertebra-plan-test-" + std::to_string(::getpid()) + "-" + name);
+    std::filesystem::remove_all(dir);
+    return dir.string();
+  }
+
+  int domain_ = 0;
+};
+
+TEST_F(PlanServiceTest, RoundTripMatchesInProcessSolve) {
+  auto server = StartServer("rt");
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  const ProblemConfig config = SmallTrot();
+  PlanCallOptions call;
+  call.deadline_s = 50;
+  auto reply = client->Plan(config, call).get();
+  ASSERT_TRUE(reply.ok()) << reply.status().message();
+  ASSERT_EQ(reply->code, kPlanOk) << reply->message;
+  EXPECT_EQ(reply->server_name, "rt");
+  ASSERT_TRUE(reply->has_plan);
+
+  // The same problem in this process: the solver is deterministic for the same input and thread count.
+  auto model = LoadRobot(config.robot);
+  ASSERT_TRUE(model.ok());
+  PlanJobOptions options;
+  options.model = *model;
+  PlanJobResult local = RunPlanJob(config, options);
+  ASSERT_EQ(local.exit_code, kExitSuccess) << local.message;
+  const std::string dir = TempDir("rt-local");
+  ASSERT_TRUE(WritePlanOutputs(local, dir).ok());
+  EXPECT_EQ(reply->plan_json, ReadFile(dir + "/plan.json"));  // every node parameter, bit for bit
+  EXPECT_EQ(reply->trajectory_csv, ReadFile(dir + "/trajectory.csv"));
+  const auto remote_report = nlohmann::json::parse(reply->report_json);
+  const auto local_report = nlohmann::json::parse(ReadFile(dir + "/report.json"));
+  EXPECT_EQ(remote_report["status"], local_report["status"]);
+  EXPECT_EQ(remote_report["iterations"], local_report["iterations"]);
+  EXPECT_EQ(remote_report["violations"], local_report["violations"]);
+
+  // vertebra-client writes the same three files.
+  const std::string cli_dir = TempDir("rt-cli");
+  std::string out;
+  const int rc = RunClientCli({"plan", "--gait", "trot", "--distance", "0.3", "--duration", "1", "--max-time", "20",
+                               "--threads", "1", "--out", cli_dir},
+                              &out);
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_EQ(ReadFile(cli_dir + "/plan.json"), ReadFile(dir + "/plan.json"));
+  EXPECT_EQ(ReadFile(cli_dir + "/trajectory.csv"), ReadFile(dir + "/trajectory.csv"));
+  EXPECT_TRUE(std::filesystem::exists(cli_dir + "/report.json"));
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(cli_dir);
+}
+
+// Each maker breaks one field; `field` is what the reply must name.
+struct Malformed {
+  std::string field;
+  std::function<void(PlanService::Request&)> mutate;
+};
+
+std::vector<Malformed> MalformedKinds() {
+  using msg::dds_::ReferencePoint_;
+  using msg::dds_::TerrainParam_;
+  std::vector<Malformed> kinds = {
+      {"duration", [](auto& r) { r.duration(std::nan("")); }},
+      {"initial_yaw", [](auto& r) { r.initial_yaw(INFINITY); }},
+      {"initial_position.y", [](auto& r) { r.initial_position().y(-INFINITY); }},
+      {"robot", [](auto& r) { r.robot("no_such_robot"); }},
+      {"robot", [](auto& r) { r.robot("../../etc/passwd"); }},
+      {"gait", [](auto& r) { r.gait("moonwalk"); }},
+      {"terrain.name", [](auto& r) { r.terrain().name("lava"); }},
+      {"terrain.params[0]", [](auto& r) {
+         TerrainParam_ p;
+         p.key("bogus");
+         p.value(1.0);
+         r.terrain().params().push_back(p);
+       }},
+      {"terrain.params", [](auto& r) {
+         TerrainParam_ p;
+         p.key("height");
+         for (int i = 0; i < 100; ++i) r.terrain().params().push_back(p);
+       }},
+      {"terrain.height_map", [](auto& r) { r.terrain().name("height_map"); }},
+      {"terrain.height_map.heights", [](auto& r) {
+         r.terrain().name("height_map");
+         r.terrain().has_height_map(true);
+         r.terrain().height_map().rows(3);
+         r.terrain().height_map().cols(3);
+         r.terrain().height_map().resolution(0.1);
+         r.terrain().height_map().heights(std::vector<double>(5, 0.0));
+       }},
+      {"options.tolerance", [](auto& r) { r.options().tolerance(-1.0); }},
+      {"options.max_outer_iterations", [](auto& r) { r.options().max_outer_iterations(0); }},
+      {"options.sparse_library", [](auto& r) { r.options().sparse_library("magic"); }},
+      {"options.base_node_dt", [](auto& r) { r.options().base_node_dt(1e-9); }},
+      {"options.output_rate", [](auto& r) { r.options().output_rate(1e9); }},
+      {"reference", [](auto& r) { r.reference(std::vector<ReferencePoint_>(kMaxReferencePoints + 1)); }},
+      {"reference[1].t", [](auto& r) {
+         ReferencePoint_ a, b;
+         a.t(0.5);
+         b.t(std::nan(""));
+         r.reference({a, b});
+       }},
+      {"request_id", [](auto& r) { r.request_id(std::string(kMaxIdLength + 1, 'x')); }},
+      {"deadline_s", [](auto& r) { r.deadline_s(-3); }},
+  };
+  return kinds;
+}
+
+TEST_F(PlanServiceTest, MalformedRequestsGetTypedErrorsNamingTheField) {
+  auto server = StartServer("bad");
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  auto base = MakePlanRequest(Stand());
+  ASSERT_TRUE(base.ok());
+  const auto kinds = MalformedKinds();
+  ASSERT_GE(kinds.size(), 10u);
+  for (const Malformed& kind : kinds) {
+    PlanService::Request request = *base;
+    kind.mutate(request);
+    PlanCallOptions call;
+    call.timeout = milliseconds(20000);
+    auto reply = client->Plan(request, call).get();
+    ASSERT_TRUE(reply.ok()) << kind.field << ": " << reply.status().message();
+    EXPECT_EQ(reply->code, kPlanBadRequest) << kind.field << ": " << reply->message;
+    EXPECT_EQ(reply->error_field, kind.field) << reply->message;
+    EXPECT_FALSE(reply->message.empty());
+    EXPECT_FALSE(reply->has_plan);
+  }
+  // The server is still up and solves a valid request.
+  auto reply = client->Plan(Stand()).get();
+  ASSERT_TRUE(reply.ok()) << reply.status().message();
+  EXPECT_EQ(reply->code, kPlanOk) << reply->message;
+  EXPECT_TRUE(server->running());
+
+  // vertebra-client exits 2 with the server's text.
+  std::string out;
+  EXPECT_EQ(RunClientCli({"plan", "--gait", "moonwalk", "--out", TempDir("bad-cli")}, &out), 2) << out;
+  EXPECT_NE(out.find("moonwalk"), std::string::npos) << out;
+  EXPECT_NE(out.find("gait"), std::string::npos) << out;
+}
+
+TEST_F(PlanServiceTest, EightClientsMixedRequestsEachAnsweredOnce) {
+  auto server = StartServer("conc", 2, 12);
+  constexpr int kClients = 8, kPerClient = 25;
+  std::vector<std::unique_ptr<VertebraClient>> clients;
+  for (int i = 0; i < kClients; ++i) clients.push_back(MakeClient());
+  for (auto& c : clients) ASSERT_TRUE(c->WaitForServers(1, milliseconds(20000)));
+  auto stand = MakePlanRequest(Stand());
+  ASSERT_TRUE(stand.ok());
+  const auto kinds = MalformedKinds();
+
+  std::mutex mu;
+  std::map<std::string, int> codes_by_id;  // request id -> code
+  std::map<int, int> histogram;
+  int lost = 0, mismatched = 0, wrong_code = 0;
+  std::vector<std::thread> threads;
+  const auto start = Clock::now();
+  for (int i = 0; i < kClients; ++i) {
+    threads.emplace_back([&, i] {
+      VertebraClient& c = *clients[i];
+      std::vector<std::pair<std::string, bool>> sent;  // id, malformed
+      std::vector<std::future<Result<PlanReply>>> futures;
+      for (int k = 0; k < kPerClient; ++k) {
+        PlanService::Request request = *stand;
+        const bool bad = k % 3 == 1;
+        if (bad) kinds[(i + k) % kinds.size()].mutate(request);
+        if (k % 3 == 2) request.gait("trot"), request.distance(0.3);
+        PlanCallOptions call;
+        call.request_id = "c" + std::to_string(i) + "-" + std::to_string(k);
+        if (bad && kinds[(i + k) % kinds.size()].field == "request_id") call.request_id.clear();
+        call.timeout = milliseconds(55000);
+        if (call.request_id.empty()) {
+          request.request_id(std::string(kMaxIdLength + 1, 'x'));
+          call.request_id = request.request_id();
+        }
+        sent.emplace_back(call.request_id, bad);
+        futures.push_back(c.Plan(request, call));
+        if (futures.size() % 5 == 0) futures[futures.size() - 5].wait();  // up to 5 in flight
+      }
+      for (size_t k = 0; k < futures.size(); ++k) {
+        auto r = futures[k].get();
+        std::lock_guard<std::mutex> lock(mu);
+        if (!r.ok()) {
+          ++lost;
+          continue;
+        }
+        if (r->request_id != sent[k].first) ++mismatched;
+        if (sent[k].second ? r->code != kPlanBadRequest
+                           : (r->code != kPlanOk && r->code != kPlanBusy && r->code != kPlanInfeasible))
+          ++wrong_code;
+        ++histogram[r->code];
+        codes_by_id[std::to_string(i) + "/" + std::to_string(k)] = r->code;
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  std::cerr << "200 requests in " << Since(start) << " s:";
+  for (auto [code, n] : histogram) std::cerr << " " << PlanCodeName(code) << "=" << n;
+  std::cerr << "\n";
+  EXPECT_EQ(lost, 0);
+  EXPECT_EQ(mismatched, 0);
+  EXPECT_EQ(wrong_code, 0);
+  EXPECT_EQ(codes_by_id.size(), static_cast<size_t>(kClients * kPerClient));
+  EXPECT_GT(histogram[kPlanOk], 0);
+  // No call saw a second reply.
+  // (ClientStats are per ServiceClient; VertebraClient keeps them private, so
+  // duplicates would show up as mismatches above or as lost futures.)
+  EXPECT_TRUE(server->running());
+}
+
+TEST_F(PlanServiceTest, DeadlineShorterThanTheSolveGetsATimeoutReplyInTime) {
+  auto server = StartServer("dl", 1);
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  const double deadline = 4.0;
+  PlanCallOptions call;
+  call.deadline_s = deadline;
+  const auto start = Clock::now();
+  auto reply = client->Plan(LongGallop(), call).get();
+  const double elapsed = Since(start);
+  ASSERT_TRUE(reply.ok()) << reply.status().message();
+  std::cerr << "deadline " << deadline << " s: reply after " << elapsed << " s (" << reply->message << ")\n";
+  EXPECT_EQ(reply->code, kPlanTimeLimit) << reply->message;
+  EXPECT_TRUE(reply->has_plan) << "the best iterate comes with the timeout";
+  EXPECT_FALSE(reply->plan_json.empty());
+  EXPECT_LE(elapsed, deadline * 1.1);
+  EXPECT_GE(elapsed, deadline * 0.9);
+}
+
+TEST_F(PlanServiceTest, CancelStopsARunningSolve) {
+  auto server = StartServer("cx", 1);
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  std::atomic<int> progress{0};
+  ASSERT_TRUE(client->SubscribeProgress([&](const PlanProgress& p) {
+    if (p.request_id() == "long-1" && p.state() == kPlanRunning) ++progress;
+  }).ok());
+  PlanCallOptions call;
+  call.request_id = "long-1";
+  call.deadline_s = 50;
+  auto future = client->Plan(LongGallop(), call);
+  const auto t0 = Clock::now();
+  while (progress.load() < 2 && Since(t0) < 30) std::this_thread::sleep_for(milliseconds(20));
+  EXPECT_GE(progress.load(), 2) << "progress (running, then outer iterations) was published";
+  const auto cancelled_at = Clock::now();
+  auto cancel = client->Cancel("long-1").get();
+  ASSERT_TRUE(cancel.ok()) << cancel.status().message();
+  EXPECT_TRUE(cancel->found);
+  ASSERT_EQ(future.wait_for(std::chrono::seconds(10)), std::future_status::ready);
+  auto reply = future.get();
+  ASSERT_TRUE(reply.ok()) << reply.status().message();
+  EXPECT_EQ(reply->code, kPlanCancelled) << reply->message;
+  EXPECT_LT(Since(cancelled_at), 5.0);
+  // Cancelling it again finds nothing.
+  auto again = client->Cancel("long-1").get();
+  ASSERT_TRUE(again.ok());
+  EXPECT_FALSE(again->found);
+}
+
+TEST_F(PlanServiceTest, FullQueueAnswersBusy) {
+  auto server = StartServer("busy", 1, 1);
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  std::vector<std::future<Result<PlanReply>>> futures;
+  PlanCallOptions call;
+  call.deadline_s = 3;  // the long ones end at their deadline
+  for (int i = 0; i < 4; ++i) futures.push_back(client->Plan(LongGallop(), call));
+  std::map<int, int> codes;
+  for (auto& f : futures) {
+    auto r = f.get();
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    ++codes[r->code];
+  }
+  EXPECT_GE(codes[kPlanBusy], 1);
+  EXPECT_EQ(codes[kPlanBusy] + codes[kPlanTimeLimit], 4);
+}
+
+TEST_F(PlanServiceTest, KilledClientProcessDoesNotDisturbTheServer) {
+  auto server = StartServer("kc", 1);
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  {
+    ChildProcess doomed({VERTEBRA_CLIENT_EXE, "--domain", std::to_string(domain_), "--profiles", ProfilesFile(),
+                         "--profile-name", kProfile, "plan", "--gait", "gallop", "--distance", "4", "--duration",
+                         "4", "--max-time", "6", "--threads", "1", "--deadline", "6", "--out", TempDir("doomed")});
+    std::this_thread::sleep_for(milliseconds(2500));  // discovered the server and sent the request
+    doomed.Stop(SIGKILL, milliseconds(2000));
+  }
+  auto reply = client->Plan(Stand()).get();
+  ASSERT_TRUE(reply.ok()) << reply.status().message();
+  EXPECT_EQ(reply->code, kPlanOk) << reply->message;
+  EXPECT_TRUE(server->running());
+}
+
+TEST_F(PlanServiceTest, ServerStoppedAndRestartedServesTheNextRequest) {
+  auto client = MakeClient();
+  {
+    auto server = StartServer("rs", 1);
+    ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+    auto reply = client->Plan(Stand()).get();
+    ASSERT_TRUE(reply.ok()) << reply.status().message();
+    EXPECT_EQ(reply->code, kPlanOk) << reply->message;
+    // SIGTERM with a solve in flight: it is cancelled and answered, and the server exits 0.
+    PlanCallOptions call;
+    call.deadline_s = 50;
+    auto in_flight = client->Plan(LongGallop(), call);
+    std::this_thread::sleep_for(milliseconds(1500));
+    const int status = server->Stop(SIGTERM, milliseconds(15000));
+    ASSERT_TRUE(WIFEXITED(status)) << status;
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+    ASSERT_EQ(in_flight.wait_for(std::chrono::seconds(5)), std::future_status::ready);
+    auto r = in_flight.get();
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    EXPECT_EQ(r->code, kPlanCancelled) << r->message;
+  }
+  auto server = StartServer("rs", 1);
+  auto reply = client->Plan(Stand()).get();  // waits (discovery timeout) for the new instance
+  ASSERT_TRUE(reply.ok()) << reply.status().message();
+  EXPECT_EQ(reply->code, kPlanOk) << reply->message;
+}
+
+TEST_F(PlanServiceTest, TwoServersEachRequestAnsweredOnceBothServe) {
+  auto a = StartServer("A", 1);
+  auto b = StartServer("B", 1);
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(2, milliseconds(20000)));
+  std::vector<std::future<Result<PlanReply>>> futures;
+  std::vector<std::string> ids;
+  for (int i = 0; i < 12; ++i) {
+    PlanCallOptions call;
+    call.request_id = "two-" + std::to_string(i);
+    ids.push_back(call.request_id);
+    futures.push_back(client->Plan(Stand(), call));
+  }
+  std::map<std::string, int> by_server;
+  std::set<std::string> answered;
+  for (size_t i = 0; i < futures.size(); ++i) {
+    auto r = futures[i].get();
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    EXPECT_EQ(r->request_id, ids[i]);
+    EXPECT_TRUE(r->code == kPlanOk || r->code == kPlanBusy) << r->message;
+    EXPECT_TRUE(answered.insert(r->request_id).second);
+    ++by_server[r->server_name];
+  }
+  EXPECT_EQ(answered.size(), ids.size());
+  EXPECT_GE(by_server["A"], 1);
+  EXPECT_GE(by_server["B"], 1);
+  EXPECT_EQ(by_server["A"] + by_server["B"], 12);
+
+  // A named target is answered by that server only.
+  PlanCallOptions call;
+  call.target = "B";
+  auto r = client->Plan(Stand(), call).get();
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->server_name, "B");
+}
+
+TEST_F(PlanServiceTest, NoServerIsExitSevenWithAClearMessage) {
+  std::string out;
+  const auto start = Clock::now();
+  const int rc = RunClientCli({"--discovery-timeout", "1", "plan", "--gait", "stand", "--out", TempDir("none")}, &out);
+  EXPECT_EQ(rc, 7) << out;
+  EXPECT_NE(out.find("no vertebra-server discovered"), std::string::npos) << out;
+  EXPECT_LT(Since(start), 10.0);
+}
+
+}  // namespace
+}  // namespace vertebra::service
