@@ -36,6 +36,16 @@ inline eprosima::fastdds::dds::DataWriterQos ServiceWriterQos() {
   qos.history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
   return qos;
 }
+// The reply writer filters on the reader side only. With writer-side content
+// filtering, Fast DDS 2.9 adds the content-filter-info inline QoS to every
+// DATA_FRAG without shrinking the fragments, so a reply larger than one UDP
+// datagram ("Cannot add RTPS submesage to the CDRMessage. Buffer too small")
+// is never delivered over UDP. (Over SHM such replies fit one message.)
+inline eprosima::fastdds::dds::DataWriterQos ServiceReplyWriterQos() {
+  eprosima::fastdds::dds::DataWriterQos qos = ServiceWriterQos();
+  qos.writer_resource_limits().reader_filters_allocation = eprosima::fastrtps::ResourceLimitedContainerConfig(0u, 0u, 0u);
+  return qos;
+}
 inline eprosima::fastdds::dds::DataReaderQos ServiceReaderQos() {
   eprosima::fastdds::dds::DataReaderQos qos = eprosima::fastdds::dds::DATAREADER_QOS_DEFAULT;
   qos.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;

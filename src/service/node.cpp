@@ -10,6 +10,9 @@
 #include <sstream>
 
 namespace vertebra::service {
+namespace detail {
+void RegisterAllTypeObjects();  // type_objects.cpp
+}  // namespace detail
 
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
@@ -96,6 +99,7 @@ Result<std::shared_ptr<Node>> Node::Create(const NodeOptions& options) {
                       "' in '" + options.profiles_file + "'");
     }
   }
+  detail::RegisterAllTypeObjects();
   std::shared_ptr<Node> node(new Node());
   node->domain_id_ = options.domain_id;
   node->participant_ = factory->create_participant(options.domain_id, qos);

@@ -188,7 +188,7 @@ Status ServerCoreImpl::Start() {
     request_filter_ = *filtered;
     request_description = request_filter_;
   }
-  reply_writer_ = node_->publisher()->create_datawriter(*reply_topic, ServiceWriterQos(), &reply_listener_,
+  reply_writer_ = node_->publisher()->create_datawriter(*reply_topic, ServiceReplyWriterQos(), &reply_listener_,
                                                          dds::StatusMask::publication_matched());
   announce_writer_ = node_->publisher()->create_datawriter(*announce_topic, AnnouncementWriterQos());
   request_ = ops_.request_type.create_data();
