@@ -21,6 +21,11 @@
       <transport_descriptor>
         <transport_id>vertebra_udp_loopback</transport_id>
         <type>UDPv4</type>
+        <!-- Initial peer 127.0.0.1 reaches the discovery ports of participant
+             ids 0..maxInitialPeersRange-1 (default 4). A participant with a
+             higher id that no lower one contacts is never discovered, e.g. a
+             server started after eight clients: allow 32 per host. -->
+        <maxInitialPeersRange>32</maxInitialPeersRange>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>

@@ -31,6 +31,7 @@ dds::DomainParticipantQos LoopbackParticipantQos(const std::string& name) {
   qos.transport().user_transports.push_back(shm);
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
+  udp->maxInitialPeersRange = 32;  // as the XML profile: see the comment there
   qos.transport().user_transports.push_back(udp);
 
   auto& builtin = qos.wire_protocol().builtin;

@@ -337,6 +337,9 @@ void ServerCoreImpl::Shutdown() {
     node_->subscriber()->delete_datareader(request_reader_);
   }
   if (reply_writer_ != nullptr) {
+    // Replies written just before shutdown (e.g. cancelled solves) are lost
+    // if the writer goes before the readers acknowledged them.
+    reply_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
     reply_writer_->set_listener(nullptr);
     node_->publisher()->delete_datawriter(reply_writer_);
   }

@@ -111,6 +111,8 @@ Result<std::unique_ptr<VertebraClient>> VertebraClient::Create(std::shared_ptr<N
 VertebraClient::VertebraClient(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 VertebraClient::~VertebraClient() = default;
 
+ClientStats VertebraClient::plan_stats() const { return impl_->plan_->stats(); }
+
 const std::string& VertebraClient::plan_client_id() const { return impl_->plan_->client_id(); }
 
 std::string VertebraClient::NewRequestId() {

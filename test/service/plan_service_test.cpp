@@ -323,9 +323,13 @@ TEST_F(PlanServiceTest, EightClientsMixedRequestsEachAnsweredOnce) {
   EXPECT_EQ(wrong_code, 0);
   EXPECT_EQ(codes_by_id.size(), static_cast<size_t>(kClients * kPerClient));
   EXPECT_GT(histogram[kPlanOk], 0);
-  // No call saw a second reply.
-  // (ClientStats are per ServiceClient; VertebraClient keeps them private, so
-  // duplicates would show up as mismatches above or as lost futures.)
+  for (const auto& c : clients) {  // no call saw a second reply, no reply went unmatched
+    const ClientStats stats = c->plan_stats();
+    EXPECT_EQ(stats.replies_duplicate, 0u);
+    EXPECT_EQ(stats.replies_unmatched, 0u);
+    EXPECT_EQ(stats.replies_foreign, 0u);
+    EXPECT_EQ(stats.replies_matched, static_cast<uint64_t>(kPerClient));
+  }
   EXPECT_TRUE(server->running());
 }
 

@@ -84,6 +84,7 @@ class VertebraClient {
   // Waits until at least `count` plan servers are live.
   bool WaitForServers(size_t count, std::chrono::milliseconds timeout) const;
 
+  ClientStats plan_stats() const;             // of the Plan ServiceClient (duplicates, unmatched replies, ...)
   const std::string& plan_client_id() const;  // header.client_id of this client's Plan requests
   std::string NewRequestId();                 // unique on the domain
 
