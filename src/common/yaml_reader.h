@@ -77,6 +77,8 @@ class YamlReader {
 inline Status CheckKeys(const YamlReader& r, const YAML::Node& map, const std::string& where,
                         const std::vector<std::string>& allowed) {
   for (const auto& kv : map) {
+    if (!kv.first.IsScalar())
+      return r.Error(where.empty() ? "<top level>" : where, "keys must be plain names, not lists or mappings");
     const std::string key = kv.first.as<std::string>();
     bool ok = false;
     for (const auto& a : allowed) ok = ok || key == a;

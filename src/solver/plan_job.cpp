@@ -103,7 +103,7 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
     auto loaded = LoadRobot(config.robot);
     if (!loaded.ok()) {
       job.exit_code = kExitBadInput;
-      job.message = "field 'robot': " + loaded.status().message();
+      job.message = loaded.status().message();
       return job;
     }
     model = *loaded;
@@ -144,6 +144,9 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
   rep["sizes"] = {{"variables", r.num_parameters}, {"residuals", r.num_residuals},
                   {"residual_blocks", r.num_residual_blocks}};
   rep["violations"] = ViolationsJson(r.violations);
+  rep["gait"] = {{"name", config.gait}, {"cycles", job.problem->schedule().num_cycles()},
+                 {"cycle_duration_s", job.problem->schedule().cycle_duration()},
+                 {"cycle_scale", job.problem->cycle_scale()}};
   const DenseCheck& d = job.dense;
   rep["dense_check"] = {{"rate_hz", d.rate_hz},
                         {"samples", d.samples},

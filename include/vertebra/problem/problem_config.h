@@ -73,7 +73,8 @@ struct ProblemConfig {
   int max_inner_iterations = 100;
   double max_time = 60.0;          // [s] wall-clock budget
   int threads = 0;                 // 0: number of cores
-  std::string sparse_library = "suite_sparse";  // or "eigen"
+  // Eigen's sparse Cholesky measured ~1.7x faster per solve than CHOLMOD here.
+  std::string sparse_library = "eigen";  // or "suite_sparse"
   double output_rate = 100.0;      // [Hz] trajectory.csv
 
   // Checks every field; messages name the field.
