@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "vertebra/model/robot_model.h"
+#include "vertebra/service/ik_service.h"
 #include "vertebra/service/plan_service.h"
 #include "vertebra/solver/plan_job.h"
 
@@ -142,6 +143,7 @@ class PlanServer::Impl {
  private:
   void OnPlan(const PlanService::Request& request, Responder<PlanService> responder);
   Status OnCancel(const CancelService::Request& request, CancelService::Response& response);
+  Status OnIk(const IkService::Request& request, IkService::Response& response);
   void WorkerLoop();
   void WatchdogLoop();
   void RunJob(const std::shared_ptr<Job>& job);
@@ -164,6 +166,8 @@ class PlanServer::Impl {
   std::string instance_;
   std::unique_ptr<ServiceServer<PlanService>> plan_server_;
   std::unique_ptr<ServiceServer<CancelService>> cancel_server_;
+  std::unique_ptr<ServiceServer<IkService>> ik_server_;
+  std::map<std::string, std::shared_ptr<const RobotIk>> iks_;
   dds::DataWriter* progress_writer_ = nullptr;
   std::mutex progress_mu_;
 
@@ -184,6 +188,9 @@ Status PlanServer::Impl::Start() {
     auto model = LoadRobot(id);
     if (!model.ok()) return model.status().WithContext("robots: '" + id + "'");
     models_[id] = *model;
+    auto ik = RobotIk::FromModel(**model);
+    if (!ik.ok()) return ik.status().WithContext("robots: '" + id + "': IK");
+    iks_[id] = std::make_shared<const RobotIk>(std::move(ik).value());
   }
   for (const auto& m : models_) robot_list_ += (robot_list_.empty() ? "" : ", ") + m.first;
 
@@ -218,6 +225,10 @@ Status PlanServer::Impl::Start() {
       node_, options, [this](const CancelService::Request& rq, CancelService::Response& rs) { return OnCancel(rq, rs); });
   if (!cancel.ok()) return cancel.status();
   cancel_server_ = std::move(cancel).value();
+  auto ik = ServiceServer<IkService>::Create(
+      node_, options, [this](const IkService::Request& rq, IkService::Response& rs) { return OnIk(rq, rs); });
+  if (!ik.ok()) return ik.status();
+  ik_server_ = std::move(ik).value();
   auto plan = ServiceServer<PlanService>::CreateAsync(
       node_, options, [this](const PlanService::Request& rq, Responder<PlanService> r) { OnPlan(rq, std::move(r)); });
   if (!plan.ok()) return plan.status();
@@ -374,6 +385,31 @@ Status PlanServer::Impl::OnCancel(const CancelService::Request& request, CancelS
           (state == 0 ? "not found" : state == kPlanRunning ? "running, cancelling" : "queued, cancelled") +
           ") time=" + Fixed(Seconds(Clock::now() - received)) + "s");
   return Status::Ok();
+}
+
+// IK queries take microseconds: answered on the IK server's own dispatch
+// thread, never queued behind plans. Not logged per request (benchmarks send 10^4).
+Status PlanServer::Impl::OnIk(const IkService::Request& request, IkService::Response& response) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!accepting_) return Unavailable("server '" + config_.name + "' is shutting down");
+  }
+  auto model = models_.find(request.robot());
+  if (model == models_.end()) {
+    response.code(kPlanBadRequest);
+    response.error_field("robot");
+    response.message("field 'robot': '" + request.robot().substr(0, kMaxIdLength) + "' is not loaded by server '" +
+                     config_.name + "' (loaded: " + robot_list_ + ")");
+    return InvalidArgument(response.message());
+  }
+  std::string field;
+  Status s = SolveIkRequest(*model->second, *iks_.at(model->first), request, &response, &field);
+  if (!s.ok()) {
+    response.code(s.code() == StatusCode::kInvalidArgument ? kPlanBadRequest : kPlanInternal);
+    response.error_field(field);
+    response.message(s.message());
+  }
+  return s;
 }
 
 void PlanServer::Impl::WatchdogLoop() {
@@ -548,6 +584,7 @@ void PlanServer::Impl::Shutdown() {
   if (watchdog_.joinable()) watchdog_.join();
   plan_server_.reset();
   cancel_server_.reset();
+  ik_server_.reset();
   {
     std::lock_guard<std::mutex> lock(progress_mu_);
     if (progress_writer_ != nullptr) node_->publisher()->delete_datawriter(progress_writer_);

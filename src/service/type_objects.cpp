@@ -8,6 +8,7 @@
 // were already running. Node::Create therefore registers everything once,
 // before its participant exists.
 #include "vertebra/idl/EchoTypeObject.h"
+#include "vertebra/idl/IkTypeObject.h"
 #include "vertebra/idl/PlanTypeObject.h"
 #include "vertebra/idl/ServiceCommonTypeObject.h"
 
@@ -21,6 +22,7 @@ void RegisterAllTypeObjects() {
     registerServiceCommonTypes();
     registerEchoTypes();
     registerPlanTypes();
+    registerIkTypes();
   });
 }
 

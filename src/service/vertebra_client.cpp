@@ -74,11 +74,13 @@ class VertebraClient::Impl {
     node_->DeleteFilteredTopic(progress_filter_);
     plan_.reset();
     cancel_.reset();
+    ik_.reset();
   }
 
   std::shared_ptr<Node> node_;
   std::unique_ptr<ServiceClient<PlanService>> plan_;
   std::unique_ptr<ServiceClient<CancelService>> cancel_;
+  std::unique_ptr<ServiceClient<IkService>> ik_;
   ProgressListener listener_;
   dds::DataReader* progress_reader_ = nullptr;
   dds::ContentFilteredTopic* progress_filter_ = nullptr;
@@ -105,6 +107,9 @@ Result<std::unique_ptr<VertebraClient>> VertebraClient::Create(std::shared_ptr<N
   auto cancel = ServiceClient<CancelService>::Create(node, co);
   if (!cancel.ok()) return cancel.status();
   impl->cancel_ = std::move(cancel).value();
+  auto ik = ServiceClient<IkService>::Create(node, co);
+  if (!ik.ok()) return ik.status();
+  impl->ik_ = std::move(ik).value();
   return std::unique_ptr<VertebraClient>(new VertebraClient(std::move(impl)));
 }
 
@@ -213,6 +218,23 @@ std::future<Result<CancelReply>> VertebraClient::Cancel(const std::string& reque
     if (!reply.found && !first_error.ok()) return first_error;
     return reply;
   });
+}
+
+std::future<Result<IkService::Response>> VertebraClient::Ik(IkService::Request request, const std::string& target,
+                                                            std::chrono::milliseconds timeout) {
+  CallOptions call;
+  call.target = target;
+  call.timeout = timeout;
+  auto promise = std::make_shared<std::promise<Result<IkService::Response>>>();
+  auto future = promise->get_future();
+  impl_->ik_->CallAsync(std::move(request), call, [promise](Result<IkService::Response> result) {
+    if (result.ok() && result->header().status() != 0 && result->code() == 0) {
+      result->code(kPlanInternal);  // the server core answered for the handler
+      result->message(result->header().error());
+    }
+    promise->set_value(std::move(result));
+  });
+  return future;
 }
 
 Status VertebraClient::SubscribeProgress(ProgressCallback callback) {

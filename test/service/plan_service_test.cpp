@@ -16,6 +16,8 @@
 #include <nlohmann/json.hpp>
 
 #include "service/child_process.h"
+#include "vertebra/ik/robot_ik.h"
+#include "vertebra/model/kinematics.h"
 #include "vertebra/model/robot_model.h"
 #include "vertebra/service/vertebra_client.h"
 #include "vertebra/solver/plan_job.h"
@@ -478,6 +480,67 @@ TEST_F(PlanServiceTest, TwoServersEachRequestAnsweredOnceBothServe) {
   auto r = client->Plan(Stand(), call).get();
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->server_name, "B");
+}
+
+TEST_F(PlanServiceTest, IkQueryMatchesInProcessIkAndRejectsBadInput) {
+  auto server = StartServer("ik", 1);
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  auto model = LoadRobot("spot_articulated");
+  ASSERT_TRUE(model.ok());
+  auto ik = RobotIk::FromModel(**model);
+  ASSERT_TRUE(ik.ok());
+  // Feet of a posture with bent torso joints and the base shifted; IK must recover the legs.
+  Eigen::VectorXd q = (*model)->nominal_joint_positions();
+  q[0] = 0.1, q[1] = -0.15;
+  const Vec3 theta(0.05, -0.1, 0.3), r_IB(0.2, -0.1, 0.48);
+  KinematicsData data(**model);
+  CalcForwardKinematics(**model, theta, r_IB, q, &data);
+  IkService::Request request;
+  request.robot("spot_articulated");
+  request.base_position().x(r_IB.x()), request.base_position().y(r_IB.y()), request.base_position().z(r_IB.z());
+  request.base_euler().x(theta.x()), request.base_euler().y(theta.y()), request.base_euler().z(theta.z());
+  request.torso_joints({q[0], q[1]});
+  for (int f = 0; f < kNumFeet; ++f) {
+    const Vec3 p = FootPosition(**model, data, f);
+    msg::dds_::Vec3_ v;
+    v.x(p.x()), v.y(p.y()), v.z(p.z());
+    request.feet().push_back(v);
+  }
+  auto reply = client->Ik(request).get();
+  ASSERT_TRUE(reply.ok()) << reply.status().message();
+  EXPECT_EQ(reply->code(), 0) << reply->message();
+  ASSERT_EQ(reply->q().size(), static_cast<size_t>(q.size()));
+  for (int i = 0; i < q.size(); ++i) EXPECT_NEAR(reply->q()[i], q[i], 1e-6) << reply->joint_names()[i];
+  IkService::Response local;
+  ASSERT_TRUE(SolveIkRequest(**model, *ik, request, &local).ok());
+  EXPECT_EQ(reply->q(), local.q());  // same code, same answer, bit for bit
+
+  std::vector<std::pair<std::string, std::function<void(IkService::Request&)>>> bad = {
+      {"feet", [](auto& r) { r.feet().pop_back(); }},
+      {"feet[2]", [](auto& r) { r.feet()[2].z(std::nan("")); }},
+      {"torso_joints", [](auto& r) { r.torso_joints({0.0}); }},
+      {"base_euler", [](auto& r) { r.base_euler().y(INFINITY); }},
+      {"robot", [](auto& r) { r.robot("nope"); }},
+  };
+  for (const auto& [field, mutate] : bad) {
+    IkService::Request broken = request;
+    mutate(broken);
+    auto r = client->Ik(broken).get();
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    EXPECT_EQ(r->code(), kPlanBadRequest) << field;
+    EXPECT_EQ(r->error_field(), field) << r->message();
+  }
+  // Round-trip latency of a few hundred queries (the bench tool does 10^4).
+  std::vector<double> us;
+  for (int i = 0; i < 300; ++i) {
+    const auto t0 = Clock::now();
+    auto r = client->Ik(request).get();
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    ASSERT_TRUE(r.ok());
+  }
+  std::sort(us.begin(), us.end());
+  std::cerr << "IK round trip: median " << us[us.size() / 2] << " us, p99 " << us[us.size() * 99 / 100] << " us\n";
 }
 
 TEST_F(PlanServiceTest, NoServerIsExitSevenWithAClearMessage) {

@@ -3,6 +3,9 @@
 //   vertebra-client [--domain N] plan --gait bound --distance 2.5 --duration 3 --out DIR
 //       [--config problem.yaml] [--robot ID] [--terrain NAME] [--rigid] [--max-time S] [--rate HZ]
 //       [--deadline S] [--target NAME|any] [--timeout S] [--request-id ID] [--threads N] [--progress]
+//   vertebra-client [--domain N] ik [--robot ID] [--base X,Y,Z] [--euler R,P,Y] [--torso Q...] [--feet 12 numbers]
+//       (default feet: the nominal stance under the base; prints the joint vector as JSON)
+//   vertebra-client [--domain N] bench-ik [--requests 10000] [--robot ID]   (round-trip latency)
 //   vertebra-client [--domain N] cancel --id ID [--client-id CLIENT]
 //   vertebra-client [--domain N] servers
 //   vertebra-client [--domain N] bench-plan --requests N --concurrency C [problem flags]
@@ -23,6 +26,9 @@
 #include <map>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
+#include "vertebra/model/kinematics.h"
 #include "vertebra/service/vertebra_client.h"
 
 namespace {
@@ -96,6 +102,41 @@ int ExitForStatus(const Status& s) {
   return 1;
 }
 
+// An IK request from flags; feet default to the nominal stance under the base.
+Result<IkService::Request> MakeIkRequest(const std::string& robot, const std::vector<double>& base,
+                                         const std::vector<double>& euler, const std::vector<double>& torso,
+                                         const std::vector<double>& feet) {
+  IkService::Request r;
+  r.robot(robot);
+  if (base.size() != 3 || euler.size() != 3) return InvalidArgument("--base and --euler take 3 numbers each");
+  msg::dds_::Vec3_ b, e;
+  b.x(base[0]), b.y(base[1]), b.z(base[2]);
+  e.x(euler[0]), e.y(euler[1]), e.z(euler[2]);
+  r.base_position(b);
+  r.base_euler(e);
+  r.torso_joints(torso);
+  std::vector<double> f = feet;
+  if (f.empty()) {
+    auto model = LoadRobot(robot);
+    if (!model.ok()) return model.status().WithContext("--robot");
+    KinematicsData data(**model);
+    Eigen::VectorXd q = (*model)->nominal_joint_positions();
+    for (size_t i = 0; i < torso.size() && i < static_cast<size_t>(q.size()); ++i) q[i] = torso[i];
+    CalcForwardKinematics(**model, Vec3(euler[0], euler[1], euler[2]), Vec3(base[0], base[1], base[2]), q, &data);
+    for (int k = 0; k < kNumFeet; ++k) {
+      const Vec3 p = FootPosition(**model, data, k);
+      f.insert(f.end(), {p.x(), p.y(), p.z()});
+    }
+  }
+  if (f.size() != 3 * kNumFeet) return InvalidArgument("--feet takes 12 numbers (LF RF LH RH, x y z each)");
+  for (int k = 0; k < kNumFeet; ++k) {
+    msg::dds_::Vec3_ p;
+    p.x(f[3 * k]), p.y(f[3 * k + 1]), p.z(f[3 * k + 2]);
+    r.feet().push_back(p);
+  }
+  return r;
+}
+
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -131,6 +172,22 @@ int main(int argc, char** argv) {
   plan->add_option("--timeout", timeout_s, "give up waiting for the reply after [s] (default deadline + 30)");
   plan->add_option("--request-id", request_id, "request id (for cancel); default generated");
   plan->add_flag("--progress", progress, "print the server's progress (one line per outer iteration)");
+
+  std::string ik_robot = "spot_articulated";
+  std::vector<double> ik_base = {0.0, 0.0, 0.509}, ik_euler = {0.0, 0.0, 0.0}, ik_torso, ik_feet;
+  CLI::App* ik = app.add_subcommand("ik", "one whole-robot IK query; prints the joint vector (JSON)");
+  ik->add_option("--robot", ik_robot, "robot id the server has loaded");
+  ik->add_option("--base", ik_base, "base position r_IB x y z [m]")->expected(3)->delimiter(',');
+  ik->add_option("--euler", ik_euler, "base orientation roll pitch yaw [rad]")->expected(3)->delimiter(',');
+  ik->add_option("--torso", ik_torso, "torso joint positions [rad] (default nominal)")->delimiter(',');
+  ik->add_option("--feet", ik_feet, "12 world foot positions LF RF LH RH [m] (default nominal stance)")
+      ->delimiter(',');
+  ik->add_option("--target", target, "server name or 'any'");
+  int bench_ik_requests = 10000;
+  CLI::App* bench_ik = app.add_subcommand("bench-ik", "IK round-trip latency over N sequential requests");
+  bench_ik->add_option("--robot", ik_robot, "robot id");
+  bench_ik->add_option("--requests", bench_ik_requests, "number of requests")->check(CLI::Range(1, 10000000));
+  bench_ik->add_option("--target", target, "server name or 'any'");
 
   std::string cancel_id, cancel_client;
   CLI::App* cancel = app.add_subcommand("cancel", "cancel a queued or running plan request");
@@ -220,6 +277,47 @@ int main(int argc, char** argv) {
         std::cerr << " (no plan)";
       std::cerr << "\n";
       return r.code;
+    }
+
+    if (ik->parsed() || bench_ik->parsed()) {
+      auto request = MakeIkRequest(ik_robot, ik_base, ik_euler, ik_torso, ik_feet);
+      if (!request.ok()) return ExitForStatus(request.status());
+      if (ik->parsed()) {
+        auto r = c.Ik(*request, target, options.discovery_timeout + std::chrono::seconds(5)).get();
+        if (!r.ok()) return ExitForStatus(r.status());
+        if (r->code() == kPlanBadRequest || r->code() == kPlanInternal) {
+          std::cerr << "vertebra-client: server '" << r->header().server_name() << "' rejected the request: "
+                    << r->message() << "\n";
+          return r->code();
+        }
+        nlohmann::json j;
+        j["server"] = r->header().server_name();
+        j["code"] = r->code();
+        j["message"] = r->message();
+        for (size_t i = 0; i < r->q().size() && i < r->joint_names().size(); ++i) j["q"][r->joint_names()[i]] = r->q()[i];
+        for (const auto& f : r->feet())
+          j["feet"].push_back({{"unreachable", f.unreachable()}, {"limit_clamped", f.limit_clamped()},
+                               {"distance", f.distance()}});
+        std::cout << j.dump(2) << "\n";
+        return r->code();
+      }
+      if (!c.WaitForServers(1, options.discovery_timeout)) return ExitForStatus(Unavailable("no server discovered"));
+      for (int i = 0; i < 100; ++i) c.Ik(*request, target).get();  // warm-up (discovery of every endpoint)
+      std::vector<double> us;
+      us.reserve(bench_ik_requests);
+      int failed = 0;
+      const auto start = Clock::now();
+      for (int i = 0; i < bench_ik_requests; ++i) {
+        const auto t0 = Clock::now();
+        auto r = c.Ik(*request, target).get();
+        us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+        if (!r.ok() || r->code() != 0) ++failed;
+      }
+      const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+      std::cout << "ik requests " << bench_ik_requests << "  failed " << failed << "  wall " << wall << " s\n"
+                << "round trip median " << Percentile(us, 0.5) << " us  p99 " << Percentile(us, 0.99) << " us  max "
+                << Percentile(us, 1.0) << " us\n";
+      return failed == 0 ? 0 : 1;
     }
 
     if (cancel->parsed()) {

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "vertebra/service/ik_service.h"
 #include "vertebra/service/plan_service.h"
 
 namespace vertebra::service {
@@ -74,6 +75,12 @@ class VertebraClient {
   std::future<Result<CancelReply>> Cancel(const std::string& request_id, const std::string& plan_client_id,
                                           std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
   std::future<Result<CancelReply>> Cancel(const std::string& request_id) { return Cancel(request_id, plan_client_id()); }
+
+  // One IK query (see ik_service.h). Ok with the reply (check reply.code():
+  // 0 reached, 2 bad request naming error_field(), 3 some foot not reached),
+  // or kUnavailable / kDeadlineExceeded.
+  std::future<Result<IkService::Response>> Ik(IkService::Request request, const std::string& target = kAnyServer,
+                                              std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
 
   // Progress of this client's requests (callback on a DDS thread: keep it short, no blocking).
   using ProgressCallback = std::function<void(const PlanProgress&)>;

@@ -1,0 +1,30 @@
+// The IK service (idl/Ik.idl): one whole-robot IK query per request.
+//   vertebra/ik  Ik_Request_ -> Ik_Response_  (IkService)
+#pragma once
+
+#include <string>
+
+#include "vertebra/idl/IkPubSubTypes.h"
+#include "vertebra/ik/robot_ik.h"
+#include "vertebra/service/client.h"
+#include "vertebra/service/server.h"
+
+namespace vertebra::service {
+
+struct IkService {
+  using Request = vertebra::srv::dds_::Ik_Request_;
+  using Response = vertebra::srv::dds_::Ik_Response_;
+  using RequestPubSubType = vertebra::srv::dds_::Ik_Request_PubSubType;
+  using ResponsePubSubType = vertebra::srv::dds_::Ik_Response_PubSubType;
+  static constexpr const char* kName = "vertebra/ik";
+};
+
+// Solves `request` for `model` (whose robot id the caller has matched): the
+// torso joints (or nominal) place the torso segments by forward kinematics,
+// then RobotIk gives the leg joints. Fills response.code (0 / 3), q,
+// joint_names and feet, or returns InvalidArgument naming the field
+// (`*field` gets it) for a malformed request (sizes, NaN/Inf, |values| > 1e3).
+Status SolveIkRequest(const RobotModel& model, const RobotIk& ik, const IkService::Request& request,
+                      IkService::Response* response, std::string* field = nullptr);
+
+}  // namespace vertebra::service
