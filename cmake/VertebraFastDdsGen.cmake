@@ -21,12 +21,16 @@ function(vertebra_fastddsgen out_var)
       list(APPEND outputs ${ARG_OUTPUT_DIR}/${stem}${suffix}.h ${ARG_OUTPUT_DIR}/${stem}${suffix}.cxx)
       list(APPEND all_sources ${ARG_OUTPUT_DIR}/${stem}${suffix}.cxx)
     endforeach()
+    # One working directory per IDL: parallel fastddsgen runs (make -j) must
+    # not share the preprocessor's temporary files.
+    set(work_dir ${ARG_OUTPUT_DIR}/.fastddsgen-${stem})
+    file(MAKE_DIRECTORY ${work_dir})
     add_custom_command(
       OUTPUT ${outputs}
       COMMAND ${FASTDDSGEN_EXECUTABLE} -typeobject -replace -cs
               -I ${ARG_IDL_DIR} -d ${ARG_OUTPUT_DIR} ${idl}
       DEPENDS ${idl} ${ARG_IDLS}
-      WORKING_DIRECTORY ${ARG_OUTPUT_DIR}
+      WORKING_DIRECTORY ${work_dir}
       COMMENT "fastddsgen ${stem}.idl"
       VERBATIM)
   endforeach()
