@@ -10,6 +10,9 @@
 #include <sstream>
 
 namespace vertebra::service {
+namespace detail {
+void RegisterAllTypeObjects();  // type_objects.cpp
+}  // namespace detail
 
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
@@ -28,6 +31,7 @@ dds::DomainParticipantQos LoopbackParticipantQos(const std::string& name) {
   qos.transport().user_transports.push_back(shm);
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
+  udp->maxInitialPeersRange = 32;  // as the XML profile: see the comment there
   qos.transport().user_transports.push_back(udp);
 
   auto& builtin = qos.wire_protocol().builtin;
@@ -96,6 +100,7 @@ Result<std::shared_ptr<Node>> Node::Create(const NodeOptions& options) {
                       "' in '" + options.profiles_file + "'");
     }
   }
+  detail::RegisterAllTypeObjects();
   std::shared_ptr<Node> node(new Node());
   node->domain_id_ = options.domain_id;
   node->participant_ = factory->create_participant(options.domain_id, qos);
@@ -159,17 +164,18 @@ std::string Node::NewLocalId(const std::string& prefix) {
   return guid_prefix_ + "/" + prefix + std::to_string(next_id_++);
 }
 
-Status Node::ClaimServerName(const std::string& server_name) {
+Status Node::ClaimServerName(const std::string& service, const std::string& server_name) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (!server_names_.insert(server_name).second) {
-    return FailedPrecondition("ServerOptions.server_name: '" + server_name + "' is already served by this node");
+  if (!server_names_.insert(service + "\n" + server_name).second) {
+    return FailedPrecondition("ServerOptions.server_name: '" + server_name + "' already serves '" + service +
+                              "' on this node");
   }
   return Status::Ok();
 }
 
-void Node::ReleaseServerName(const std::string& server_name) {
+void Node::ReleaseServerName(const std::string& service, const std::string& server_name) {
   std::lock_guard<std::mutex> lock(mu_);
-  server_names_.erase(server_name);
+  server_names_.erase(service + "\n" + server_name);
 }
 
 }  // namespace vertebra::service
