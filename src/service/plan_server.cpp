@@ -543,6 +543,9 @@ void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
     if (code == kPlanOk || code == kPlanInfeasible) ++stats_.solved;
     if (code == kPlanCancelled) ++stats_.cancelled;
     if (code == kPlanTimeLimit) ++stats_.deadlines;
+    // Finished before the reply goes out, so a cancel that follows the
+    // reply finds nothing.
+    active_.erase(job->key);
     if (code == kPlanBadRequest) ++stats_.bad_requests;
   }
   const double queue_s = r.queue_time_s(), solve_s = r.solve_time_s();
