@@ -6,6 +6,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -68,7 +69,59 @@ Status NodeOptions::Validate() const {
   if (!profiles_file.empty() && participant_profile.empty()) {
     return InvalidArgument("NodeOptions.participant_profile: empty, but profiles_file is set");
   }
+  if (!security_dir.empty() && security_identity.empty()) {
+    return InvalidArgument("NodeOptions.security_identity: empty, but security_dir is set");
+  }
+  if (security_dir.empty() && !security_identity.empty()) {
+    return InvalidArgument("NodeOptions.security_dir: empty, but security_identity is set");
+  }
+  if (security_identity.find('/') != std::string::npos) {
+    return InvalidArgument("NodeOptions.security_identity: '" + security_identity + "' must be a base name");
+  }
   return Status::Ok();
+}
+
+Result<std::vector<std::pair<std::string, std::string>>> SecurityProperties(const NodeOptions& options) {
+  std::vector<std::pair<std::string, std::string>> props;
+  if (options.security_dir.empty()) return props;
+  std::error_code ec;
+  const std::filesystem::path dir = std::filesystem::absolute(options.security_dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    return NotFound("NodeOptions.security_dir: '" + options.security_dir + "' is not a directory");
+  }
+  auto file = [&](const std::string& name) -> Result<std::string> {
+    const std::filesystem::path p = dir / name;
+    if (!FileExists(p.string())) {
+      return NotFound("security: '" + p.string() + "' does not exist (make one with tools/make-test-certs.sh)");
+    }
+    return "file://" + p.string();  // PKIDH.cpp accepts only "file://"
+  };
+  const std::string pki = "dds.sec.auth.builtin.PKI-DH.", acc = "dds.sec.access.builtin.Access-Permissions.";
+  struct Entry {
+    std::string key, file;
+  };
+  const std::vector<Entry> files = {{pki + "identity_ca", "ca.pem"},
+                                    {pki + "identity_certificate", options.security_identity + ".pem"},
+                                    {pki + "private_key", options.security_identity + ".key"},
+                                    {acc + "permissions_ca", "ca.pem"},
+                                    {acc + "governance", "governance.p7s"},
+                                    {acc + "permissions", "permissions.p7s"}};
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  for (const auto& e : files) {
+    auto uri = file(e.file);
+    if (!uri.ok()) return uri.status();
+    props.emplace_back(e.key, *uri);
+  }
+  // Debugging: Fast DDS reports most security failures (permissions,
+  // governance, handshakes) only through its security logging plugin.
+  if (const char* log = std::getenv("VERTEBRA_DDS_SECURITY_LOG"); log != nullptr && *log != '\0') {
+    props.emplace_back("dds.sec.log.plugin", "builtin.DDS_LogTopic");
+    props.emplace_back("dds.sec.log.builtin.DDS_LogTopic.logging_level", "DEBUG_LEVEL");
+    props.emplace_back("dds.sec.log.builtin.DDS_LogTopic.log_file", log);
+  }
+  return props;
 }
 
 std::string DefaultProfilesFile() {
@@ -100,10 +153,19 @@ Result<std::shared_ptr<Node>> Node::Create(const NodeOptions& options) {
                       "' in '" + options.profiles_file + "'");
     }
   }
+  auto security = SecurityProperties(options);
+  if (!security.ok()) return security.status();
+  for (const auto& [key, value] : *security) qos.properties().properties().emplace_back(key, value);
   detail::RegisterAllTypeObjects();
   std::shared_ptr<Node> node(new Node());
   node->domain_id_ = options.domain_id;
   node->participant_ = factory->create_participant(options.domain_id, qos);
+  if (node->participant_ == nullptr && !security->empty()) {
+    return FailedPrecondition("Fast DDS could not create a secure participant on domain " +
+                              std::to_string(options.domain_id) + " with identity '" + options.security_identity +
+                              "' in '" + options.security_dir +
+                              "' (certificate, key, governance or permissions rejected; see the Fast DDS log)");
+  }
   if (node->participant_ == nullptr) {
     return Internal("Fast DDS could not create a participant on domain " + std::to_string(options.domain_id));
   }

@@ -54,7 +54,8 @@ Result<PlanServerConfig> PlanServerConfig::LoadYaml(const std::string& path) {
   }
   if (!root.IsMap()) return InvalidArgument(path + ": expected a mapping at the top level");
   const std::set<std::string> known = {"name", "domain", "robots", "workers", "queue_capacity", "default_deadline_s",
-                                       "threads_per_job", "announce_ms", "profiles_file", "participant_profile"};
+                                       "threads_per_job", "announce_ms", "profiles_file", "participant_profile",
+                                       "security"};
   std::string key;
   try {
     for (const auto& kv : root) {
@@ -75,6 +76,21 @@ Result<PlanServerConfig> PlanServerConfig::LoadYaml(const std::string& path) {
           c.profiles_file = (std::filesystem::path(path).parent_path() / c.profiles_file).string();
       }
       if (key == "participant_profile") c.participant_profile = v.as<std::string>();
+      if (key == "security" && !v.IsNull()) {
+        if (!v.IsMap()) return InvalidArgument(path + ": key 'security': expected {dir: DIR, identity: NAME}");
+        for (const auto& sk : v) {
+          const std::string k = sk.first.as<std::string>();
+          if (k == "dir") {
+            c.security_dir = sk.second.as<std::string>();
+            if (!c.security_dir.empty() && c.security_dir[0] != '/')
+              c.security_dir = (std::filesystem::path(path).parent_path() / c.security_dir).string();
+          } else if (k == "identity") {
+            c.security_identity = sk.second.as<std::string>();
+          } else {
+            return InvalidArgument(path + ": key 'security': unknown key '" + k + "' (dir, identity)");
+          }
+        }
+      }
     }
   } catch (const YAML::Exception& e) {
     return InvalidArgument(path + ": key '" + key + "': " + e.what());

@@ -8,6 +8,8 @@
 //   vertebra-client [--domain N] bench-ik [--requests 10000] [--robot ID]   (round-trip latency)
 //   vertebra-client [--domain N] cancel --id ID [--client-id CLIENT]
 //   vertebra-client [--domain N] servers
+//   Global: [--security DIR [--identity NAME]]   DDS Security (DIR from tools/make-test-certs.sh;
+//       identity default "client"); a secure client only talks to secure servers of the same CA.
 //   vertebra-client [--domain N] bench-plan --requests N --concurrency C [problem flags]
 //
 // `plan` takes the problem flags of vertebra-solve and writes the same files
@@ -98,7 +100,9 @@ int ExitForStatus(const Status& s) {
     return kExitNoServer;
   }
   if (s.code() == StatusCode::kDeadlineExceeded) return kExitNoReply;
-  if (s.code() == StatusCode::kInvalidArgument || s.code() == StatusCode::kNotFound) return 2;
+  if (s.code() == StatusCode::kInvalidArgument || s.code() == StatusCode::kNotFound ||
+      s.code() == StatusCode::kFailedPrecondition)
+    return 2;
   return 1;
 }
 
@@ -158,6 +162,9 @@ int main(int argc, char** argv) {
   app.add_option("--profiles", node_options.profiles_file, "Fast DDS XML profiles file (default: shipped file)");
   app.add_option("--profile-name", node_options.participant_profile, "participant profile in the XML file");
   app.add_flag("--builtin-qos", builtin_qos, "ignore XML profiles; use the built-in loopback QoS");
+  app.add_option("--security", node_options.security_dir, "DDS Security directory (tools/make-test-certs.sh)");
+  app.add_option("--identity", node_options.security_identity,
+                 "certificate name in the security directory (default: client)");
   app.add_option("--discovery-timeout", discovery_s, "how long to wait for a server [s]");
 
   ProblemFlags problem;
@@ -224,6 +231,8 @@ int main(int argc, char** argv) {
     } else if (node_options.profiles_file.empty()) {
       node_options.profiles_file = DefaultProfilesFile();
     }
+    if (!node_options.security_dir.empty() && node_options.security_identity.empty())
+      node_options.security_identity = "client";
     VertebraClientOptions options;
     options.node = node_options;
     options.node.participant_name = "vertebra-client";

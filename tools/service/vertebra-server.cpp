@@ -2,6 +2,7 @@
 // rt/vertebra/plan_progress) on one DDS domain until SIGINT/SIGTERM.
 //
 //   vertebra-server --config config/server.yaml [--domain N] [--name NAME] [--workers N] [--queue N]
+//       [--security DIR --identity NAME]   (DDS Security; DIR from tools/make-test-certs.sh)
 //
 // Prints "READY <instance>" on stdout once serving; logs one line per request
 // on stderr. On SIGINT/SIGTERM: stops accepting, answers queued requests and
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Serve the Vertebra motion planner over DDS (vertebra/plan, vertebra/cancel)"};
   std::string config_file;
   int domain = -1, workers = -1, queue = -1, threads = -1;
-  std::string name, profile_name, profiles;
+  std::string name, profile_name, profiles, security_dir, identity;
   double lifetime_s = 0;
   bool builtin_qos = false;
   app.add_option("--config", config_file, "server YAML (config/server.yaml)")->required();
@@ -47,6 +48,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   app.add_option("--profiles", profiles, "Fast DDS XML profiles file (overrides the config)");
   app.add_option("--profile-name", profile_name, "participant profile (overrides the config)");
+  app.add_option("--security", security_dir,
+                 "DDS Security directory (tools/make-test-certs.sh layout; overrides the config)");
+  app.add_option("--identity", identity, "certificate name in the security directory (default: server)");
   app.add_flag("--builtin-qos", builtin_qos, "ignore XML profiles; use the built-in loopback QoS");
   app.add_option("--lifetime-s", lifetime_s, "exit after this many seconds (0: never; bounds test servers)");
   try {
@@ -67,6 +71,9 @@ int main(int argc, char** argv) {
   if (threads >= 0) config.threads_per_job = threads;
   if (!profiles.empty()) config.profiles_file = profiles;
   if (!profile_name.empty()) config.participant_profile = profile_name;
+  if (!security_dir.empty()) config.security_dir = security_dir;
+  if (!identity.empty()) config.security_identity = identity;
+  if (!config.security_dir.empty() && config.security_identity.empty()) config.security_identity = "server";
   Status valid = config.Validate();
   if (!valid.ok()) {
     std::cerr << "vertebra-server: " << valid.message() << "\n";
@@ -80,6 +87,8 @@ int main(int argc, char** argv) {
   NodeOptions node_options;
   node_options.domain_id = config.domain;
   node_options.participant_name = "vertebra-server/" + config.name;
+  node_options.security_dir = config.security_dir;
+  node_options.security_identity = config.security_identity;
   if (!builtin_qos) {
     node_options.profiles_file = config.profiles_file.empty() ? DefaultProfilesFile() : config.profiles_file;
     node_options.participant_profile = config.participant_profile;

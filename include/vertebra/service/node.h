@@ -33,9 +33,23 @@ struct NodeOptions {
   std::string participant_profile = "vertebra_loopback";  // used only with profiles_file
   std::string participant_name = "vertebra";              // shown by DDS discovery tools
 
+  // DDS Security (builtin PKI-DH authentication, Access-Permissions,
+  // AES-GCM-GMAC crypto). Empty security_dir: security off. Otherwise the
+  // directory holds the layout tools/make-test-certs.sh writes: ca.pem (identity
+  // and permissions CA), <identity>.pem + <identity>.key, governance.p7s and
+  // permissions.p7s (S/MIME-signed by the CA). Node::Create returns NotFound
+  // naming the file if one is missing and FailedPrecondition if Fast DDS
+  // rejects the credentials (e.g. a certificate not signed by ca.pem). Secure and non-secure participants never talk.
+  std::string security_dir;
+  std::string security_identity;      // certificate base name in security_dir, e.g. "server"
+
   // Returns InvalidArgument naming the field if a value is out of range.
   Status Validate() const;
 };
+
+// The dds.sec.* participant properties for `options` (empty if security is
+// off); NotFound naming the first missing file.
+Result<std::vector<std::pair<std::string, std::string>>> SecurityProperties(const NodeOptions& options);
 
 // The shipped profiles file: $VERTEBRA_CONFIG_DIR/fastdds_profiles.xml if that
 // exists, else the source tree's, else the installed one; empty if none exists.

@@ -38,9 +38,13 @@ struct PlanServerConfig {
   int announce_ms = 200;
   std::string profiles_file;            // Fast DDS XML profiles; empty: DefaultProfilesFile()
   std::string participant_profile = "vertebra_loopback";
+  // DDS Security (NodeOptions::security_dir / security_identity); empty: off.
+  // YAML: `security: {dir: DIR, identity: NAME}`, DIR relative to the file.
+  std::string security_dir;
+  std::string security_identity;
 
   Status Validate() const;
-  // YAML keys: the member names above. Errors name the file and the key.
+  // YAML keys: the member names above (security: see there). Errors name the file and the key.
   static Result<PlanServerConfig> LoadYaml(const std::string& path);
 };
 
