@@ -39,7 +39,10 @@ struct NodeOptions {
   // and permissions CA), <identity>.pem + <identity>.key, governance.p7s and
   // permissions.p7s (S/MIME-signed by the CA). Node::Create returns NotFound
   // naming the file if one is missing and FailedPrecondition if Fast DDS
-  // rejects the credentials (e.g. a certificate not signed by ca.pem). Secure and non-secure participants never talk.
+  // rejects the credentials (e.g. a certificate not signed by ca.pem). Fast
+  // DDS logs most security failures only to its security log: set
+  // VERTEBRA_DDS_SECURITY_LOG=FILE. Secure and non-secure participants never
+  // talk. See idl/README.md "Security".
   std::string security_dir;
   std::string security_identity;      // certificate base name in security_dir, e.g. "server"
 
