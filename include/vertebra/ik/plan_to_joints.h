@@ -1,0 +1,138 @@
+// Plan -> joint trajectory (thesis 6-1, Figure 6-5) and model accuracy along
+// the plan (6-3-2, 6-4, Figure 6-7).
+//
+// For every output sample of a plan (Trajectory, or the rows of a
+// trajectory.csv) the converter
+//  1. takes the torso joints from the plan and computes every TRBD segment's
+//     motion (SegmentMotionCalculator),
+//  2. solves the leg IK (positions, Eq. 3-7) and the differential IK (rates and
+//     accelerations, Eq. 3-10 with DLS and singular filtering, Appendix A-4),
+//  3. computes the quasi-static leg torques tau = -J^T f from the planned
+//     contact forces (J = d r_IF / d q_leg, 3 x n in I),
+//  4. optionally, the base accelerations (omegad_IB_B; d/dt v_IB_B) that the
+//     full centroidal model (CD, model.full_tree(), every link moving with the
+//     IK joint trajectory) and the TRBD model (model.trbd_tree()) give for the
+//     planned contact forces (SolveBaseAcceleration), compared with the plan's
+//     own base accelerations.
+// Checks go into a summary (PlanToJointsSummaryJson; schema in
+// include/vertebra/ik/joints_schema.md).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "vertebra/common/status.h"
+#include "vertebra/ik/robot_ik.h"
+#include "vertebra/ik/segment_motion.h"
+#include "vertebra/model/dynamics_residual.h"
+#include "vertebra/model/robot_model.h"
+#include "vertebra/problem/trajectory.h"
+#include "vertebra/solver/trajectory_csv.h"
+
+namespace vertebra {
+
+struct PlanToJointsOptions {
+  double rate_hz = 1000.0;          // output rate [Hz] (Trajectory input only)
+  double collocation_dt = 0.1;      // [s] dynamics collocation spacing of the plan
+  double singular_sigma_min = 0.04; // [m/rad] near-singular when sigma_min below this ...
+  double singular_condition = 100.0;// ... or the condition number above this
+  bool model_accuracy = true;       // CD / TRBD base accelerations (section 4)
+  int max_listed_times = 20;        // times listed per category in the summary
+  LegIkOptions ik;
+  DlsOptions dls;
+};
+
+// One converted sample. Vectors have model.num_joints() entries (joint order
+// of RobotModel::joint_names()); tau is zero for torso joints.
+struct JointSample {
+  double t = 0.0;
+  Eigen::VectorXd q, qd, qdd;  // [rad], [rad/s], [rad/s^2] (or m)
+  Eigen::VectorXd tau;         // [N m] quasi-static leg torques -J^T f
+  std::array<LegIkResult, kNumFeet> ik{};
+  std::array<DifferentialIkReport, kNumFeet> rates{};
+  std::array<bool, kNumFeet> contact{};
+};
+
+// Per-sample converter. Allocates in Create only; Calc and the model-accuracy
+// calls do not allocate.
+class JointTrajectoryConverter {
+ public:
+  static Result<JointTrajectoryConverter> Create(RobotModelPtr model,
+                                                 const PlanToJointsOptions& options = {});
+
+  const RobotModel& model() const { return *model_; }
+  const RobotIk& ik() const { return ik_; }
+  const PlanToJointsOptions& options() const { return options_; }
+  // A JointSample with vectors sized for this robot.
+  JointSample MakeSample() const;
+
+  // Converts one plan sample. s.q, s.q_d, s.q_dd: the torso joints (size
+  // num_torso_joints(), or 0 for a rigid plan: torso at nominal, at rest).
+  Status Calc(const TrajectorySample& s, JointSample* out);
+
+  // Segment motions of the last Calc (one per TRBD body).
+  const SegmentMotionCalculator& segments() const { return segments_; }
+
+  // Base accelerations (omegad_IB_B [rad/s^2]; d/dt v_IB_B [m/s^2]):
+  // from the plan's splines; from CD with every joint of `joints` (a prior Calc
+  // for the same sample); from TRBD with the plan's torso joints.
+  static Vec6 PlanBaseAcceleration(const TrajectorySample& s);
+  Vec6 CdBaseAcceleration(const TrajectorySample& s, const JointSample& joints);
+  Vec6 TrbdBaseAcceleration(const TrajectorySample& s);
+
+ private:
+  JointTrajectoryConverter(RobotModelPtr model, RobotIk ik, const PlanToJointsOptions& options);
+  void FillDynamicsInput(const TrajectorySample& s, DynamicsInput* in) const;
+
+  RobotModelPtr model_;
+  RobotIk ik_;
+  PlanToJointsOptions options_;
+  SegmentMotionCalculator segments_;
+  DynamicsData cd_data_, trbd_data_;
+  Eigen::VectorXd torso_q_, torso_qd_, torso_qdd_;  // TRBD tree joints
+  std::array<Vec3, kNumFeet> zero3_{};
+};
+
+// The whole converted plan: columns are samples.
+struct JointTrajectory {
+  std::vector<std::string> joint_names;
+  std::vector<int> leg_joint_feet;  // per joint: foot index, or -1 for torso joints
+  std::vector<double> t;
+  Eigen::MatrixXd q, qd, qdd, tau;  // num_joints x num_samples
+  std::vector<std::array<bool, kNumFeet>> contact;
+  nlohmann::json summary;           // see joints_schema.md
+  int num_samples() const { return static_cast<int>(t.size()); }
+};
+
+// Output sample times of WriteTrajectoryCsv: k / rate for k / rate < T (to
+// within 1e-6 of a period), then T.
+std::vector<double> OutputSampleTimes(double duration, double rate_hz);
+// Collocation times of the planner's dynamics constraints: k dt while
+// k dt <= T - 1e-9, then T.
+std::vector<double> CollocationTimes(double duration, double dt);
+
+// Converts a plan sampled at options.rate_hz. Collocation points are sampled
+// exactly at CollocationTimes(T, options.collocation_dt).
+Result<JointTrajectory> PlanToJoints(const RobotModelPtr& model, const Trajectory& trajectory,
+                                     const PlanToJointsOptions& options = {});
+
+// Converts given samples (e.g. trajectory.csv rows, SamplesFromCsv); a sample
+// is a collocation point when its t is within 1e-9 s of a collocation time.
+Result<JointTrajectory> SamplesToJoints(const RobotModelPtr& model,
+                                        const std::vector<TrajectorySample>& samples,
+                                        const PlanToJointsOptions& options = {});
+
+// Rows of a trajectory.csv as samples. Torso columns (<joint>, d_<joint>,
+// dd_<joint>) must be present for all or none of the model's torso joints.
+// Errors name the file and the column.
+Result<std::vector<TrajectorySample>> SamplesFromCsv(const CsvTable& table,
+                                                     const RobotModel& model);
+
+// joints.csv (schema: joints_schema.md). Errors name the path.
+Status WriteJointsCsv(const std::string& path, const JointTrajectory& joints);
+
+}  // namespace vertebra

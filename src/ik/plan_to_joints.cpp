@@ -1,0 +1,660 @@
+#include "vertebra/ik/plan_to_joints.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "vertebra/common/euler.h"
+
+namespace vertebra {
+namespace {
+
+constexpr double kTimeMatch = 1e-9;    // [s] a sample is at a collocation time
+constexpr double kLimitSlack = 1e-9;   // position/velocity limit tolerance
+
+// Accumulates |a - b| of base accelerations: angular rows 0-2, linear 3-5.
+struct ErrorStats {
+  int count = 0;
+  double ang_max = 0.0, ang_sq = 0.0, ang_t = 0.0;
+  double lin_max = 0.0, lin_sq = 0.0, lin_t = 0.0;
+  void Add(double t, const Vec6& a, const Vec6& b) {
+    const double ea = (a.head<3>() - b.head<3>()).norm();
+    const double el = (a.tail<3>() - b.tail<3>()).norm();
+    ++count;
+    ang_sq += ea * ea;
+    lin_sq += el * el;
+    if (ea > ang_max || count == 1) ang_max = ea, ang_t = t;
+    if (el > lin_max || count == 1) lin_max = el, lin_t = t;
+  }
+  nlohmann::json Json() const {
+    const double n = std::max(count, 1);
+    return {{"count", count},
+            {"linear_max", lin_max},
+            {"linear_rms", std::sqrt(lin_sq / n)},
+            {"linear_max_t", lin_t},
+            {"angular_max", ang_max},
+            {"angular_rms", std::sqrt(ang_sq / n)},
+            {"angular_max_t", ang_t}};
+  }
+};
+
+struct AccuracyStats {
+  ErrorStats cd_vs_plan, cd_vs_trbd, trbd_vs_plan;
+  nlohmann::json Json() const {
+    return {{"count", cd_vs_plan.count},
+            {"cd_vs_plan", cd_vs_plan.Json()},
+            {"cd_vs_trbd", cd_vs_trbd.Json()},
+            {"trbd_vs_plan", trbd_vs_plan.Json()}};
+  }
+};
+
+// Per-sample IK and singularity bookkeeping (times are capped and reserved:
+// no allocation per sample).
+struct SampleStats {
+  explicit SampleStats(int max_listed) : max_listed(max_listed) {
+    singular_times.reserve(max_listed);
+    unreachable_times.reserve(max_listed);
+    clamped_times.reserve(max_listed);
+  }
+  int max_listed;
+  int singular_samples = 0, unreachable_samples = 0, clamped_samples = 0;
+  std::array<int, kNumFeet> singular_per_foot{}, unreachable_per_foot{}, clamped_per_foot{};
+  std::vector<double> singular_times, unreachable_times, clamped_times;
+  double min_sigma = std::numeric_limits<double>::infinity(), min_sigma_t = 0.0;
+  int min_sigma_foot = 0;
+  double max_cond = 0.0, max_cond_t = 0.0;
+  int max_cond_foot = 0;
+  double max_distance = 0.0, max_distance_t = 0.0;
+  double max_vel_err = 0.0, max_acc_err = 0.0;
+
+  void Add(const JointSample& js, double sigma_eps, double cond_max) {
+    bool sing = false, unr = false, clamp = false;
+    for (int f = 0; f < kNumFeet; ++f) {
+      const DlsReport& d = js.rates[f].dls;
+      if (d.sigma_min < sigma_eps || d.condition_number > cond_max) {
+        sing = true;
+        ++singular_per_foot[f];
+      }
+      if (d.sigma_min < min_sigma) min_sigma = d.sigma_min, min_sigma_t = js.t, min_sigma_foot = f;
+      if (d.condition_number > max_cond) max_cond = d.condition_number, max_cond_t = js.t, max_cond_foot = f;
+      if (js.ik[f].unreachable) unr = true, ++unreachable_per_foot[f];
+      if (js.ik[f].limit_clamped) clamp = true, ++clamped_per_foot[f];
+      if (js.ik[f].distance > max_distance) max_distance = js.ik[f].distance, max_distance_t = js.t;
+      max_vel_err = std::max(max_vel_err, js.rates[f].velocity_error);
+      max_acc_err = std::max(max_acc_err, js.rates[f].acceleration_error);
+    }
+    auto note = [&](bool flag, int* count, std::vector<double>* times) {
+      if (!flag) return;
+      ++*count;
+      if (static_cast<int>(times->size()) < max_listed) times->push_back(js.t);
+    };
+    note(sing, &singular_samples, &singular_times);
+    note(unr, &unreachable_samples, &unreachable_times);
+    note(clamp, &clamped_samples, &clamped_times);
+  }
+};
+
+nlohmann::json PerFoot(const std::array<int, kNumFeet>& a) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int f = 0; f < kNumFeet; ++f) j[FootName(f)] = a[f];
+  return j;
+}
+
+// Summary of the stored trajectory (limits, velocities, torques).
+nlohmann::json TrajectoryChecks(const RobotModel& model, const JointTrajectory& jt) {
+  const int nj = model.num_joints();
+  const int N = jt.num_samples();
+  nlohmann::json out;
+  // Maximum joint velocity and acceleration.
+  {
+    nlohmann::json per = nlohmann::json::object(), per_acc = nlohmann::json::object();
+    double best = -1.0, best_t = 0.0;
+    std::string best_joint;
+    for (int j = 0; j < nj; ++j) {
+      double m = 0.0, mt = 0.0, ma = 0.0, mat = 0.0;
+      for (int k = 0; k < N; ++k) {
+        const double v = std::abs(jt.qd(j, k)), a = std::abs(jt.qdd(j, k));
+        if (v > m) m = v, mt = jt.t[k];
+        if (a > ma) ma = a, mat = jt.t[k];
+      }
+      per[jt.joint_names[j]] = {{"value", m}, {"t", mt}};
+      per_acc[jt.joint_names[j]] = {{"value", ma}, {"t", mat}};
+      if (m > best) best = m, best_t = mt, best_joint = jt.joint_names[j];
+    }
+    out["max_joint_velocity"] = {
+        {"overall", {{"joint", best_joint}, {"value", std::max(best, 0.0)}, {"t", best_t}}},
+        {"per_joint", per}};
+    out["max_joint_acceleration"] = {{"per_joint", per_acc}};
+  }
+  // Position and velocity limits.
+  auto limit_check = [&](bool velocity) {
+    int count = 0, samples = 0;
+    nlohmann::json per = nlohmann::json::object();
+    double worst = 0.0;
+    nlohmann::json worst_j = nullptr;
+    std::vector<char> sample_bad(N, 0);
+    for (int j = 0; j < nj; ++j) {
+      const JointLimits& l = model.joint(j).limits;
+      const bool cont = model.joint(j).continuous;
+      int jc = 0;
+      for (int k = 0; k < N; ++k) {
+        double excess = 0.0, limit = 0.0;
+        const double v = velocity ? jt.qd(j, k) : jt.q(j, k);
+        if (velocity) {
+          limit = l.velocity;
+          excess = std::abs(v) - l.velocity;
+        } else if (!cont) {
+          if (v < l.lower) excess = l.lower - v, limit = l.lower;
+          if (v > l.upper) excess = v - l.upper, limit = l.upper;
+        }
+        if (excess > kLimitSlack) {
+          ++jc;
+          sample_bad[k] = 1;
+          if (excess > worst) {
+            worst = excess;
+            worst_j = {{"joint", jt.joint_names[j]}, {"t", jt.t[k]}, {"value", v},
+                       {"limit", limit}, {"excess", excess}};
+          }
+        }
+      }
+      count += jc;
+      if (jc > 0) per[jt.joint_names[j]] = jc;
+    }
+    for (char c : sample_bad) samples += c;
+    return nlohmann::json{{"violations", count}, {"samples", samples}, {"worst", worst_j},
+                          {"per_joint", per}};
+  };
+  out["position_limits"] = limit_check(false);
+  out["velocity_limits"] = limit_check(true);
+  // Quasi-static torques against the URDF effort limits.
+  {
+    double worst_ratio = 0.0;
+    nlohmann::json worst = nullptr, per = nlohmann::json::object();
+    int violations = 0;
+    for (int j = 0; j < nj; ++j) {
+      if (jt.leg_joint_feet[j] < 0) continue;
+      const double effort = model.joint(j).limits.effort;
+      double m = 0.0, mt = 0.0;
+      for (int k = 0; k < N; ++k) {
+        const double tau = jt.tau(j, k);
+        if (std::abs(tau) > m) m = std::abs(tau), mt = jt.t[k];
+        const double ratio = std::isfinite(effort) && effort > 0 ? std::abs(tau) / effort : 0.0;
+        if (ratio > 1.0) ++violations;
+        if (ratio > worst_ratio) {
+          worst_ratio = ratio;
+          worst = {{"joint", jt.joint_names[j]}, {"t", jt.t[k]}, {"tau", tau}, {"effort", effort},
+                   {"ratio", ratio}};
+        }
+      }
+      per[jt.joint_names[j]] = {{"max_abs", m}, {"t", mt},
+                                {"effort", std::isfinite(effort) ? nlohmann::json(effort)
+                                                                 : nlohmann::json(nullptr)}};
+    }
+    out["torque"] = {{"model", "quasi-static tau = -J^T f, J = d r_IF / d q_leg in I"},
+                     {"worst_ratio", worst_ratio},
+                     {"worst", worst},
+                     {"violations", violations},
+                     {"per_joint", per}};
+  }
+  return out;
+}
+
+nlohmann::json SampleStatsJson(const SampleStats& st, const PlanToJointsOptions& o) {
+  return {
+      {"ik",
+       {{"unreachable_samples", st.unreachable_samples},
+        {"unreachable_per_foot", PerFoot(st.unreachable_per_foot)},
+        {"unreachable_times", st.unreachable_times},
+        {"limit_clamped_samples", st.clamped_samples},
+        {"limit_clamped_per_foot", PerFoot(st.clamped_per_foot)},
+        {"limit_clamped_times", st.clamped_times},
+        {"max_distance", st.max_distance},
+        {"max_distance_t", st.max_distance_t},
+        {"max_velocity_error", st.max_vel_err},
+        {"max_acceleration_error", st.max_acc_err}}},
+      {"singular",
+       {{"sigma_min_threshold", o.singular_sigma_min},
+        {"condition_threshold", o.singular_condition},
+        {"samples", st.singular_samples},
+        {"per_foot", PerFoot(st.singular_per_foot)},
+        {"times", st.singular_times},
+        {"min_sigma", {{"foot", FootName(st.min_sigma_foot)}, {"t", st.min_sigma_t},
+                       {"value", std::isfinite(st.min_sigma) ? st.min_sigma : 0.0}}},
+        {"max_condition", {{"foot", FootName(st.max_cond_foot)}, {"t", st.max_cond_t},
+                           {"value", std::isfinite(st.max_cond) ? nlohmann::json(st.max_cond)
+                                                                : nlohmann::json(nullptr)}}}}}};
+}
+
+JointTrajectory MakeJointTrajectory(const RobotModel& model, int N) {
+  JointTrajectory jt;
+  const int nj = model.num_joints();
+  jt.joint_names = model.joint_names();
+  jt.leg_joint_feet.assign(nj, -1);
+  for (int f = 0; f < kNumFeet; ++f)
+    for (int idx : model.leg(f).joints) jt.leg_joint_feet[idx] = f;
+  jt.t.resize(N);
+  jt.q.resize(nj, N);
+  jt.qd.resize(nj, N);
+  jt.qdd.resize(nj, N);
+  jt.tau.resize(nj, N);
+  jt.contact.resize(N);
+  return jt;
+}
+
+void Store(const JointSample& js, int k, JointTrajectory* jt) {
+  jt->t[k] = js.t;
+  jt->q.col(k) = js.q;
+  jt->qd.col(k) = js.qd;
+  jt->qdd.col(k) = js.qdd;
+  jt->tau.col(k) = js.tau;
+  jt->contact[k] = js.contact;
+}
+
+bool NearAny(double t, const std::vector<double>& times) {
+  auto it = std::lower_bound(times.begin(), times.end(), t - kTimeMatch);
+  return it != times.end() && std::abs(*it - t) <= kTimeMatch;
+}
+
+nlohmann::json Summary(const RobotModel& model, const PlanToJointsOptions& o,
+                       const JointTrajectory& jt, const SampleStats& st,
+                       const AccuracyStats* at, const AccuracyStats* between) {
+  nlohmann::json s;
+  s["robot"] = {{"id", model.id()}, {"model_hash", model.hash()}};
+  s["num_samples"] = jt.num_samples();
+  s["t_begin"] = jt.t.empty() ? 0.0 : jt.t.front();
+  s["t_end"] = jt.t.empty() ? 0.0 : jt.t.back();
+  s["joints"] = jt.joint_names;
+  s.update(TrajectoryChecks(model, jt));
+  s.update(SampleStatsJson(st, o));
+  if (at != nullptr) {
+    s["model_accuracy"] = {
+        {"description",
+         "base accelerations (omegad_IB_B [rad/s^2]; d/dt v_IB_B [m/s^2]): cd = full tree with the "
+         "IK joint trajectory, trbd = dynamics tree, plan = the plan's splines; norms of the "
+         "differences"},
+        {"collocation_dt", o.collocation_dt},
+        {"at_collocation", at->Json()},
+        {"between", between->Json()}};
+  }
+  return s;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- converter
+
+JointTrajectoryConverter::JointTrajectoryConverter(RobotModelPtr model, RobotIk ik,
+                                                   const PlanToJointsOptions& options)
+    : model_(std::move(model)),
+      ik_(std::move(ik)),
+      options_(options),
+      segments_(model_->trbd_tree()),
+      cd_data_(model_->full_tree()),
+      trbd_data_(model_->trbd_tree()),
+      torso_q_(model_->trbd_tree().num_joints()),
+      torso_qd_(model_->trbd_tree().num_joints()),
+      torso_qdd_(model_->trbd_tree().num_joints()) {
+  for (auto& z : zero3_) z.setZero();
+}
+
+Result<JointTrajectoryConverter> JointTrajectoryConverter::Create(RobotModelPtr model,
+                                                                  const PlanToJointsOptions& o) {
+  if (model == nullptr) return InvalidArgument("JointTrajectoryConverter: model is null");
+  if (!(o.collocation_dt > 0.0) || !std::isfinite(o.collocation_dt))
+    return InvalidArgument("collocation_dt: must be a finite number > 0");
+  if (!(o.singular_sigma_min >= 0.0) || !(o.singular_condition > 0.0))
+    return InvalidArgument("singular thresholds: must be >= 0 and > 0");
+  if (model->trbd_tree().num_joints() != model->num_torso_joints())
+    return Internal("JointTrajectoryConverter: TRBD tree joints != torso joints");
+  Result<RobotIk> ik = RobotIk::FromModel(*model, o.ik, o.dls);
+  if (!ik.ok()) return ik.status();
+  return JointTrajectoryConverter(std::move(model), std::move(*ik), o);
+}
+
+JointSample JointTrajectoryConverter::MakeSample() const {
+  JointSample s;
+  const int nj = model_->num_joints();
+  s.q = model_->nominal_joint_positions();
+  s.qd = Eigen::VectorXd::Zero(nj);
+  s.qdd = Eigen::VectorXd::Zero(nj);
+  s.tau = Eigen::VectorXd::Zero(nj);
+  return s;
+}
+
+namespace {
+Status SetTorso(const RobotModel& m, const TrajectorySample& s, Eigen::VectorXd* q,
+                Eigen::VectorXd* qd, Eigen::VectorXd* qdd) {
+  const int nt = m.num_torso_joints();
+  if (s.q.size() == nt && s.q_d.size() == nt && s.q_dd.size() == nt) {
+    *q = s.q;
+    *qd = s.q_d;
+    *qdd = s.q_dd;
+  } else if (s.q.size() == 0 && s.q_d.size() == 0 && s.q_dd.size() == 0) {
+    *q = m.nominal_joint_positions().head(nt);
+    qd->setZero();
+    qdd->setZero();
+  } else {
+    return InvalidArgument("sample torso joints: expected " + std::to_string(nt) +
+                           " (or 0 for a rigid plan), got " + std::to_string(s.q.size()));
+  }
+  return Status::Ok();
+}
+}  // namespace
+
+Status JointTrajectoryConverter::Calc(const TrajectorySample& s, JointSample* out) {
+  const int nj = model_->num_joints();
+  if (out->q.size() != nj || out->qd.size() != nj || out->qdd.size() != nj ||
+      out->tau.size() != nj)
+    return InvalidArgument("JointTrajectoryConverter::Calc: output not sized (use MakeSample)");
+  VERTEBRA_RETURN_IF_ERROR(SetTorso(*model_, s, &torso_q_, &torso_qd_, &torso_qdd_));
+  BaseState b;
+  b.r = s.r, b.r_d = s.r_d, b.r_dd = s.r_dd;
+  b.theta = s.theta, b.theta_d = s.theta_d, b.theta_dd = s.theta_dd;
+  VERTEBRA_RETURN_IF_ERROR(segments_.Calc(b, torso_q_, torso_qd_, torso_qdd_));
+  const int nt = model_->num_torso_joints();
+  out->t = s.t;
+  out->q.head(nt) = torso_q_;
+  out->qd.head(nt) = torso_qd_;
+  out->qdd.head(nt) = torso_qdd_;
+  for (int f = 0; f < kNumFeet; ++f) {
+    if (!s.p[f].allFinite() || !s.p_d[f].allFinite() || !s.p_dd[f].allFinite() ||
+        !s.f[f].allFinite())
+      return InvalidArgument(std::string("sample foot ") + FootName(f) + ": non-finite value");
+  }
+  VERTEBRA_RETURN_IF_ERROR(
+      ik_.CalcLegJointPositions(s.r, s.theta, segments_.X_BS(), s.p, &out->q, &out->ik));
+  VERTEBRA_RETURN_IF_ERROR(ik_.CalcLegJointRates(segments_.segments(), s.p, s.p_d, s.p_dd, out->q,
+                                                 &out->qd, &out->qdd, &out->rates));
+  // Quasi-static torques tau = -J^T f with J = R_IS J_r_SF (world frame).
+  for (int f = 0; f < kNumFeet; ++f) {
+    const std::vector<int>& idx = ik_.joint_indices(f);
+    const int n = static_cast<int>(idx.size());
+    LegVector ql(n);
+    for (int k = 0; k < n; ++k) ql[k] = out->q[idx[k]];
+    LegJacobian J;
+    Vec3 r;
+    ik_.leg_rates(f).kinematics().CalcFootJacobian(ql, &r, &J);
+    const Mat3 R_IS = segments_.segments()[ik_.segment(f)].X_IS.linear();
+    const Vec3 f_S = R_IS.transpose() * s.f[f];  // J_I^T f_I = J_S^T R_IS^T f_I
+    for (int k = 0; k < n; ++k) out->tau[idx[k]] = -J.col(k).dot(f_S);
+  }
+  out->contact = s.contact;
+  return Status::Ok();
+}
+
+Vec6 JointTrajectoryConverter::PlanBaseAcceleration(const TrajectorySample& s) {
+  BaseState b;
+  b.r = s.r, b.r_d = s.r_d, b.r_dd = s.r_dd;
+  b.theta = s.theta, b.theta_d = s.theta_d, b.theta_dd = s.theta_dd;
+  Vec6 A;
+  CalcBaseTwistAndAcceleration(b, nullptr, nullptr, &A);
+  return A;
+}
+
+void JointTrajectoryConverter::FillDynamicsInput(const TrajectorySample& s,
+                                                 DynamicsInput* in) const {
+  in->theta = s.theta, in->theta_d = s.theta_d, in->theta_dd = s.theta_dd;
+  in->r = s.r, in->r_d = s.r_d, in->r_dd = s.r_dd;
+  in->num_feet = kNumFeet;
+  for (int f = 0; f < kNumFeet; ++f) {
+    in->p[f] = s.p[f];
+    in->f[f] = s.f[f];
+  }
+}
+
+Vec6 JointTrajectoryConverter::CdBaseAcceleration(const TrajectorySample& s,
+                                                  const JointSample& joints) {
+  DynamicsInput in;
+  FillDynamicsInput(s, &in);
+  in.q = joints.q.data();
+  in.q_d = joints.qd.data();
+  in.q_dd = joints.qdd.data();
+  Vec6 A;
+  SolveBaseAcceleration(model_->full_tree(), in, &cd_data_, &A);
+  return A;
+}
+
+Vec6 JointTrajectoryConverter::TrbdBaseAcceleration(const TrajectorySample& s) {
+  if (!SetTorso(*model_, s, &torso_q_, &torso_qd_, &torso_qdd_).ok())
+    return Vec6::Constant(std::numeric_limits<double>::quiet_NaN());
+  DynamicsInput in;
+  FillDynamicsInput(s, &in);
+  in.q = torso_q_.data();
+  in.q_d = torso_qd_.data();
+  in.q_dd = torso_qdd_.data();
+  Vec6 A;
+  SolveBaseAcceleration(model_->trbd_tree(), in, &trbd_data_, &A);
+  return A;
+}
+
+// --------------------------------------------------------------- whole plan
+
+std::vector<double> OutputSampleTimes(double T, double rate) {
+  std::vector<double> t;
+  const double period = 1.0 / rate;
+  for (long k = 0;; ++k) {
+    const double tk = static_cast<double>(k) / rate;
+    if (tk >= T - 1e-6 * period) break;
+    t.push_back(tk);
+  }
+  t.push_back(T);
+  return t;
+}
+
+std::vector<double> CollocationTimes(double T, double dt) {
+  std::vector<double> t;
+  for (int k = 0;; ++k) {
+    const double tk = k * dt;
+    if (tk > T - 1e-9) break;
+    t.push_back(tk);
+  }
+  t.push_back(T);
+  return t;
+}
+
+namespace {
+
+void AccumulateAccuracy(JointTrajectoryConverter* conv, const TrajectorySample& s,
+                        const JointSample& js, AccuracyStats* acc) {
+  const Vec6 plan = JointTrajectoryConverter::PlanBaseAcceleration(s);
+  const Vec6 cd = conv->CdBaseAcceleration(s, js);
+  const Vec6 trbd = conv->TrbdBaseAcceleration(s);
+  acc->cd_vs_plan.Add(s.t, cd, plan);
+  acc->cd_vs_trbd.Add(s.t, cd, trbd);
+  acc->trbd_vs_plan.Add(s.t, trbd, plan);
+}
+
+}  // namespace
+
+Result<JointTrajectory> PlanToJoints(const RobotModelPtr& model, const Trajectory& trajectory,
+                                     const PlanToJointsOptions& options) {
+  if (!(options.rate_hz > 0.0) || !std::isfinite(options.rate_hz) ||
+      trajectory.duration() * options.rate_hz > 1e7)
+    return InvalidArgument("rate: must be finite, > 0 and give at most 10^7 samples");
+  Result<JointTrajectoryConverter> conv = JointTrajectoryConverter::Create(model, options);
+  if (!conv.ok()) return conv.status();
+  const int nt = trajectory.num_torso_joints();
+  if (nt != 0 && nt != model->num_torso_joints())
+    return FailedPrecondition("plan has " + std::to_string(nt) + " torso joints; robot '" +
+                              model->id() + "' has " + std::to_string(model->num_torso_joints()));
+  const double T = trajectory.duration();
+  const std::vector<double> times = OutputSampleTimes(T, options.rate_hz);
+  const std::vector<double> colloc = CollocationTimes(T, options.collocation_dt);
+  const int N = static_cast<int>(times.size());
+  JointTrajectory jt = MakeJointTrajectory(*model, N);
+  SampleStats st(options.max_listed_times);
+  AccuracyStats at, between;
+  TrajectorySample s;
+  JointSample js = conv->MakeSample();
+  for (int k = 0; k < N; ++k) {
+    trajectory.Sample(times[k], &s);
+    s.t = times[k];
+    VERTEBRA_RETURN_IF_ERROR(conv->Calc(s, &js).WithContext("t = " + std::to_string(s.t)));
+    Store(js, k, &jt);
+    st.Add(js, options.singular_sigma_min, options.singular_condition);
+    if (options.model_accuracy && !NearAny(s.t, colloc)) AccumulateAccuracy(&*conv, s, js, &between);
+  }
+  if (options.model_accuracy) {
+    for (double t : colloc) {
+      trajectory.Sample(t, &s);
+      s.t = t;
+      VERTEBRA_RETURN_IF_ERROR(conv->Calc(s, &js));
+      AccumulateAccuracy(&*conv, s, js, &at);
+    }
+  }
+  jt.summary = Summary(*model, options, jt, st, options.model_accuracy ? &at : nullptr, &between);
+  jt.summary["rate_hz"] = options.rate_hz;
+  jt.summary["duration"] = T;
+  return jt;
+}
+
+Result<JointTrajectory> SamplesToJoints(const RobotModelPtr& model,
+                                        const std::vector<TrajectorySample>& samples,
+                                        const PlanToJointsOptions& options) {
+  Result<JointTrajectoryConverter> conv = JointTrajectoryConverter::Create(model, options);
+  if (!conv.ok()) return conv.status();
+  if (samples.empty()) return InvalidArgument("samples: empty");
+  const double T = samples.back().t;
+  const std::vector<double> colloc = CollocationTimes(T, options.collocation_dt);
+  const int N = static_cast<int>(samples.size());
+  JointTrajectory jt = MakeJointTrajectory(*model, N);
+  SampleStats st(options.max_listed_times);
+  AccuracyStats at, between;
+  JointSample js = conv->MakeSample();
+  for (int k = 0; k < N; ++k) {
+    const TrajectorySample& s = samples[k];
+    VERTEBRA_RETURN_IF_ERROR(conv->Calc(s, &js).WithContext("t = " + std::to_string(s.t)));
+    Store(js, k, &jt);
+    st.Add(js, options.singular_sigma_min, options.singular_condition);
+    if (options.model_accuracy)
+      AccumulateAccuracy(&*conv, s, js, NearAny(s.t, colloc) ? &at : &between);
+  }
+  jt.summary = Summary(*model, options, jt, st, options.model_accuracy ? &at : nullptr, &between);
+  jt.summary["duration"] = T;
+  return jt;
+}
+
+// ---------------------------------------------------------------------- CSV
+
+Result<std::vector<TrajectorySample>> SamplesFromCsv(const CsvTable& table,
+                                                     const RobotModel& model) {
+  auto col = [&](const std::string& name, int* idx) -> Status {
+    *idx = table.FindColumn(name);
+    if (*idx < 0) return InvalidArgument(table.source + ": missing column '" + name + "'");
+    return Status::Ok();
+  };
+  auto col3 = [&](const char* a, const char* b, const char* c, std::array<int, 3>* idx) {
+    VERTEBRA_RETURN_IF_ERROR(col(a, &(*idx)[0]));
+    VERTEBRA_RETURN_IF_ERROR(col(b, &(*idx)[1]));
+    return col(c, &(*idx)[2]);
+  };
+  int it;
+  VERTEBRA_RETURN_IF_ERROR(col("t", &it));
+  std::array<int, 3> r, rd, rdd, th, thd, thdd;
+  VERTEBRA_RETURN_IF_ERROR(col3("x", "y", "z", &r));
+  VERTEBRA_RETURN_IF_ERROR(col3("dx", "dy", "dz", &rd));
+  VERTEBRA_RETURN_IF_ERROR(col3("ddx", "ddy", "ddz", &rdd));
+  VERTEBRA_RETURN_IF_ERROR(col3("roll", "pitch", "yaw", &th));
+  VERTEBRA_RETURN_IF_ERROR(col3("droll", "dpitch", "dyaw", &thd));
+  VERTEBRA_RETURN_IF_ERROR(col3("ddroll", "ddpitch", "ddyaw", &thdd));
+  const int nt = model.num_torso_joints();
+  std::vector<std::array<int, 3>> torso(nt);
+  int present = 0;
+  for (int j = 0; j < nt; ++j) {
+    const std::string& n = model.joint(j).name;
+    torso[j] = {table.FindColumn(n), table.FindColumn("d_" + n), table.FindColumn("dd_" + n)};
+    present += (torso[j][0] >= 0) + (torso[j][1] >= 0) + (torso[j][2] >= 0);
+  }
+  if (present != 0 && present != 3 * nt) {
+    for (int j = 0; j < nt; ++j) {
+      const std::string& n = model.joint(j).name;
+      const std::string names[3] = {n, "d_" + n, "dd_" + n};
+      for (int c = 0; c < 3; ++c)
+        if (torso[j][c] < 0)
+          return InvalidArgument(table.source + ": missing column '" + names[c] +
+                                 "' (torso joint columns must be all present or all absent)");
+    }
+  }
+  const bool has_torso = present > 0;
+  std::array<std::array<int, 3>, kNumFeet> p, pd, pdd, fc;
+  std::array<int, kNumFeet> contact;
+  for (int f = 0; f < kNumFeet; ++f) {
+    const std::string F = FootName(f);
+    auto c3 = [&](const std::string& suffix, std::array<int, 3>* idx) {
+      return col3((F + "_" + suffix + "x").c_str(), (F + "_" + suffix + "y").c_str(),
+                  (F + "_" + suffix + "z").c_str(), idx);
+    };
+    VERTEBRA_RETURN_IF_ERROR(c3("", &p[f]));
+    VERTEBRA_RETURN_IF_ERROR(c3("d", &pd[f]));
+    VERTEBRA_RETURN_IF_ERROR(c3("dd", &pdd[f]));
+    VERTEBRA_RETURN_IF_ERROR(c3("f", &fc[f]));
+    VERTEBRA_RETURN_IF_ERROR(col(F + "_contact", &contact[f]));
+  }
+  std::vector<TrajectorySample> out(table.num_rows());
+  double t_prev = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < table.num_rows(); ++k) {
+    const std::vector<double>& row = table.rows[k];
+    TrajectorySample& s = out[k];
+    auto v3 = [&](const std::array<int, 3>& i) { return Vec3(row[i[0]], row[i[1]], row[i[2]]); };
+    s.t = row[it];
+    if (!(s.t > t_prev)) {
+      return InvalidArgument(table.source + ":" + std::to_string(k + 2) +
+                             ": column 't': times must increase");
+    }
+    t_prev = s.t;
+    s.r = v3(r), s.r_d = v3(rd), s.r_dd = v3(rdd);
+    s.theta = v3(th), s.theta_d = v3(thd), s.theta_dd = v3(thdd);
+    const int n = has_torso ? nt : 0;
+    s.q.resize(n), s.q_d.resize(n), s.q_dd.resize(n);
+    for (int j = 0; j < n; ++j) {
+      s.q[j] = row[torso[j][0]];
+      s.q_d[j] = row[torso[j][1]];
+      s.q_dd[j] = row[torso[j][2]];
+    }
+    for (int f = 0; f < kNumFeet; ++f) {
+      s.p[f] = v3(p[f]), s.p_d[f] = v3(pd[f]), s.p_dd[f] = v3(pdd[f]), s.f[f] = v3(fc[f]);
+      s.contact[f] = row[contact[f]] > 0.5;
+    }
+  }
+  if (out.empty()) return InvalidArgument(table.source + ": no rows");
+  return out;
+}
+
+Status WriteJointsCsv(const std::string& path, const JointTrajectory& jt) {
+  std::ofstream os(path, std::ios::binary | std::ios::trunc);
+  if (!os) return NotFound(path + ": cannot open for writing");
+  const int nj = static_cast<int>(jt.joint_names.size());
+  std::string line = "t";
+  for (int j = 0; j < nj; ++j) line += "," + jt.joint_names[j];
+  for (int j = 0; j < nj; ++j) line += ",d_" + jt.joint_names[j];
+  for (int j = 0; j < nj; ++j) line += ",dd_" + jt.joint_names[j];
+  for (int j = 0; j < nj; ++j)
+    if (jt.leg_joint_feet[j] >= 0) line += ",tau_" + jt.joint_names[j];
+  for (int f = 0; f < kNumFeet; ++f) line += std::string(",") + FootName(f) + "_contact";
+  os << line << "\n";
+  char buf[64];
+  std::string row;
+  auto put = [&](double v) {
+    const auto res = std::to_chars(buf, buf + sizeof(buf), v);
+    row.append(buf, res.ptr);
+  };
+  for (int k = 0; k < jt.num_samples(); ++k) {
+    row.clear();
+    put(jt.t[k]);
+    for (const Eigen::MatrixXd* m : {&jt.q, &jt.qd, &jt.qdd})
+      for (int j = 0; j < nj; ++j) row.push_back(','), put((*m)(j, k));
+    for (int j = 0; j < nj; ++j)
+      if (jt.leg_joint_feet[j] >= 0) row.push_back(','), put(jt.tau(j, k));
+    for (int f = 0; f < kNumFeet; ++f) row += jt.contact[k][f] ? ",1" : ",0";
+    row.push_back('\n');
+    os << row;
+  }
+  os.close();
+  if (!os) return Internal(path + ": write failed");
+  return Status::Ok();
+}
+
+}  // namespace vertebra

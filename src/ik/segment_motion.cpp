@@ -1,0 +1,75 @@
+#include "vertebra/ik/segment_motion.h"
+
+#include "vertebra/common/euler.h"
+#include "vertebra/model/tree_kinematics.h"
+
+namespace vertebra {
+
+void CalcBaseTwistAndAcceleration(const BaseState& b, Mat3* R_IB, Vec6* V, Vec6* A) {
+  const Mat3 R = RotationFromEulerZyx(b.theta);
+  const Mat3 E = EulerRateToOmegaBody(b.theta);
+  const Mat3 Edot = EulerRateToOmegaBodyDot(b.theta, b.theta_d);
+  const Vec3 w = E * b.theta_d;
+  const Vec3 wd = E * b.theta_dd + Edot * b.theta_d;
+  const Vec3 v = R.transpose() * b.r_d;
+  const Vec3 vd = R.transpose() * b.r_dd - w.cross(v);
+  if (R_IB) *R_IB = R;
+  if (V) *V << w, v;
+  if (A) *A << wd, vd;
+}
+
+SegmentMotionCalculator::SegmentMotionCalculator(const RigidBodyTree& tree)
+    : tree_(&tree),
+      data_(tree),
+      q_(tree.num_joints()),
+      V_(tree.num_bodies(), Vec6::Zero()),
+      A_(tree.num_bodies(), Vec6::Zero()),
+      segments_(tree.num_bodies()),
+      X_BS_(tree.num_bodies(), Eigen::Isometry3d::Identity()) {}
+
+Status SegmentMotionCalculator::Calc(const BaseState& base,
+                                     const Eigen::Ref<const Eigen::VectorXd>& q,
+                                     const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                     const Eigen::Ref<const Eigen::VectorXd>& qdd) {
+  const int nj = tree_->num_joints();
+  if (q.size() != nj || qd.size() != nj || qdd.size() != nj) {
+    return InvalidArgument("SegmentMotionCalculator::Calc: q, qd and qdd must have " +
+                           std::to_string(nj) + " entries (the tree's joints)");
+  }
+  if (!q.allFinite() || !qd.allFinite() || !qdd.allFinite() || !base.r.allFinite() ||
+      !base.r_d.allFinite() || !base.r_dd.allFinite() || !base.theta.allFinite() ||
+      !base.theta_d.allFinite() || !base.theta_dd.allFinite()) {
+    return InvalidArgument("SegmentMotionCalculator::Calc: non-finite input");
+  }
+  q_ = q;
+  CalcTreePositions(*tree_, q_, &data_);
+  Mat3 R_IB;
+  CalcBaseTwistAndAcceleration(base, &R_IB, &V_[0], &A_[0]);
+  const int n = tree_->num_bodies();
+  for (int s = 1; s < n; ++s) {
+    const TreeBody& b = tree_->body(s);
+    const int j = b.joint.q_index;
+    const Vec6 Sqd = data_.S[s] * qd[j];
+    V_[s] = V_[b.parent] + Sqd;
+    A_[s] = A_[b.parent] + data_.S[s] * qdd[j] + CrossMotionTimes(V_[s], Sqd);
+  }
+  for (int s = 0; s < n; ++s) {
+    const Mat3& R_BS = data_.R_BS[s];
+    const Vec3& r_BS = data_.r_BS[s];
+    X_BS_[s].linear() = R_BS;
+    X_BS_[s].translation() = r_BS;
+    SegmentMotion& m = segments_[s];
+    m.X_IS.linear() = R_IB * R_BS;
+    m.X_IS.translation() = base.r + R_IB * r_BS;
+    // Motion vector from B (at B's origin) to S: same omega, velocity of the
+    // point at S's origin, then rotate into S.
+    const Vec3 w = V_[s].head<3>(), wd = A_[s].head<3>();
+    m.V_IS_S.head<3>() = R_BS.transpose() * w;
+    m.V_IS_S.tail<3>() = R_BS.transpose() * (V_[s].tail<3>() + w.cross(r_BS));
+    m.A_IS_S.head<3>() = R_BS.transpose() * wd;
+    m.A_IS_S.tail<3>() = R_BS.transpose() * (A_[s].tail<3>() + wd.cross(r_BS));
+  }
+  return Status::Ok();
+}
+
+}  // namespace vertebra
