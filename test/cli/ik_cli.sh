@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# vertebra-ik command line: bad input exits 2 naming the field; a small plan
+# made with vertebra-solve converts to joints.csv + summary.
+# Usage: ik_cli.sh <bin dir> <source dir>
+set -u
+BIN=$1
+SRC=$2
+IK=$BIN/vertebra-ik
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+fails=0
+
+# expect_bad PATTERN -- ARGS: exit status 2 and stderr containing PATTERN.
+expect_bad() {
+  local pattern=$1
+  shift
+  "$IK" "$@" >"$TMP/out" 2>"$TMP/err"
+  local rc=$?
+  if [[ $rc -ne 2 ]] || ! grep -q -- "$pattern" "$TMP/err"; then
+    echo "FAIL: vertebra-ik $* -> exit $rc (want 2), stderr: $(cat "$TMP/err") (want '$pattern')"
+    fails=$((fails + 1))
+  else
+    echo "ok: bad input '$pattern': $(head -c 200 "$TMP/err")"
+  fi
+}
+check() {  # check DESCRIPTION COMMAND...
+  local what=$1
+  shift
+  if "$@"; then echo "ok: $what"; else echo "FAIL: $what"; fails=$((fails + 1)); fi
+}
+
+# A small plan (trot, 0.5 m in 1 s).
+if ! "$BIN/vertebra-solve" --out "$TMP/p" --gait trot --distance 0.5 --duration 1 --rate 100 >"$TMP/solve.log" 2>&1; then
+  echo "FAIL: vertebra-solve: $(tail -5 "$TMP/solve.log")"
+  exit 1
+fi
+PLAN=$TMP/p/plan.json
+
+# --- bad input (each exits 2 and names the field) -------------------------
+expect_bad "--robot" --robot no_such_robot --plan "$PLAN"
+expect_bad "--plan" --plan "$TMP/does_not_exist.json"
+expect_bad "model_hash\|hash" --robot spot_rigid --plan "$PLAN"
+echo '{"schema_version": 1' >"$TMP/broken.json"
+expect_bad "--plan" --plan "$TMP/broken.json"
+expect_bad "--base-pose: expected 6 numbers" --robot spot_articulated --base-pose 0,0,0.5,0,0 --foot LF=0.4,0.2,0
+expect_bad "--base-pose: 'nan' is not finite" --robot spot_articulated --base-pose 0,0,nan,0,0,0 --foot LF=0.4,0.2,0
+expect_bad "--foot: unknown foot 'XF'" --robot spot_articulated --base-pose 0,0,0.5,0,0,0 --foot XF=0.4,0.2,0
+expect_bad "--foot LF: expected 3 numbers" --robot spot_articulated --base-pose 0,0,0.5,0,0,0 --foot LF=0.4,0.2
+expect_bad "--torso: expected 2 numbers" --robot spot_articulated --base-pose 0,0,0.5,0,0,0 --torso 0.1 --foot LF=0.4,0.2,0
+expect_bad "--rate" --plan "$PLAN" --rate -5 --out "$TMP/x.csv"
+expect_bad "exactly one of" --plan "$PLAN" --trajectory "$TMP/p/trajectory.csv"
+expect_bad "--robot: required" --trajectory "$TMP/p/trajectory.csv"
+cut -d, -f1-5 "$TMP/p/trajectory.csv" >"$TMP/short.csv"
+expect_bad "missing column" --robot spot_articulated --trajectory "$TMP/short.csv"
+expect_bad "--out" --plan "$PLAN" --out "$TMP/no_such_dir/joints.csv"
+
+# --- good runs ------------------------------------------------------------
+"$IK" --robot spot_articulated --plan "$PLAN" --rate 200 --out "$TMP/joints.csv" >"$TMP/summary_stdout.json" 2>"$TMP/err"
+rc=$?
+check "plan run exits 0 (got $rc: $(cat "$TMP/err"))" test $rc -eq 0
+check "joints.csv written" test -s "$TMP/joints.csv"
+check "summary next to joints.csv" test -s "$TMP/joints.summary.json"
+check "joints.csv header" grep -q '^t,torso_hind_pitch,torso_front_pitch,lf_haa,' "$TMP/joints.csv"
+check "joints.csv rows (1 s at 200 Hz + header = 202 lines)" test "$(wc -l <"$TMP/joints.csv")" -eq 202
+check "summary printed" grep -q '"model_accuracy"' "$TMP/summary_stdout.json"
+python3 - "$TMP/joints.summary.json" <<'PY' || fails=$((fails + 1))
+import json, math, sys
+s = json.load(open(sys.argv[1]))
+assert s["robot"]["id"] == "spot_articulated"
+assert s["num_samples"] == 201
+for k in ["max_joint_velocity", "position_limits", "velocity_limits", "singular", "torque", "ik"]:
+    assert k in s, k
+ma = s["model_accuracy"]
+assert ma["at_collocation"]["count"] == 11, ma["at_collocation"]["count"]
+for where in ["at_collocation", "between"]:
+    for k in ["linear_max", "linear_rms", "angular_max", "angular_rms"]:
+        assert math.isfinite(ma[where]["cd_vs_plan"][k])
+print("ok: summary fields; CD vs plan at collocation: linear max %.3f m/s^2, angular max %.3f rad/s^2"
+      % (ma["at_collocation"]["cd_vs_plan"]["linear_max"], ma["at_collocation"]["cd_vs_plan"]["angular_max"]))
+PY
+
+"$IK" --robot spot_articulated --trajectory "$TMP/p/trajectory.csv" --out "$TMP/j2.csv" --summary "$TMP/s2.json" --quiet 2>"$TMP/err"
+rc=$?
+check "trajectory.csv run exits 0 (got $rc: $(cat "$TMP/err"))" test $rc -eq 0
+check "trajectory.csv run rows (101 + header)" test "$(wc -l <"$TMP/j2.csv")" -eq 102
+check "trajectory.csv run summary" test -s "$TMP/s2.json"
+
+"$IK" --robot spot_articulated --base-pose 0,0,0.5,0,0,0 --foot LF=0.45,0.17,0 --foot RH=3,0,0 >"$TMP/q.json" 2>"$TMP/err"
+rc=$?
+check "single query exits 0 (got $rc: $(cat "$TMP/err"))" test $rc -eq 0
+python3 - "$TMP/q.json" <<'PY' || fails=$((fails + 1))
+import json, sys
+q = json.load(open(sys.argv[1]))
+lf, rh = q["feet"]["LF"], q["feet"]["RH"]
+assert set(lf["joints"]) == {"lf_haa", "lf_hfe", "lf_kfe"}, lf
+assert lf["reached"] and lf["distance"] < 1e-9, lf
+assert rh["unreachable"] and rh["distance"] > 1.0, rh
+assert "RF" not in q["feet"]
+print("ok: single query LF", lf["q"], "RH unreachable, distance %.3f" % rh["distance"])
+PY
+
+if [[ $fails -ne 0 ]]; then
+  echo "$fails check(s) failed"
+  exit 1
+fi
+echo "all vertebra-ik CLI checks passed"
