@@ -492,7 +492,8 @@ Result<JointTrajectory> PlanToJoints(const RobotModelPtr& model, const Trajector
   for (int k = 0; k < N; ++k) {
     trajectory.Sample(times[k], &s);
     s.t = times[k];
-    VERTEBRA_RETURN_IF_ERROR(conv->Calc(s, &js).WithContext("t = " + std::to_string(s.t)));
+    if (Status st_k = conv->Calc(s, &js); !st_k.ok())
+      return st_k.WithContext("t = " + std::to_string(s.t));
     Store(js, k, &jt);
     st.Add(js, options.singular_sigma_min, options.singular_condition);
     if (options.model_accuracy && !NearAny(s.t, colloc)) AccumulateAccuracy(&*conv, s, js, &between);
@@ -526,7 +527,8 @@ Result<JointTrajectory> SamplesToJoints(const RobotModelPtr& model,
   JointSample js = conv->MakeSample();
   for (int k = 0; k < N; ++k) {
     const TrajectorySample& s = samples[k];
-    VERTEBRA_RETURN_IF_ERROR(conv->Calc(s, &js).WithContext("t = " + std::to_string(s.t)));
+    if (Status st_k = conv->Calc(s, &js); !st_k.ok())
+      return st_k.WithContext("t = " + std::to_string(s.t));
     Store(js, k, &jt);
     st.Add(js, options.singular_sigma_min, options.singular_condition);
     if (options.model_accuracy)

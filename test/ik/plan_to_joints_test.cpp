@@ -49,7 +49,7 @@ TEST(PlanToJointsTest, RatesMatchFiniteDifferencesOfPositions) {
   auto conv = JointTrajectoryConverter::Create(SpotArticulated());
   ASSERT_TRUE(conv.ok()) << conv.status().message();
   JointSample js = conv->MakeSample(), jp = conv->MakeSample(), jm = conv->MakeSample();
-  const double h = 1e-4;
+  const double h = 2e-5;
   double max_qd = 0, max_qdd = 0, max_qd_scale = 0;
   int n = 0, skipped = 0;
   for (double t = 0.013; t < tr.duration() - 0.01; t += 0.01) {
