@@ -24,7 +24,8 @@ foreach(layer ${VERTEBRA_TEST_LAYERS})
       VERTEBRA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       VERTEBRA_CONFIG_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/config"
       VERTEBRA_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    # Test names get the layer as prefix ("ik.LegIkTest.X"), so ctest -R selects a layer.
+    gtest_discover_tests(${target} TEST_PREFIX "${layer}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
 
