@@ -10,18 +10,48 @@ namespace {
 
 bool IsFinite(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
 
-// Motion of a joint about/along `axis` (unit, in the joint frame).
-Eigen::Isometry3d JointMotion(const LegChainJoint& joint, double q) {
-  Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
-  if (joint.type == JointType::kRevolute) {
-    M.linear() = Eigen::AngleAxisd(q, joint.axis).toRotationMatrix();
-  } else {
-    M.translation() = q * joint.axis;
+// R * Rot(a, q) for a unit axis a (Rodrigues: Rot = c 1 + s [a]x + (1 - c) a a^T).
+// For a = sign * e_k only the two other columns of R change.
+inline void TimesRotation(Mat3* R, const Vec3& a, int axis_index, double axis_sign, double q) {
+  const double c = std::cos(q), s = std::sin(q);
+  if (axis_index >= 0) {
+    const int i1 = (axis_index + 1) % 3, i2 = (axis_index + 2) % 3;
+    const double ss = axis_sign * s;
+    const Vec3 c1 = R->col(i1), c2 = R->col(i2);
+    R->col(i1) = c * c1 + ss * c2;
+    R->col(i2) = c * c2 - ss * c1;
+    return;
   }
-  return M;
+  const double t = 1.0 - c;
+  Mat3 rot;
+  rot << c + t * a.x() * a.x(), t * a.x() * a.y() - s * a.z(), t * a.x() * a.z() + s * a.y(),
+      t * a.x() * a.y() + s * a.z(), c + t * a.y() * a.y(), t * a.y() * a.z() - s * a.x(),
+      t * a.x() * a.z() - s * a.y(), t * a.y() * a.z() + s * a.x(), c + t * a.z() * a.z();
+  *R = *R * rot;
 }
 
 }  // namespace
+
+// Frame after joint i, as (R, p) in S; advances through joint i's fixed
+// transform and then its motion. Origin and axis of joint i (before its
+// motion) are written when the pointers are not null.
+struct LegKinematicsAccess {
+  [[gnu::always_inline]] static inline void Advance(const LegKinematics& k, int i, double q,
+                                                    Mat3* R, Vec3* p, Vec3* origin, Vec3* axis) {
+    const LegChainJoint& j = k.chain_.joints[i];
+    *p += *R * j.X_prev_joint.translation();
+    if (!k.prev_no_rotation_[i]) *R = *R * j.X_prev_joint.linear();
+    const int ai = k.axis_index_[i];
+    const Vec3 a = ai >= 0 ? Vec3(k.axis_sign_[i] * R->col(ai)) : Vec3(*R * j.axis);
+    if (origin) *origin = *p;
+    if (axis) *axis = a;
+    if (j.type == JointType::kRevolute) {
+      TimesRotation(R, j.axis, ai, k.axis_sign_[i], q);
+    } else {
+      *p += q * a;
+    }
+  }
+};
 
 Status ValidateLegChain(const LegChain& chain) {
   const int n = static_cast<int>(chain.joints.size());
@@ -57,6 +87,19 @@ Result<LegKinematics> LegKinematics::Create(const LegChain& chain) {
   k.chain_ = chain;
   for (LegChainJoint& j : k.chain_.joints) j.axis.normalize();
   k.n_ = static_cast<int>(chain.joints.size());
+  for (int i = 0; i < k.n_; ++i) {
+    const LegChainJoint& j = k.chain_.joints[i];
+    k.axis_index_[i] = -1;
+    k.axis_sign_[i] = 1.0;
+    for (int e = 0; e < 3; ++e) {
+      if (std::abs(j.axis[e]) == 1.0 &&
+          j.axis[(e + 1) % 3] == 0.0 && j.axis[(e + 2) % 3] == 0.0) {
+        k.axis_index_[i] = e;
+        k.axis_sign_[i] = j.axis[e] > 0 ? 1.0 : -1.0;
+      }
+    }
+    k.prev_no_rotation_[i] = j.X_prev_joint.linear() == Mat3::Identity();
+  }
   return k;
 }
 
@@ -65,24 +108,18 @@ void LegKinematics::CalcJointAxes(const Eigen::Ref<const Eigen::VectorXd>& q,
                                   std::array<Vec3, kMaxLegJoints>* axis_S,
                                   Vec3* r_SF_S) const {
   assert(q.size() == n_ && "LegKinematics: q must have num_joints() entries");
-  Eigen::Isometry3d X_S = Eigen::Isometry3d::Identity();  // frame after joint i-1, in S
-  for (int i = 0; i < n_; ++i) {
-    const LegChainJoint& j = chain_.joints[i];
-    X_S = X_S * j.X_prev_joint;  // joint frame i before its motion
-    (*origin_S)[i] = X_S.translation();
-    (*axis_S)[i] = X_S.linear() * j.axis;
-    X_S = X_S * JointMotion(j, q[i]);
-  }
-  *r_SF_S = X_S * chain_.r_last_foot;
+  Mat3 R = Mat3::Identity();  // frame after joint i-1, in S
+  Vec3 p = Vec3::Zero();
+  for (int i = 0; i < n_; ++i) LegKinematicsAccess::Advance(*this, i, q[i], &R, &p, &(*origin_S)[i], &(*axis_S)[i]);
+  *r_SF_S = p + R * chain_.r_last_foot;
 }
 
 Vec3 LegKinematics::CalcFootPosition(const Eigen::Ref<const Eigen::VectorXd>& q) const {
   assert(q.size() == n_ && "LegKinematics: q must have num_joints() entries");
-  Eigen::Isometry3d X_S = Eigen::Isometry3d::Identity();
-  for (int i = 0; i < n_; ++i) {
-    X_S = X_S * chain_.joints[i].X_prev_joint * JointMotion(chain_.joints[i], q[i]);
-  }
-  return X_S * chain_.r_last_foot;
+  Mat3 R = Mat3::Identity();
+  Vec3 p = Vec3::Zero();
+  for (int i = 0; i < n_; ++i) LegKinematicsAccess::Advance(*this, i, q[i], &R, &p, nullptr, nullptr);
+  return p + R * chain_.r_last_foot;
 }
 
 void LegKinematics::CalcFootJacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Vec3* r_SF_S,

@@ -12,7 +12,7 @@
 // A leg with n < 3 joints has min(3, n) singular values; task directions beyond
 // them are unreachable at first order and get zero gain (pseudo-inverse).
 //
-// No allocation: the SVD uses fixed-capacity storage.
+// No allocation: the SVD uses fixed-capacity storage (fixed 3 x 3 for 3-joint legs).
 #pragma once
 
 #include <Eigen/SVD>
@@ -54,7 +54,12 @@ class DampedLeastSquares {
 
  private:
   DlsOptions options_;
-  Eigen::JacobiSVD<LegJacobian> svd_;
+  Eigen::JacobiSVD<LegJacobian> svd_;       // general n
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd3_;  // n == 3 near the singular region (fixed size)
+  // n == 3 and clearly outside the singular region (sigma_min > 1.5 epsilon,
+  // from the eigenvalues of J^T J): the exact inverse, no SVD.
+  Eigen::Matrix3d J_inverse_ = Eigen::Matrix3d::Zero();
+  enum class Path { kGeneral, kSquareSvd, kSquareInverse } path_ = Path::kGeneral;
   Eigen::Vector3d gain_ = Eigen::Vector3d::Zero();  // [rad/m] per singular direction
   int rank_ = 0;                                    // min(3, n)
   DlsReport report_;

@@ -65,6 +65,13 @@ class LegKinematics {
   LegKinematics() = default;
   LegChain chain_;
   int n_ = 0;
+  // Per joint, set at construction for fast forward kinematics: the axis is
+  // +-e_k (axis_index_ = k, axis_sign_ = +-1) or general (axis_index_ = -1);
+  // X_prev_joint has no rotation.
+  std::array<int, kMaxLegJoints> axis_index_{};
+  std::array<double, kMaxLegJoints> axis_sign_{};
+  std::array<bool, kMaxLegJoints> prev_no_rotation_{};
+  friend struct LegKinematicsAccess;
 };
 
 }  // namespace vertebra
