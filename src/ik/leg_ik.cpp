@@ -27,16 +27,12 @@ namespace vertebra {
 namespace {
 
 constexpr double kTwoPi = 2.0 * M_PI;
+constexpr double kPi = M_PI;
 constexpr double kParallelTol = 1e-9;   // |a x b| for unit axes to count as parallel
 constexpr double kMinLength = 1e-6;     // [m] shortest thigh/shank the closed form accepts
 
 double Cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return a.x() * b.y() - a.y() * b.x();
-}
-
-Eigen::Vector2d Rotate2(double angle, const Eigen::Vector2d& v) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  return Eigen::Vector2d(c * v.x() - s * v.y(), s * v.x() + c * v.y());
 }
 
 // Builds the planar problem for a hip joint at X_A_J1 (axis1 in J1) followed
@@ -66,6 +62,8 @@ bool BuildPlanar(const Eigen::Isometry3d& X_A_J1, const Vec3& axis1,
   p->l2 = p->shank.norm();
   if (p->l1 < kMinLength || p->l2 < kMinLength) return false;
   p->alpha0 = std::atan2(Cross2(p->thigh, p->shank), p->thigh.dot(p->shank));
+  p->cos_alpha0 = std::cos(p->alpha0);
+  p->sin_alpha0 = std::sin(p->alpha0);
   return true;
 }
 
@@ -153,41 +151,68 @@ Result<LegIk> LegIk::Create(const LegChain& chain, const Eigen::VectorXd& nomina
 }
 
 bool LegIk::SolvePlanar(const Vec3& r_AF_A, double knee_branch, double* q_hfe,
-                        double* q_kfe) const {
+                        double* q_kfe, double* cos_sin) const {
   const PlanarGeometry& p = planar_;
   const Vec3 d = r_AF_A - p.c;
   const Eigen::Vector2d y(p.e1.dot(d), p.e2.dot(d));
   const double cos_beta = (y.squaredNorm() - p.l1 * p.l1 - p.l2 * p.l2) / (2.0 * p.l1 * p.l2);
   const bool clamped = !(std::abs(cos_beta) <= 1.0);
-  const double beta = knee_branch * std::acos(std::clamp(cos_beta, -1.0, 1.0));
+  const double cb = std::clamp(cos_beta, -1.0, 1.0);
+  const double beta = knee_branch * std::acos(cb);
   *q_kfe = p.kfe_sign * (beta - p.alpha0);
-  const Eigen::Vector2d v = p.thigh + Rotate2(beta - p.alpha0, p.shank);  // foot at q_hfe = 0
-  *q_hfe = std::atan2(Cross2(v, y), v.dot(y));
+  // cos and sin of beta - alpha0 without trigonometric calls.
+  const double sb = knee_branch * std::sqrt(std::max(0.0, 1.0 - cb * cb));
+  const double ca = p.cos_alpha0, sa = p.sin_alpha0;
+  const double ck = cb * ca + sb * sa, sk = sb * ca - cb * sa;
+  const Eigen::Vector2d v =
+      p.thigh + Eigen::Vector2d(ck * p.shank.x() - sk * p.shank.y(),
+                                sk * p.shank.x() + ck * p.shank.y());  // foot at q_hfe = 0
+  const double sy = Cross2(v, y), cy = v.dot(y);
+  *q_hfe = std::atan2(sy, cy);
+  if (cos_sin != nullptr) {
+    const double h = std::sqrt(sy * sy + cy * cy);
+    cos_sin[0] = h > 0.0 ? cy / h : 1.0;
+    cos_sin[1] = h > 0.0 ? sy / h : 0.0;
+    cos_sin[2] = ck;
+    cos_sin[3] = p.kfe_sign * sk;
+  }
   return clamped;
 }
 
 bool LegIk::SolveHaaHfeKfe(const Vec3& r_SF_S, double haa_branch, double knee_branch,
-                           LegVector* q) const {
-  const Vec3 x = haa_.X_S_J0.inverse() * r_SF_S;  // target in the HAA joint frame
+                           LegVector* q, double* cos_sin) const {
+  // Target in the HAA joint frame (X_S_J0 is rigid: inverse = transpose).
+  const Vec3 x = haa_.X_S_J0.linear().transpose() * (r_SF_S - haa_.X_S_J0.translation());
   const Vec3& a0 = haa_.axis;
   const Vec3& n = planar_.n;
   const double n_a0 = n.dot(a0);
   const Vec3 n_perp = n - n_a0 * a0;
   const double A = n_perp.dot(x), B = a0.cross(n_perp).dot(x);
   const double C = planar_.lateral - n_a0 * a0.dot(x);
-  const double rho = std::hypot(A, B);
+  const double rho = std::sqrt(A * A + B * B);
   bool clamped = false;
   double q0 = nominal_[0];
+  double c0, s0;  // cos(q0), -sin(q0)
   if (rho > 1e-12) {
     const double ratio = C / rho;
     clamped = !(std::abs(ratio) <= 1.0);
-    q0 = std::atan2(B, A) + haa_branch * std::acos(std::clamp(ratio, -1.0, 1.0));
+    const double r = std::clamp(ratio, -1.0, 1.0);
+    q0 = std::atan2(B, A) + haa_branch * std::acos(r);
+    // q0 = phi + branch acos(r), cos(phi) = A / rho, sin(phi) = B / rho.
+    const double cp = A / rho, sp = B / rho, sr = haa_branch * std::sqrt(std::max(0.0, 1.0 - r * r));
+    c0 = cp * r - sp * sr;
+    s0 = -(sp * r + cp * sr);
   } else {
     clamped = std::abs(C) > options_.reach_tolerance;  // target on the HAA axis
+    c0 = std::cos(q0);
+    s0 = -std::sin(q0);
   }
   (*q)[0] = q0;
-  const Vec3 r_AF_A = Eigen::AngleAxisd(-q0, a0) * x;
-  clamped |= SolvePlanar(r_AF_A, knee_branch, &(*q)[1], &(*q)[2]);
+  // Rodrigues: rotate x by -q0 about a0.
+  const Vec3 r_AF_A = c0 * x + s0 * a0.cross(x) + (1.0 - c0) * a0.dot(x) * a0;
+  clamped |= SolvePlanar(r_AF_A, knee_branch, &(*q)[1], &(*q)[2],
+                         cos_sin != nullptr ? cos_sin + 2 : nullptr);
+  if (cos_sin != nullptr) cos_sin[0] = c0, cos_sin[1] = -s0;
   return clamped;
 }
 
@@ -195,7 +220,8 @@ bool LegIk::WrapAndCheckLimits(LegVector* q) const {
   bool outside = false;
   for (int i = 0; i < num_joints(); ++i) {
     double& qi = (*q)[i];
-    qi = nominal_[i] + std::remainder(qi - nominal_[i], kTwoPi);
+    const double d = qi - nominal_[i];
+    if (!(std::abs(d) <= kPi)) qi = nominal_[i] + std::remainder(d, kTwoPi);  // skip when already close
     if (qi < lower_[i] && qi + kTwoPi <= upper_[i]) qi += kTwoPi;
     if (qi > upper_[i] && qi - kTwoPi >= lower_[i]) qi -= kTwoPi;
     const double slack = 1e-12;  // [rad] round-off at a limit is snapped, not flagged
@@ -221,9 +247,14 @@ LegIkResult LegIk::Solve(const Vec3& r_SF_S, LegVector* q, const LegVector* seed
   }
   if (method_ == LegIkMethod::kNumeric) return SolveNumeric(r_SF_S, q, seed);
 
-  const bool geometric_clamp = SolveClosedForm(r_SF_S, haa_.branch, planar_.branch, q);
+  double cos_sin[2 * kMaxLegJoints];
+  const bool geometric_clamp = SolveClosedForm(r_SF_S, haa_.branch, planar_.branch, q, cos_sin);
   const bool outside = WrapAndCheckLimits(q);
-  result.distance = (kin_.CalcFootPosition(*q) - r_SF_S).norm();
+  // Wrapping changes angles by multiples of 2 pi only (or snaps round-off at a
+  // limit), so the closed form's own cosines and sines give FK(q).
+  const Vec3 r_q = !geometric_clamp && !outside ? kin_.CalcFootPositionFromSinCos(cos_sin)
+                                                : kin_.CalcFootPosition(*q);
+  result.distance = (r_q - r_SF_S).norm();
   const double tol = options_.reach_tolerance;
   if (!geometric_clamp && !outside && result.distance <= tol) return result;
 
@@ -266,11 +297,11 @@ LegIkResult LegIk::Solve(const Vec3& r_SF_S, LegVector* q, const LegVector* seed
 }
 
 bool LegIk::SolveClosedForm(const Vec3& r_SF_S, double haa_branch, double knee_branch,
-                            LegVector* q) const {
+                            LegVector* q, double* cos_sin) const {
   if (method_ == LegIkMethod::kClosedFormHaaHfeKfe) {
-    return SolveHaaHfeKfe(r_SF_S, haa_branch, knee_branch, q);
+    return SolveHaaHfeKfe(r_SF_S, haa_branch, knee_branch, q, cos_sin);
   }
-  bool clamped = SolvePlanar(r_SF_S, knee_branch, &(*q)[0], &(*q)[1]);
+  bool clamped = SolvePlanar(r_SF_S, knee_branch, &(*q)[0], &(*q)[1], cos_sin);
   // A two-joint leg reaches only its plane; the normal offset stays.
   clamped |= std::abs(planar_.n.dot(r_SF_S) - planar_.lateral) > options_.reach_tolerance;
   return clamped;

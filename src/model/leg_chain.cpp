@@ -12,8 +12,8 @@ bool IsFinite(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
 
 // R * Rot(a, q) for a unit axis a (Rodrigues: Rot = c 1 + s [a]x + (1 - c) a a^T).
 // For a = sign * e_k only the two other columns of R change.
-inline void TimesRotation(Mat3* R, const Vec3& a, int axis_index, double axis_sign, double q) {
-  const double c = std::cos(q), s = std::sin(q);
+inline void TimesRotation(Mat3* R, const Vec3& a, int axis_index, double axis_sign, double c,
+                          double s) {
   if (axis_index >= 0) {
     const int i1 = (axis_index + 1) % 3, i2 = (axis_index + 2) % 3;
     const double ss = axis_sign * s;
@@ -36,8 +36,10 @@ inline void TimesRotation(Mat3* R, const Vec3& a, int axis_index, double axis_si
 // transform and then its motion. Origin and axis of joint i (before its
 // motion) are written when the pointers are not null.
 struct LegKinematicsAccess {
+  // cos_q, sin_q: cos and sin of q for a revolute joint (unused for prismatic).
   [[gnu::always_inline]] static inline void Advance(const LegKinematics& k, int i, double q,
-                                                    Mat3* R, Vec3* p, Vec3* origin, Vec3* axis) {
+                                                    double cos_q, double sin_q, Mat3* R, Vec3* p,
+                                                    Vec3* origin, Vec3* axis) {
     const LegChainJoint& j = k.chain_.joints[i];
     *p += *R * j.X_prev_joint.translation();
     if (!k.prev_no_rotation_[i]) *R = *R * j.X_prev_joint.linear();
@@ -46,7 +48,7 @@ struct LegKinematicsAccess {
     if (origin) *origin = *p;
     if (axis) *axis = a;
     if (j.type == JointType::kRevolute) {
-      TimesRotation(R, j.axis, ai, k.axis_sign_[i], q);
+      TimesRotation(R, j.axis, ai, k.axis_sign_[i], cos_q, sin_q);
     } else {
       *p += q * a;
     }
@@ -110,7 +112,8 @@ void LegKinematics::CalcJointAxes(const Eigen::Ref<const Eigen::VectorXd>& q,
   assert(q.size() == n_ && "LegKinematics: q must have num_joints() entries");
   Mat3 R = Mat3::Identity();  // frame after joint i-1, in S
   Vec3 p = Vec3::Zero();
-  for (int i = 0; i < n_; ++i) LegKinematicsAccess::Advance(*this, i, q[i], &R, &p, &(*origin_S)[i], &(*axis_S)[i]);
+  for (int i = 0; i < n_; ++i) LegKinematicsAccess::Advance(*this, i, q[i], std::cos(q[i]), std::sin(q[i]), &R, &p,
+                                                  &(*origin_S)[i], &(*axis_S)[i]);
   *r_SF_S = p + R * chain_.r_last_foot;
 }
 
@@ -118,7 +121,18 @@ Vec3 LegKinematics::CalcFootPosition(const Eigen::Ref<const Eigen::VectorXd>& q)
   assert(q.size() == n_ && "LegKinematics: q must have num_joints() entries");
   Mat3 R = Mat3::Identity();
   Vec3 p = Vec3::Zero();
-  for (int i = 0; i < n_; ++i) LegKinematicsAccess::Advance(*this, i, q[i], &R, &p, nullptr, nullptr);
+  for (int i = 0; i < n_; ++i)
+    LegKinematicsAccess::Advance(*this, i, q[i], std::cos(q[i]), std::sin(q[i]), &R, &p, nullptr,
+                                 nullptr);
+  return p + R * chain_.r_last_foot;
+}
+
+Vec3 LegKinematics::CalcFootPositionFromSinCos(const double* cos_sin) const {
+  Mat3 R = Mat3::Identity();
+  Vec3 p = Vec3::Zero();
+  for (int i = 0; i < n_; ++i)
+    LegKinematicsAccess::Advance(*this, i, 0.0, cos_sin[2 * i], cos_sin[2 * i + 1], &R, &p,
+                                 nullptr, nullptr);
   return p + R * chain_.r_last_foot;
 }
 

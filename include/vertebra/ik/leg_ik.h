@@ -104,6 +104,7 @@ class LegIk {
     Eigen::Vector2d shank = Eigen::Vector2d::Zero();  // [m] KFE -> foot at q = 0
     double l1 = 0.0, l2 = 0.0;  // [m] |thigh|, |shank|
     double alpha0 = 0.0;        // [rad] angle from thigh to shank at KFE = 0
+    double cos_alpha0 = 1.0, sin_alpha0 = 0.0;  // of alpha0
     double kfe_sign = 1.0;      // +1 when the KFE axis equals n, -1 when opposite
     double branch = 1.0;        // +1 / -1: side the knee bends to at nominal
   };
@@ -114,11 +115,13 @@ class LegIk {
   LegIk(LegKinematics kin) : kin_(std::move(kin)) {}
   // Closed forms; return true when a geometric clamp was needed (unreachable).
   // branch arguments are +1 / -1 (see HaaGeometry::branch, PlanarGeometry::branch).
+  // cos_sin (optional): cos and sin of each returned angle, [c0, s0, c1, s1, ...].
   bool SolveClosedForm(const Vec3& r_SF_S, double haa_branch, double knee_branch,
-                       LegVector* q) const;
+                       LegVector* q, double* cos_sin = nullptr) const;
   bool SolveHaaHfeKfe(const Vec3& r_SF_S, double haa_branch, double knee_branch,
-                      LegVector* q) const;
-  bool SolvePlanar(const Vec3& r_AF_A, double knee_branch, double* q_hfe, double* q_kfe) const;
+                      LegVector* q, double* cos_sin) const;
+  bool SolvePlanar(const Vec3& r_AF_A, double knee_branch, double* q_hfe, double* q_kfe,
+                   double* cos_sin) const;
   LegIkResult SolveNumeric(const Vec3& r_SF_S, LegVector* q, const LegVector* seed) const;
   // Wraps angles near nominal/inside limits; returns true if some joint is outside.
   bool WrapAndCheckLimits(LegVector* q) const;

@@ -44,6 +44,10 @@ class LegKinematics {
   // Foot point r_SF_S [m] for joint positions q (size num_joints()).
   Vec3 CalcFootPosition(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
+  // The same for an all-revolute chain given cos(q_i), sin(q_i) as
+  // cos_sin[2 i], cos_sin[2 i + 1] (no trigonometric calls).
+  Vec3 CalcFootPositionFromSinCos(const double* cos_sin) const;
+
   // Foot point r_SF_S [m] and, if J != nullptr, its Jacobian J_r_SF (3 x n),
   // column i = d r_SF_S / d q_i, in S. J is resized to 3 x num_joints().
   void CalcFootJacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Vec3* r_SF_S,
