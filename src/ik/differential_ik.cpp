@@ -27,20 +27,25 @@ Result<LegDifferentialIk> LegDifferentialIk::Create(const LegChain& chain,
 
 DifferentialIkReport LegDifferentialIk::Calc(const Eigen::Ref<const Eigen::VectorXd>& q,
                                              const Vec3& v_SF_S, const Vec3& a_SF_S,
-                                             LegVector* qd, LegVector* qdd) const {
-  LegJacobian J;
+                                             LegVector* qd, LegVector* qdd,
+                                             LegJacobian* J_out) const {
+  // One forward kinematics pass for both J and the bias Jd qd.
+  std::array<Vec3, kMaxLegJoints> p, a;
   Vec3 r;
-  kin_.CalcFootJacobian(q, &r, &J);
+  kin_.CalcJointAxes(q, &p, &a, &r);
+  LegJacobian J;
+  kin_.CalcFootJacobianFromAxes(p, a, r, &J);
   DampedLeastSquares dls(options_);  // fixed-capacity, lives on the stack
   DifferentialIkReport rep;
   rep.dls = dls.Factorize(J);
   dls.Solve(v_SF_S, qd);  // Eq. 3-10a with Eq. A-14
   rep.velocity_error = (J * *qd - v_SF_S).norm();
   if (qdd != nullptr) {
-    const Vec3 bias = kin_.CalcFootBias(q, *qd);  // Jd qd [m/s^2]
-    dls.Solve(a_SF_S - bias, qdd);                // Eq. 3-10b
+    const Vec3 bias = kin_.CalcFootBiasFromAxes(p, a, r, *qd);  // Jd qd [m/s^2]
+    dls.Solve(a_SF_S - bias, qdd);                              // Eq. 3-10b
     rep.acceleration_error = (J * *qdd + bias - a_SF_S).norm();
   }
+  if (J_out != nullptr) *J_out = J;
   return rep;
 }
 
@@ -48,9 +53,9 @@ DifferentialIkReport LegDifferentialIk::CalcFromWorld(const Eigen::Ref<const Eig
                                                       const SegmentMotion& segment,
                                                       const Vec3& r_IF_I, const Vec3& rd_IF_I,
                                                       const Vec3& rdd_IF_I, LegVector* qd,
-                                                      LegVector* qdd) const {
+                                                      LegVector* qdd, LegJacobian* J_out) const {
   const FootMotionInSegment m = CalcFootMotionInSegment(segment, r_IF_I, rd_IF_I, rdd_IF_I);
-  return Calc(q, m.v_SF_S, m.a_SF_S, qd, qdd);
+  return Calc(q, m.v_SF_S, m.a_SF_S, qd, qdd, J_out);
 }
 
 }  // namespace vertebra

@@ -296,9 +296,7 @@ JointTrajectoryConverter::JointTrajectoryConverter(RobotModelPtr model, RobotIk 
       trbd_data_(model_->trbd_tree()),
       torso_q_(model_->trbd_tree().num_joints()),
       torso_qd_(model_->trbd_tree().num_joints()),
-      torso_qdd_(model_->trbd_tree().num_joints()) {
-  for (auto& z : zero3_) z.setZero();
-}
+      torso_qdd_(model_->trbd_tree().num_joints()) {}
 
 Result<JointTrajectoryConverter> JointTrajectoryConverter::Create(RobotModelPtr model,
                                                                   const PlanToJointsOptions& o) {
@@ -367,16 +365,13 @@ Status JointTrajectoryConverter::Calc(const TrajectorySample& s, JointSample* ou
   VERTEBRA_RETURN_IF_ERROR(
       ik_.CalcLegJointPositions(s.r, s.theta, segments_.X_BS(), s.p, &out->q, &out->ik));
   VERTEBRA_RETURN_IF_ERROR(ik_.CalcLegJointRates(segments_.segments(), s.p, s.p_d, s.p_dd, out->q,
-                                                 &out->qd, &out->qdd, &out->rates));
+                                                 &out->qd, &out->qdd, &out->rates,
+                                                 &jacobians_));
   // Quasi-static torques tau = -J^T f with J = R_IS J_r_SF (world frame).
   for (int f = 0; f < kNumFeet; ++f) {
     const std::vector<int>& idx = ik_.joint_indices(f);
     const int n = static_cast<int>(idx.size());
-    LegVector ql(n);
-    for (int k = 0; k < n; ++k) ql[k] = out->q[idx[k]];
-    LegJacobian J;
-    Vec3 r;
-    ik_.leg_rates(f).kinematics().CalcFootJacobian(ql, &r, &J);
+    const LegJacobian& J = jacobians_[f];  // at the IK positions, from the rates pass
     const Mat3 R_IS = segments_.segments()[ik_.segment(f)].X_IS.linear();
     const Vec3 f_S = R_IS.transpose() * s.f[f];  // J_I^T f_I = J_S^T R_IS^T f_I
     for (int k = 0; k < n; ++k) out->tau[idx[k]] = -J.col(k).dot(f_S);

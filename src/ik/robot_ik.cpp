@@ -100,7 +100,8 @@ Status RobotIk::CalcLegJointRates(const std::vector<SegmentMotion>& segments,
                                   const std::array<Vec3, kNumFeet>& rdd_IF_I,
                                   const Eigen::VectorXd& q_joints, Eigen::VectorXd* qd_joints,
                                   Eigen::VectorXd* qdd_joints,
-                                  std::array<DifferentialIkReport, kNumFeet>* reports) const {
+                                  std::array<DifferentialIkReport, kNumFeet>* reports,
+                                  std::array<LegJacobian, kNumFeet>* jacobians) const {
   if (q_joints.size() != num_joints_ || qd_joints == nullptr || qd_joints->size() != num_joints_ ||
       (qdd_joints != nullptr && qdd_joints->size() != num_joints_)) {
     return InvalidArgument(
@@ -119,7 +120,8 @@ Status RobotIk::CalcLegJointRates(const std::vector<SegmentMotion>& segments,
     for (int k = 0; k < q.size(); ++k) q[k] = q_joints[idx[k]];
     const DifferentialIkReport rep =
         rates_[f].CalcFromWorld(q, segments[segment_[f]], r_IF_I[f], rd_IF_I[f], rdd_IF_I[f], &qd,
-                                qdd_joints != nullptr ? &qdd : nullptr);
+                                qdd_joints != nullptr ? &qdd : nullptr,
+                                jacobians != nullptr ? &(*jacobians)[f] : nullptr);
     if (reports != nullptr) (*reports)[f] = rep;
     for (int k = 0; k < q.size(); ++k) {
       (*qd_joints)[idx[k]] = qd[k];

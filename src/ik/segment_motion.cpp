@@ -21,7 +21,6 @@ void CalcBaseTwistAndAcceleration(const BaseState& b, Mat3* R_IB, Vec6* V, Vec6*
 SegmentMotionCalculator::SegmentMotionCalculator(const RigidBodyTree& tree)
     : tree_(&tree),
       data_(tree),
-      q_(tree.num_joints()),
       V_(tree.num_bodies(), Vec6::Zero()),
       A_(tree.num_bodies(), Vec6::Zero()),
       segments_(tree.num_bodies()),
@@ -41,8 +40,25 @@ Status SegmentMotionCalculator::Calc(const BaseState& base,
       !base.theta_d.allFinite() || !base.theta_dd.allFinite()) {
     return InvalidArgument("SegmentMotionCalculator::Calc: non-finite input");
   }
-  q_ = q;
-  CalcTreePositions(*tree_, q_, &data_);
+  // Poses and joint axes only (CalcTreePositions would also form inertias).
+  const int nb = tree_->num_bodies();
+  data_.R_BS[0].setIdentity();
+  data_.r_BS[0].setZero();
+  data_.S[0].setZero();
+  for (int s = 1; s < nb; ++s) {
+    const TreeJoint& jt = tree_->body(s).joint;
+    Mat3 R_BJ;
+    Vec3 r_BJ;
+    CalcJointFrame(*tree_, data_, s, q[jt.q_index], &R_BJ, &r_BJ);
+    const Vec3 a_B = R_BJ * (jt.sign * jt.axis);
+    if (jt.type == JointType::kRevolute) {
+      data_.S[s] << a_B, r_BJ.cross(a_B);
+    } else {
+      data_.S[s] << Vec3::Zero(), a_B;
+    }
+    data_.R_BS[s] = R_BJ * jt.X_post_child.linear();
+    data_.r_BS[s] = r_BJ + R_BJ * jt.X_post_child.translation();
+  }
   Mat3 R_IB;
   CalcBaseTwistAndAcceleration(base, &R_IB, &V_[0], &A_[0]);
   const int n = tree_->num_bodies();

@@ -136,6 +136,17 @@ Vec3 LegKinematics::CalcFootPositionFromSinCos(const double* cos_sin) const {
   return p + R * chain_.r_last_foot;
 }
 
+void LegKinematics::CalcFootJacobianFromAxes(const std::array<Vec3, kMaxLegJoints>& p,
+                                             const std::array<Vec3, kMaxLegJoints>& a,
+                                             const Vec3& r, LegJacobian* J) const {
+  J->resize(3, n_);
+  for (int i = 0; i < n_; ++i) {
+    // Revolute: a_i x (r_F - p_i) [m/rad]; prismatic: a_i [m/m].
+    J->col(i) = chain_.joints[i].type == JointType::kRevolute ? Vec3(a[i].cross(r - p[i]))
+                                                               : a[i];
+  }
+}
+
 void LegKinematics::CalcFootJacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Vec3* r_SF_S,
                                      LegJacobian* J) const {
   std::array<Vec3, kMaxLegJoints> p, a;
@@ -143,12 +154,7 @@ void LegKinematics::CalcFootJacobian(const Eigen::Ref<const Eigen::VectorXd>& q,
   CalcJointAxes(q, &p, &a, &r);
   if (r_SF_S != nullptr) *r_SF_S = r;
   if (J == nullptr) return;
-  J->resize(3, n_);
-  for (int i = 0; i < n_; ++i) {
-    // Revolute: a_i x (r_F - p_i) [m/rad]; prismatic: a_i [m/m].
-    J->col(i) = chain_.joints[i].type == JointType::kRevolute ? Vec3(a[i].cross(r - p[i]))
-                                                               : a[i];
-  }
+  CalcFootJacobianFromAxes(p, a, r, J);
 }
 
 // Jd qd = sum_i qd_i d/dt(col_i). With omega_<i = sum_{k<i, revolute} a_k qd_k
@@ -160,10 +166,19 @@ void LegKinematics::CalcFootJacobian(const Eigen::Ref<const Eigen::VectorXd>& q,
 Vec3 LegKinematics::CalcFootBias(const Eigen::Ref<const Eigen::VectorXd>& q,
                                  const Eigen::Ref<const Eigen::VectorXd>& qd, Vec3* r_SF_S,
                                  LegJacobian* J_out) const {
-  assert(qd.size() == n_ && "LegKinematics: qd must have num_joints() entries");
-  std::array<Vec3, kMaxLegJoints> p, a, col;
+  std::array<Vec3, kMaxLegJoints> p, a;
   Vec3 r;
   CalcJointAxes(q, &p, &a, &r);
+  if (r_SF_S != nullptr) *r_SF_S = r;
+  if (J_out != nullptr) CalcFootJacobianFromAxes(p, a, r, J_out);
+  return CalcFootBiasFromAxes(p, a, r, qd);
+}
+
+Vec3 LegKinematics::CalcFootBiasFromAxes(const std::array<Vec3, kMaxLegJoints>& p,
+                                         const std::array<Vec3, kMaxLegJoints>& a, const Vec3& r,
+                                         const Eigen::Ref<const Eigen::VectorXd>& qd) const {
+  assert(qd.size() == n_ && "LegKinematics: qd must have num_joints() entries");
+  std::array<Vec3, kMaxLegJoints> col;
   for (int i = 0; i < n_; ++i) {
     col[i] = chain_.joints[i].type == JointType::kRevolute ? Vec3(a[i].cross(r - p[i])) : a[i];
   }
@@ -184,11 +199,6 @@ Vec3 LegKinematics::CalcFootBias(const Eigen::Ref<const Eigen::VectorXd>& q,
     } else {
       bias += qd[i] * a_dot;
     }
-  }
-  if (r_SF_S != nullptr) *r_SF_S = r;
-  if (J_out != nullptr) {
-    J_out->resize(3, n_);
-    for (int i = 0; i < n_; ++i) J_out->col(i) = col[i];
   }
   return bias;
 }

@@ -58,16 +58,18 @@ class LegDifferentialIk {
 
   // q: leg joint positions [rad] (size n, e.g. from LegIk); v_SF_S [m/s] and
   // a_SF_S [m/s^2]: foot motion relative to S, in S. Outputs qd [rad/s] and
-  // qdd [rad/s^2] (resized to n; qdd may be nullptr). No allocation.
+  // qdd [rad/s^2] (resized to n; qdd may be nullptr). J_out (optional): the
+  // Jacobian J_r_SF at q, in S. No allocation.
   DifferentialIkReport Calc(const Eigen::Ref<const Eigen::VectorXd>& q, const Vec3& v_SF_S,
-                            const Vec3& a_SF_S, LegVector* qd, LegVector* qdd) const;
+                            const Vec3& a_SF_S, LegVector* qd, LegVector* qdd,
+                            LegJacobian* J_out = nullptr) const;
 
   // World-frame form: converts with CalcFootMotionInSegment (using the given
   // foot position r_IF_I for the omega terms), then calls Calc.
   DifferentialIkReport CalcFromWorld(const Eigen::Ref<const Eigen::VectorXd>& q,
                                      const SegmentMotion& segment, const Vec3& r_IF_I,
                                      const Vec3& rd_IF_I, const Vec3& rdd_IF_I, LegVector* qd,
-                                     LegVector* qdd) const;
+                                     LegVector* qdd, LegJacobian* J_out = nullptr) const;
 
  private:
   LegDifferentialIk(LegKinematics kin, const DlsOptions& options)

@@ -94,7 +94,7 @@ class JointTrajectoryConverter {
   SegmentMotionCalculator segments_;
   DynamicsData cd_data_, trbd_data_;
   Eigen::VectorXd torso_q_, torso_qd_, torso_qdd_;  // TRBD tree joints
-  std::array<Vec3, kNumFeet> zero3_{};
+  std::array<LegJacobian, kNumFeet> jacobians_;  // per leg, in its segment frame
 };
 
 // The whole converted plan: columns are samples.

@@ -60,6 +60,7 @@ class RobotIk {
   // S; see SegmentMotion), covering every leg's segment index. r_IF_I [m],
   // rd_IF_I [m/s], rdd_IF_I [m/s^2]: world foot motion. q_joints: full joint
   // vector holding the leg positions (e.g. from CalcLegJointPositions).
+  // jacobians (optional): each leg's J_r_SF (3 x n, in its segment frame S).
   // Writes the leg entries of qd_joints [rad/s] and, if not null, qdd_joints
   // [rad/s^2] (both size num_joints()), and one report per foot if not null.
   Status CalcLegJointRates(const std::vector<SegmentMotion>& segments,
@@ -68,7 +69,8 @@ class RobotIk {
                            const std::array<Vec3, kNumFeet>& rdd_IF_I,
                            const Eigen::VectorXd& q_joints, Eigen::VectorXd* qd_joints,
                            Eigen::VectorXd* qdd_joints,
-                           std::array<DifferentialIkReport, kNumFeet>* reports) const;
+                           std::array<DifferentialIkReport, kNumFeet>* reports,
+                           std::array<LegJacobian, kNumFeet>* jacobians = nullptr) const;
 
  private:
   RobotIk() = default;

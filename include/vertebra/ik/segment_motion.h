@@ -61,7 +61,6 @@ class SegmentMotionCalculator {
  private:
   const RigidBodyTree* tree_;
   TreeData data_;
-  Eigen::VectorXd q_;
   std::vector<Vec6> V_, A_;
   std::vector<SegmentMotion> segments_;
   std::vector<Eigen::Isometry3d> X_BS_;

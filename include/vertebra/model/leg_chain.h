@@ -59,6 +59,15 @@ class LegKinematics {
                     const Eigen::Ref<const Eigen::VectorXd>& qd, Vec3* r_SF_S = nullptr,
                     LegJacobian* J = nullptr) const;
 
+  // The Jacobian and the bias from joint frames already computed by
+  // CalcJointAxes (no forward kinematics): for callers that need both.
+  void CalcFootJacobianFromAxes(const std::array<Vec3, kMaxLegJoints>& origin_S,
+                                const std::array<Vec3, kMaxLegJoints>& axis_S,
+                                const Vec3& r_SF_S, LegJacobian* J) const;
+  Vec3 CalcFootBiasFromAxes(const std::array<Vec3, kMaxLegJoints>& origin_S,
+                            const std::array<Vec3, kMaxLegJoints>& axis_S, const Vec3& r_SF_S,
+                            const Eigen::Ref<const Eigen::VectorXd>& qd) const;
+
   // Joint frames at q: origin p_i [m] and unit axis a_i of joint i, in S
   // (the frame of joint i before its own motion; its axis is invariant under it).
   void CalcJointAxes(const Eigen::Ref<const Eigen::VectorXd>& q,
