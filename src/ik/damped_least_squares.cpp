@@ -21,9 +21,7 @@ Status DlsOptions::Validate() const {
 }
 
 DampedLeastSquares::DampedLeastSquares(const DlsOptions& options)
-    : options_(options),
-      svd_(3, kMaxLegJoints, Eigen::ComputeFullU | Eigen::ComputeThinV),
-      svd3_(3, 3, Eigen::ComputeFullU | Eigen::ComputeFullV) {}
+    : options_(options) {}  // SVD workspaces are fixed-capacity: compute() never heap-allocates
 
 const DlsReport& DampedLeastSquares::Factorize(const LegJacobian& J) {
   DlsReport& rep = report_;
