@@ -13,6 +13,8 @@
 #include "vertebra/ik/differential_ik.h"
 #include "vertebra/ik/leg_ik.h"
 #include "vertebra/ik/robot_ik.h"
+#include "vertebra/ik/plan_to_joints.h"
+#include "support/plan_fixture.h"
 
 extern "C" {
 void* __libc_malloc(size_t size);
@@ -140,6 +142,32 @@ TEST(NoAllocationTest, RobotIkDoesNotAllocate) {
     count = c.count();
   }
   EXPECT_EQ(count, 0);
+}
+
+// Plan -> joints per sample: converter, segment motions, torques and the CD /
+// TRBD base accelerations, along a real plan (sample and workspace reused).
+TEST(NoAllocationTest, PlanToJointsPerSample) {
+  const PlanJobResult* job = testing_support::BoundPlan();
+  ASSERT_NE(job, nullptr);
+  const Trajectory& tr = job->problem->trajectory();
+  auto conv = JointTrajectoryConverter::Create(testing_support::SpotArticulated());
+  ASSERT_TRUE(conv.ok());
+  TrajectorySample s;
+  JointSample js = conv->MakeSample();
+  tr.Sample(0.0, &s);  // sizes s.q once
+  double sink = 0.0;
+  long n = 0;
+  {
+    AllocationCounter c;
+    for (double t = 0.0; t < tr.duration(); t += 0.01) {
+      tr.Sample(t, &s);
+      if (!conv->Calc(s, &js).ok()) sink += 1e9;
+      sink += conv->CdBaseAcceleration(s, js)[0] + conv->TrbdBaseAcceleration(s)[0] +
+              JointTrajectoryConverter::PlanBaseAcceleration(s)[0];
+    }
+    n = c.count();
+  }
+  EXPECT_EQ(n, 0) << sink;
 }
 
 }  // namespace
