@@ -24,11 +24,12 @@ foreach(layer ${VERTEBRA_TEST_LAYERS})
       VERTEBRA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       VERTEBRA_CONFIG_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/config"
       VERTEBRA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    # Test names get the layer as prefix ("ik.LegIkTest.X", "service.PlanServiceTest.X"),
+    # so ctest -R selects a layer.
     if(layer STREQUAL "service")
-      # "service." prefix: `ctest -R service` selects the DDS tests.
-      gtest_discover_tests(${target} TEST_PREFIX "service." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+      gtest_discover_tests(${target} TEST_PREFIX "${layer}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
     else()
-      gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      gtest_discover_tests(${target} TEST_PREFIX "${layer}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
     endif()
   endif()
 endforeach()

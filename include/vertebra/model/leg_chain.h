@@ -44,6 +44,10 @@ class LegKinematics {
   // Foot point r_SF_S [m] for joint positions q (size num_joints()).
   Vec3 CalcFootPosition(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
+  // The same for an all-revolute chain given cos(q_i), sin(q_i) as
+  // cos_sin[2 i], cos_sin[2 i + 1] (no trigonometric calls).
+  Vec3 CalcFootPositionFromSinCos(const double* cos_sin) const;
+
   // Foot point r_SF_S [m] and, if J != nullptr, its Jacobian J_r_SF (3 x n),
   // column i = d r_SF_S / d q_i, in S. J is resized to 3 x num_joints().
   void CalcFootJacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Vec3* r_SF_S,
@@ -55,6 +59,15 @@ class LegKinematics {
                     const Eigen::Ref<const Eigen::VectorXd>& qd, Vec3* r_SF_S = nullptr,
                     LegJacobian* J = nullptr) const;
 
+  // The Jacobian and the bias from joint frames already computed by
+  // CalcJointAxes (no forward kinematics): for callers that need both.
+  void CalcFootJacobianFromAxes(const std::array<Vec3, kMaxLegJoints>& origin_S,
+                                const std::array<Vec3, kMaxLegJoints>& axis_S,
+                                const Vec3& r_SF_S, LegJacobian* J) const;
+  Vec3 CalcFootBiasFromAxes(const std::array<Vec3, kMaxLegJoints>& origin_S,
+                            const std::array<Vec3, kMaxLegJoints>& axis_S, const Vec3& r_SF_S,
+                            const Eigen::Ref<const Eigen::VectorXd>& qd) const;
+
   // Joint frames at q: origin p_i [m] and unit axis a_i of joint i, in S
   // (the frame of joint i before its own motion; its axis is invariant under it).
   void CalcJointAxes(const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -65,6 +78,13 @@ class LegKinematics {
   LegKinematics() = default;
   LegChain chain_;
   int n_ = 0;
+  // Per joint, set at construction for fast forward kinematics: the axis is
+  // +-e_k (axis_index_ = k, axis_sign_ = +-1) or general (axis_index_ = -1);
+  // X_prev_joint has no rotation.
+  std::array<int, kMaxLegJoints> axis_index_{};
+  std::array<double, kMaxLegJoints> axis_sign_{};
+  std::array<bool, kMaxLegJoints> prev_no_rotation_{};
+  friend struct LegKinematicsAccess;
 };
 
 }  // namespace vertebra
