@@ -126,18 +126,18 @@ else
   echo "ok: infeasible_rejected report.json"
 fi
 
-# --max-time: a hard request (articulated bound, 4 m in 3 s) with a 1 s budget
+# --max-time: a hard request (walk 6 m in 3 s, stride beyond the range of motion) with a 1 s budget
 # exits with 4 and writes the best iterate. The promise is 10 % + 0.1 s on the
 # solve; the whole process (robot loading, building, dense check, writing) is
 # allowed 2.5 s here so that a loaded machine does not make the check flaky.
 checks=$((checks + 1))
 start_ns=$(date +%s%N)
-timeout 120 "$SOLVE" --gait bound --distance 4 --duration 3 --max-time 1 --out "$TMP/o_max_time" \
+timeout 120 "$SOLVE" --gait walk --distance 6 --duration 3 --max-time 1 --out "$TMP/o_max_time" \
   >/dev/null 2>"$TMP/max_time.stderr"
 code=$?
 end_ns=$(date +%s%N)
 elapsed_ms=$(((end_ns - start_ns) / 1000000))
-echo "info: --max-time 1 on bound 4 m in 3 s: exit $code after ${elapsed_ms} ms (process wall time)"
+echo "info: --max-time 1 on walk 6 m in 3 s: exit $code after ${elapsed_ms} ms (process wall time)"
 if [[ $code -ne 4 ]]; then
   fail "max_time: exit status $code, expected 4; stderr:"
   sed 's/^/    /' "$TMP/max_time.stderr" >&2

@@ -157,14 +157,18 @@ TEST(NoAllocationTest, PlanToJointsPerSample) {
   tr.Sample(0.0, &s);  // sizes s.q once
   double sink = 0.0;
   long n = 0;
-  {
-    AllocationCounter c;
+  auto pass = [&] {
     for (double t = 0.0; t < tr.duration(); t += 0.01) {
       tr.Sample(t, &s);
       if (!conv->Calc(s, &js).ok()) sink += 1e9;
       sink += conv->CdBaseAcceleration(s, js)[0] + conv->TrbdBaseAcceleration(s)[0] +
               JointTrajectoryConverter::PlanBaseAcceleration(s)[0];
     }
+  };
+  pass();  // warm-up: one-time static initialisation is not per-sample work
+  {
+    AllocationCounter c;
+    pass();
     n = c.count();
   }
   EXPECT_EQ(n, 0) << sink;

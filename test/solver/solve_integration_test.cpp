@@ -216,11 +216,12 @@ TEST(SolveIntegration, InfeasibleAfterSolvingIsNeverSuccess) {
 }
 
 TEST(SolveIntegration, MaxTimeIsRespectedAndBestIterateIsWritten) {
-  // The headline case of the thesis sweep, far from solvable in 1 s.
-  ProblemConfig c = Config("bound", 4.0, 3.0, false);
+  // A walk at 2 m/s: its stride exceeds the range of motion, so the solver
+  // keeps iterating (the sweep hits a 20 s budget on it) — the budget must stop it.
+  ProblemConfig c = Config("walk", 6.0, 3.0, false);
   c.max_time = 1.0;
   const TimedJob r = SolveTimed(c);
-  std::printf("[   info   ] bound 4 m in 3 s with max_time 1 s: RunPlanJob wall %.3f s, solve_time_s %.3f s, "
+  std::printf("[   info   ] walk 6 m in 3 s with max_time 1 s: RunPlanJob wall %.3f s, solve_time_s %.3f s, "
               "exit %d, %d outer, %d inner\n",
               r.wall_s, r.job.solve.solve_time_s, r.job.exit_code, r.job.solve.outer_iterations,
               r.job.solve.inner_iterations);
