@@ -439,16 +439,7 @@ std::vector<double> OutputSampleTimes(double T, double rate) {
   return t;
 }
 
-std::vector<double> CollocationTimes(double T, double dt) {
-  std::vector<double> t;
-  for (int k = 0;; ++k) {
-    const double tk = k * dt;
-    if (tk > T - 1e-9) break;
-    t.push_back(tk);
-  }
-  t.push_back(T);
-  return t;
-}
+std::vector<double> CollocationTimes(double T, double dt) { return UniformSampleTimes(dt, T); }
 
 namespace {
 

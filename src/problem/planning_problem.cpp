@@ -21,17 +21,6 @@
 namespace vertebra {
 namespace {
 
-// 0, dt, 2 dt, ..., T (T always included).
-std::vector<double> SampleTimes(double dt, double T) {
-  std::vector<double> t;
-  for (int k = 0;; ++k) {
-    const double tk = k * dt;
-    if (tk > T - 1e-9) break;
-    t.push_back(tk);
-  }
-  t.push_back(T);
-  return t;
-}
 
 constexpr double kInside = 1e-6;     // [s] sample offset into a phase
 constexpr double kLeftLimit = 1e-9;  // [s] offset that selects the earlier spline piece
@@ -284,14 +273,14 @@ Status PlanningProblem::Assemble() {
     // times, also from the left: accelerations of cubic Hermite splines jump
     // at nodes, and a check from one side only leaves the other end of
     // every piece unconstrained.
-    for (double t : SampleTimes(config_.dynamics_dt, T)) {
+    for (double t : UniformSampleTimes(config_.dynamics_dt, T)) {
       AddConstraint(std::make_unique<DynamicsConstraint>(tree, I_com, &tr, t));
       if (t > 0.0 && t < T && config_.dynamics_both_sides)
         AddConstraint(std::make_unique<DynamicsConstraint>(tree, I_com, &tr, t - kLeftLimit));
     }
   }
   for (int i = 0; i < kNumFeet; ++i)
-    for (double t : SampleTimes(config_.rom_dt, T))
+    for (double t : UniformSampleTimes(config_.rom_dt, T))
       AddConstraint(std::make_unique<RangeOfMotionConstraint>(m, i, &tr, t));
   // Contact: terrain and forces per phase.
   for (int i = 0; i < kNumFeet; ++i) {
@@ -325,13 +314,13 @@ Status PlanningProblem::Assemble() {
       }
     }
   }
-  for (double t : SampleTimes(config_.dynamics_dt, T)) {
+  for (double t : UniformSampleTimes(config_.dynamics_dt, T)) {
     for (int order = 0; order < 3; ++order) AddConstraint(TorsoLimitConstraint::Make(m, order, &tr, t));
     AddConstraint(std::make_unique<BaseHeightConstraint>(*terrain_, config_.base_height_min * h0,
                                                          config_.base_height_max * h0, &tr, t));
     AddConstraint(std::make_unique<BaseAttitudeConstraint>(config_.roll_max, config_.pitch_max, &tr, t));
   }
-  for (double t : SampleTimes(config_.rom_dt, T)) {
+  for (double t : UniformSampleTimes(config_.rom_dt, T)) {
     AddConstraint(std::make_unique<FootSeparationConstraint>(forward_B_, config_.foot_separation_min, kLF, kLH, &tr, t));
     AddConstraint(std::make_unique<FootSeparationConstraint>(forward_B_, config_.foot_separation_min, kRF, kRH, &tr, t));
   }
@@ -342,7 +331,7 @@ Status PlanningProblem::Assemble() {
       for (int b = 0; b < tr.force(i).num_blocks(); ++b)
         problem_->AddResidualBlock(new ForceRateCost(config_.force_smoothness, weight), nullptr, tr.force(i).block(b));
   if (config_.base_smoothness > 0.0)
-    for (double t : SampleTimes(config_.dynamics_dt, T)) {
+    for (double t : UniformSampleTimes(config_.dynamics_dt, T)) {
       auto* c = new BaseAccelerationCost(config_.base_smoothness, h0, &tr, t);
       problem_->AddResidualBlock(c, nullptr, c->parameters().blocks());
     }

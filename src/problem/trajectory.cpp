@@ -2,6 +2,17 @@
 
 namespace vertebra {
 
+std::vector<double> UniformSampleTimes(double dt, double T) {
+  std::vector<double> t;
+  for (int k = 0;; ++k) {
+    const double tk = k * dt;
+    if (tk > T - 1e-9) break;
+    t.push_back(tk);
+  }
+  t.push_back(T);
+  return t;
+}
+
 Result<std::unique_ptr<Trajectory>> Trajectory::Create(const TrajectoryLayout& layout,
                                                        const std::array<ContactPhases, kNumFeet>& phases) {
   std::unique_ptr<Trajectory> t(new Trajectory());

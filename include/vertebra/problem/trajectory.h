@@ -40,6 +40,10 @@ struct TrajectorySample {
   std::array<bool, kNumFeet> contact{};
 };
 
+// Sample times 0, dt, 2 dt, ... and T itself (a multiple closer than 1e-9 s
+// to T is replaced by T): the planner's collocation times for a given dt.
+std::vector<double> UniformSampleTimes(double dt, double T);
+
 class Trajectory {
  public:
   static Result<std::unique_ptr<Trajectory>> Create(const TrajectoryLayout& layout,
