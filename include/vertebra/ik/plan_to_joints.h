@@ -42,7 +42,14 @@ struct PlanToJointsOptions {
   double singular_condition = 100.0;// ... or the condition number above this
   bool model_accuracy = true;       // CD / TRBD base accelerations (section 4)
   int max_listed_times = 20;        // times listed per category in the summary
-  LegIkOptions ik;
+  // Per-sample IK. A trajectory sample that ends against a joint limit is
+  // flagged and refined locally from the nominal branch; the multi-start
+  // closest-point search of single queries (up to ~0.8 ms) is off here.
+  LegIkOptions ik = [] {
+    LegIkOptions o;
+    o.multi_start = false;
+    return o;
+  }();
   DlsOptions dls;
 };
 
