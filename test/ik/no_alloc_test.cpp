@@ -23,21 +23,23 @@ void* __libc_realloc(void* p, size_t size);
 }
 
 namespace {
-std::atomic<bool> g_counting{false};
+// Only the thread that opened the window counts: idle worker threads of
+// libraries (Ceres' pool, the allocator itself) are not per-sample work.
+thread_local bool t_counting = false;
 std::atomic<long> g_allocations{0};
 }  // namespace
 
 extern "C" {
 void* malloc(size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (t_counting) g_allocations.fetch_add(1);
   return __libc_malloc(size);
 }
 void* calloc(size_t n, size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (t_counting) g_allocations.fetch_add(1);
   return __libc_calloc(n, size);
 }
 void* realloc(void* p, size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (t_counting) g_allocations.fetch_add(1);
   return __libc_realloc(p, size);
 }
 }
@@ -49,9 +51,9 @@ class AllocationCounter {
  public:
   AllocationCounter() {
     g_allocations = 0;
-    g_counting = true;
+    t_counting = true;
   }
-  ~AllocationCounter() { g_counting = false; }
+  ~AllocationCounter() { t_counting = false; }
   long count() const { return g_allocations.load(); }
 };
 
