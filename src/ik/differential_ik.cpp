@@ -29,10 +29,20 @@ DifferentialIkReport LegDifferentialIk::Calc(const Eigen::Ref<const Eigen::Vecto
                                              const Vec3& v_SF_S, const Vec3& a_SF_S,
                                              LegVector* qd, LegVector* qdd,
                                              LegJacobian* J_out) const {
-  // One forward kinematics pass for both J and the bias Jd qd.
-  std::array<Vec3, kMaxLegJoints> p, a;
-  Vec3 r;
-  kin_.CalcJointAxes(q, &p, &a, &r);
+  LegFrames frames;  // one forward kinematics pass for both J and the bias Jd qd
+  kin_.CalcJointFrames(q, &frames);
+  return CalcFromFrames(frames, q, v_SF_S, a_SF_S, qd, qdd, J_out);
+}
+
+DifferentialIkReport LegDifferentialIk::CalcFromFrames(const LegFrames& frames,
+                                                       const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                       const Vec3& v_SF_S, const Vec3& a_SF_S,
+                                                       LegVector* qd, LegVector* qdd,
+                                                       LegJacobian* J_out) const {
+  (void)q;  // the frames carry the configuration
+  const auto& p = frames.origin_S;
+  const auto& a = frames.axis_S;
+  const Vec3& r = frames.r_SF_S;
   LegJacobian J;
   kin_.CalcFootJacobianFromAxes(p, a, r, &J);
   DampedLeastSquares dls(options_);  // fixed-capacity, lives on the stack
@@ -53,8 +63,10 @@ DifferentialIkReport LegDifferentialIk::CalcFromWorld(const Eigen::Ref<const Eig
                                                       const SegmentMotion& segment,
                                                       const Vec3& r_IF_I, const Vec3& rd_IF_I,
                                                       const Vec3& rdd_IF_I, LegVector* qd,
-                                                      LegVector* qdd, LegJacobian* J_out) const {
+                                                      LegVector* qdd, LegJacobian* J_out,
+                                                      const LegFrames* frames) const {
   const FootMotionInSegment m = CalcFootMotionInSegment(segment, r_IF_I, rd_IF_I, rdd_IF_I);
+  if (frames != nullptr) return CalcFromFrames(*frames, q, m.v_SF_S, m.a_SF_S, qd, qdd, J_out);
   return Calc(q, m.v_SF_S, m.a_SF_S, qd, qdd, J_out);
 }
 

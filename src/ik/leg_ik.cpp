@@ -234,7 +234,16 @@ bool LegIk::WrapAndCheckLimits(LegVector* q) const {
   return outside;
 }
 
-LegIkResult LegIk::Solve(const Vec3& r_SF_S, LegVector* q, const LegVector* seed) const {
+LegIkResult LegIk::Solve(const Vec3& r_SF_S, LegVector* q, const LegVector* seed,
+                         LegFrames* frames) const {
+  bool frames_done = false;
+  const LegIkResult result = SolveImpl(r_SF_S, q, seed, frames, &frames_done);
+  if (frames != nullptr && !frames_done) kin_.CalcJointFrames(*q, frames);
+  return result;
+}
+
+LegIkResult LegIk::SolveImpl(const Vec3& r_SF_S, LegVector* q, const LegVector* seed,
+                             LegFrames* frames, bool* frames_done) const {
   const int n = num_joints();
   q->resize(n);
   LegIkResult result;
@@ -252,11 +261,21 @@ LegIkResult LegIk::Solve(const Vec3& r_SF_S, LegVector* q, const LegVector* seed
   const bool outside = WrapAndCheckLimits(q);
   // Wrapping changes angles by multiples of 2 pi only (or snaps round-off at a
   // limit), so the closed form's own cosines and sines give FK(q).
-  const Vec3 r_q = !geometric_clamp && !outside ? kin_.CalcFootPositionFromSinCos(cos_sin)
-                                                : kin_.CalcFootPosition(*q);
+  Vec3 r_q;
+  if (geometric_clamp || outside) {
+    r_q = kin_.CalcFootPosition(*q);
+  } else if (frames != nullptr) {
+    kin_.CalcJointFramesFromSinCos(cos_sin, frames);
+    r_q = frames->r_SF_S;
+  } else {
+    r_q = kin_.CalcFootPositionFromSinCos(cos_sin);
+  }
   result.distance = (r_q - r_SF_S).norm();
   const double tol = options_.reach_tolerance;
-  if (!geometric_clamp && !outside && result.distance <= tol) return result;
+  if (!geometric_clamp && !outside && result.distance <= tol) {
+    *frames_done = frames != nullptr;
+    return result;
+  }
 
   // Closest reachable answer: bounded refinement from the nominal-branch
   // answer. When that ends against a limit (the limits make the problem

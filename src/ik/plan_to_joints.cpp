@@ -1,11 +1,13 @@
 #include "vertebra/ik/plan_to_joints.h"
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #include "vertebra/common/euler.h"
 
@@ -29,6 +31,15 @@ struct ErrorStats {
     if (ea > ang_max || count == 1) ang_max = ea, ang_t = t;
     if (el > lin_max || count == 1) lin_max = el, lin_t = t;
   }
+  // Appends the statistics of later samples (maxima keep the earliest time on ties).
+  void Merge(const ErrorStats& o) {
+    if (o.count == 0) return;
+    if (count == 0 || o.ang_max > ang_max) ang_max = o.ang_max, ang_t = o.ang_t;
+    if (count == 0 || o.lin_max > lin_max) lin_max = o.lin_max, lin_t = o.lin_t;
+    ang_sq += o.ang_sq;
+    lin_sq += o.lin_sq;
+    count += o.count;
+  }
   nlohmann::json Json() const {
     const double n = std::max(count, 1);
     return {{"count", count},
@@ -43,6 +54,11 @@ struct ErrorStats {
 
 struct AccuracyStats {
   ErrorStats cd_vs_plan, cd_vs_trbd, trbd_vs_plan;
+  void Merge(const AccuracyStats& o) {
+    cd_vs_plan.Merge(o.cd_vs_plan);
+    cd_vs_trbd.Merge(o.cd_vs_trbd);
+    trbd_vs_plan.Merge(o.trbd_vs_plan);
+  }
   nlohmann::json Json() const {
     return {{"count", cd_vs_plan.count},
             {"cd_vs_plan", cd_vs_plan.Json()},
@@ -94,6 +110,31 @@ struct SampleStats {
     note(sing, &singular_samples, &singular_times);
     note(unr, &unreachable_samples, &unreachable_times);
     note(clamp, &clamped_samples, &clamped_times);
+  }
+
+  // Appends the statistics of later samples (extrema keep the earliest on ties).
+  void Merge(const SampleStats& o) {
+    auto merge_list = [&](int* count, std::vector<double>* times, int o_count,
+                          const std::vector<double>& o_times) {
+      *count += o_count;
+      for (double t : o_times)
+        if (static_cast<int>(times->size()) < max_listed) times->push_back(t);
+    };
+    merge_list(&singular_samples, &singular_times, o.singular_samples, o.singular_times);
+    merge_list(&unreachable_samples, &unreachable_times, o.unreachable_samples, o.unreachable_times);
+    merge_list(&clamped_samples, &clamped_times, o.clamped_samples, o.clamped_times);
+    for (int f = 0; f < kNumFeet; ++f) {
+      singular_per_foot[f] += o.singular_per_foot[f];
+      unreachable_per_foot[f] += o.unreachable_per_foot[f];
+      clamped_per_foot[f] += o.clamped_per_foot[f];
+    }
+    if (o.min_sigma < min_sigma)
+      min_sigma = o.min_sigma, min_sigma_t = o.min_sigma_t, min_sigma_foot = o.min_sigma_foot;
+    if (o.max_cond > max_cond)
+      max_cond = o.max_cond, max_cond_t = o.max_cond_t, max_cond_foot = o.max_cond_foot;
+    if (o.max_distance > max_distance) max_distance = o.max_distance, max_distance_t = o.max_distance_t;
+    max_vel_err = std::max(max_vel_err, o.max_vel_err);
+    max_acc_err = std::max(max_acc_err, o.max_acc_err);
   }
 };
 
@@ -363,10 +404,10 @@ Status JointTrajectoryConverter::Calc(const TrajectorySample& s, JointSample* ou
       return InvalidArgument(std::string("sample foot ") + FootName(f) + ": non-finite value");
   }
   VERTEBRA_RETURN_IF_ERROR(
-      ik_.CalcLegJointPositions(s.r, s.theta, segments_.X_BS(), s.p, &out->q, &out->ik));
+      ik_.CalcLegJointPositions(segments_.segments(), s.p, &out->q, &out->ik, &frames_));
   VERTEBRA_RETURN_IF_ERROR(ik_.CalcLegJointRates(segments_.segments(), s.p, s.p_d, s.p_dd, out->q,
                                                  &out->qd, &out->qdd, &out->rates,
-                                                 &jacobians_));
+                                                 &jacobians_, &frames_));
   // Quasi-static torques tau = -J^T f with J = R_IS J_r_SF (world frame).
   for (int f = 0; f < kNumFeet; ++f) {
     const std::vector<int>& idx = ik_.joint_indices(f);
@@ -453,6 +494,86 @@ void AccumulateAccuracy(JointTrajectoryConverter* conv, const TrajectorySample& 
   acc->trbd_vs_plan.Add(s.t, trbd, plan);
 }
 
+// Samples are converted in fixed chunks of kChunkSamples, each with its own
+// statistics, merged in chunk order: the result does not depend on the number
+// of threads.
+constexpr int kChunkSamples = 256;
+
+// What the conversion loop does with the model-accuracy check at a sample that
+// lies on a collocation time.
+enum class AtCollocation {
+  kSkip,        // done separately at the exact collocation times (plan input)
+  kAccumulate,  // counted as a collocation-point sample (trajectory.csv input)
+};
+
+struct ChunkResult {
+  explicit ChunkResult(int max_listed) : st(max_listed) {}
+  SampleStats st;
+  AccuracyStats at, between;
+  Status status;
+};
+
+int NumThreads(const PlanToJointsOptions& o, int num_chunks) {
+  int n = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
+  return std::clamp(n, 1, std::max(num_chunks, 1));
+}
+
+// Converts samples 0..N-1, sample k given by sample_at(k, &s) (thread-safe),
+// into jt (sized for N), with the statistics merged into st / at / between.
+template <typename SampleAt>
+Status ConvertSamples(const RobotModelPtr& model, const PlanToJointsOptions& options, int N,
+                      const std::vector<double>& colloc, AtCollocation at_colloc,
+                      const SampleAt& sample_at, JointTrajectory* jt, SampleStats* st,
+                      AccuracyStats* at, AccuracyStats* between) {
+  const int num_chunks = (N + kChunkSamples - 1) / kChunkSamples;
+  std::vector<ChunkResult> chunks(num_chunks, ChunkResult(options.max_listed_times));
+  std::atomic<int> next_chunk{0};
+  auto work = [&](JointTrajectoryConverter* conv) {
+    TrajectorySample s;
+    JointSample js = conv->MakeSample();
+    for (int c = next_chunk++; c < num_chunks; c = next_chunk++) {
+      ChunkResult& r = chunks[c];
+      const int end = std::min(N, (c + 1) * kChunkSamples);
+      for (int k = c * kChunkSamples; k < end; ++k) {
+        sample_at(k, &s);
+        if (Status st_k = conv->Calc(s, &js); !st_k.ok()) {
+          r.status = st_k.WithContext("t = " + std::to_string(s.t));
+          break;
+        }
+        Store(js, k, jt);
+        r.st.Add(js, options.singular_sigma_min, options.singular_condition);
+        if (!options.model_accuracy) continue;
+        if (!NearAny(s.t, colloc)) {
+          AccumulateAccuracy(conv, s, js, &r.between);
+        } else if (at_colloc == AtCollocation::kAccumulate) {
+          AccumulateAccuracy(conv, s, js, &r.at);
+        }
+      }
+    }
+  };
+  const int num_threads = NumThreads(options, num_chunks);
+  std::vector<JointTrajectoryConverter> convs;
+  convs.reserve(num_threads);
+  for (int i = 0; i < num_threads; ++i) {
+    Result<JointTrajectoryConverter> conv = JointTrajectoryConverter::Create(model, options);
+    if (!conv.ok()) return conv.status();
+    convs.push_back(std::move(*conv));
+  }
+  {
+    std::vector<std::thread> threads;
+    for (int i = 1; i < num_threads; ++i) threads.emplace_back(work, &convs[i]);
+    work(&convs[0]);
+    for (std::thread& t : threads) t.join();
+  }
+  for (const ChunkResult& r : chunks) {  // the earliest failing sample's error
+    if (!r.status.ok()) return r.status;
+    st->Merge(r.st);
+    at->Merge(r.at);
+    between->Merge(r.between);
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Result<JointTrajectory> PlanToJoints(const RobotModelPtr& model, const Trajectory& trajectory,
@@ -473,18 +594,15 @@ Result<JointTrajectory> PlanToJoints(const RobotModelPtr& model, const Trajector
   JointTrajectory jt = MakeJointTrajectory(*model, N);
   SampleStats st(options.max_listed_times);
   AccuracyStats at, between;
-  TrajectorySample s;
-  JointSample js = conv->MakeSample();
-  for (int k = 0; k < N; ++k) {
-    trajectory.Sample(times[k], &s);
-    s.t = times[k];
-    if (Status st_k = conv->Calc(s, &js); !st_k.ok())
-      return st_k.WithContext("t = " + std::to_string(s.t));
-    Store(js, k, &jt);
-    st.Add(js, options.singular_sigma_min, options.singular_condition);
-    if (options.model_accuracy && !NearAny(s.t, colloc)) AccumulateAccuracy(&*conv, s, js, &between);
-  }
+  auto sample_at = [&](int k, TrajectorySample* s) {
+    trajectory.Sample(times[k], s);
+    s->t = times[k];
+  };
+  VERTEBRA_RETURN_IF_ERROR(ConvertSamples(model, options, N, colloc, AtCollocation::kSkip,
+                                          sample_at, &jt, &st, &at, &between));
   if (options.model_accuracy) {
+    TrajectorySample s;
+    JointSample js = conv->MakeSample();
     for (double t : colloc) {
       trajectory.Sample(t, &s);
       s.t = t;
@@ -510,16 +628,9 @@ Result<JointTrajectory> SamplesToJoints(const RobotModelPtr& model,
   JointTrajectory jt = MakeJointTrajectory(*model, N);
   SampleStats st(options.max_listed_times);
   AccuracyStats at, between;
-  JointSample js = conv->MakeSample();
-  for (int k = 0; k < N; ++k) {
-    const TrajectorySample& s = samples[k];
-    if (Status st_k = conv->Calc(s, &js); !st_k.ok())
-      return st_k.WithContext("t = " + std::to_string(s.t));
-    Store(js, k, &jt);
-    st.Add(js, options.singular_sigma_min, options.singular_condition);
-    if (options.model_accuracy)
-      AccumulateAccuracy(&*conv, s, js, NearAny(s.t, colloc) ? &at : &between);
-  }
+  auto sample_at = [&](int k, TrajectorySample* s) { *s = samples[k]; };
+  VERTEBRA_RETURN_IF_ERROR(ConvertSamples(model, options, N, colloc, AtCollocation::kAccumulate,
+                                          sample_at, &jt, &st, &at, &between));
   jt.summary = Summary(*model, options, jt, st, options.model_accuracy ? &at : nullptr, &between);
   jt.summary["duration"] = T;
   return jt;

@@ -69,7 +69,8 @@ Status RobotIk::CalcLegJointPositions(const Vec3& r_IB, const Vec3& theta_IB,
                                       const std::vector<Eigen::Isometry3d>& X_BS,
                                       const std::array<Vec3, kNumFeet>& r_IF_I,
                                       Eigen::VectorXd* q_joints,
-                                      std::array<LegIkResult, kNumFeet>* results) const {
+                                      std::array<LegIkResult, kNumFeet>* results,
+                                      std::array<LegFrames, kNumFeet>* frames) const {
   if (q_joints == nullptr || q_joints->size() != num_joints_) {
     return InvalidArgument("RobotIk::CalcLegJointPositions: q_joints must have num_joints() entries");
   }
@@ -83,15 +84,45 @@ Status RobotIk::CalcLegJointPositions(const Vec3& r_IB, const Vec3& theta_IB,
   X_IB.linear() = RotationFromEulerZyx(theta_IB);
   X_IB.translation() = r_IB;
   const Eigen::Isometry3d X_BI = X_IB.inverse();
+  std::array<Vec3, kNumFeet> r_SF_S;
+  for (int f = 0; f < kNumFeet; ++f) {
+    r_SF_S[f] = X_BS[segment_[f]].inverse() * (X_BI * r_IF_I[f]);  // X_SB X_BI r_IF_I
+  }
+  SolveLegs(r_SF_S, q_joints, results, frames);
+  return Status::Ok();
+}
+
+Status RobotIk::CalcLegJointPositions(const std::vector<SegmentMotion>& segments,
+                                      const std::array<Vec3, kNumFeet>& r_IF_I,
+                                      Eigen::VectorXd* q_joints,
+                                      std::array<LegIkResult, kNumFeet>* results,
+                                      std::array<LegFrames, kNumFeet>* frames) const {
+  if (q_joints == nullptr || q_joints->size() != num_joints_) {
+    return InvalidArgument("RobotIk::CalcLegJointPositions: q_joints must have num_joints() entries");
+  }
+  std::array<Vec3, kNumFeet> r_SF_S;
+  for (int f = 0; f < kNumFeet; ++f) {
+    if (segment_[f] >= static_cast<int>(segments.size())) {
+      return InvalidArgument(
+          "RobotIk::CalcLegJointPositions: segments does not cover the segment of every leg");
+    }
+    const Eigen::Isometry3d& X_IS = segments[segment_[f]].X_IS;
+    r_SF_S[f] = X_IS.linear().transpose() * (r_IF_I[f] - X_IS.translation());
+  }
+  SolveLegs(r_SF_S, q_joints, results, frames);
+  return Status::Ok();
+}
+
+void RobotIk::SolveLegs(const std::array<Vec3, kNumFeet>& r_SF_S, Eigen::VectorXd* q_joints,
+                        std::array<LegIkResult, kNumFeet>* results,
+                        std::array<LegFrames, kNumFeet>* frames) const {
   LegVector q;
   for (int f = 0; f < kNumFeet; ++f) {
-    // r_SF_S = X_SB * X_BI * r_IF_I.
-    const Vec3 r_SF_S = X_BS[segment_[f]].inverse() * (X_BI * r_IF_I[f]);
-    const LegIkResult res = legs_[f].Solve(r_SF_S, &q);
+    const LegIkResult res =
+        legs_[f].Solve(r_SF_S[f], &q, nullptr, frames != nullptr ? &(*frames)[f] : nullptr);
     if (results != nullptr) (*results)[f] = res;
     for (int k = 0; k < q.size(); ++k) (*q_joints)[joint_indices_[f][k]] = q[k];
   }
-  return Status::Ok();
 }
 
 Status RobotIk::CalcLegJointRates(const std::vector<SegmentMotion>& segments,
@@ -101,7 +132,8 @@ Status RobotIk::CalcLegJointRates(const std::vector<SegmentMotion>& segments,
                                   const Eigen::VectorXd& q_joints, Eigen::VectorXd* qd_joints,
                                   Eigen::VectorXd* qdd_joints,
                                   std::array<DifferentialIkReport, kNumFeet>* reports,
-                                  std::array<LegJacobian, kNumFeet>* jacobians) const {
+                                  std::array<LegJacobian, kNumFeet>* jacobians,
+                                  const std::array<LegFrames, kNumFeet>* frames) const {
   if (q_joints.size() != num_joints_ || qd_joints == nullptr || qd_joints->size() != num_joints_ ||
       (qdd_joints != nullptr && qdd_joints->size() != num_joints_)) {
     return InvalidArgument(
@@ -121,7 +153,8 @@ Status RobotIk::CalcLegJointRates(const std::vector<SegmentMotion>& segments,
     const DifferentialIkReport rep =
         rates_[f].CalcFromWorld(q, segments[segment_[f]], r_IF_I[f], rd_IF_I[f], rdd_IF_I[f], &qd,
                                 qdd_joints != nullptr ? &qdd : nullptr,
-                                jacobians != nullptr ? &(*jacobians)[f] : nullptr);
+                                jacobians != nullptr ? &(*jacobians)[f] : nullptr,
+                                frames != nullptr ? &(*frames)[f] : nullptr);
     if (reports != nullptr) (*reports)[f] = rep;
     for (int k = 0; k < q.size(); ++k) {
       (*qd_joints)[idx[k]] = qd[k];

@@ -136,6 +136,15 @@ Vec3 LegKinematics::CalcFootPositionFromSinCos(const double* cos_sin) const {
   return p + R * chain_.r_last_foot;
 }
 
+void LegKinematics::CalcJointFramesFromSinCos(const double* cos_sin, LegFrames* frames) const {
+  Mat3 R = Mat3::Identity();
+  Vec3 p = Vec3::Zero();
+  for (int i = 0; i < n_; ++i)
+    LegKinematicsAccess::Advance(*this, i, 0.0, cos_sin[2 * i], cos_sin[2 * i + 1], &R, &p,
+                                 &frames->origin_S[i], &frames->axis_S[i]);
+  frames->r_SF_S = p + R * chain_.r_last_foot;
+}
+
 void LegKinematics::CalcFootJacobianFromAxes(const std::array<Vec3, kMaxLegJoints>& p,
                                              const std::array<Vec3, kMaxLegJoints>& a,
                                              const Vec3& r, LegJacobian* J) const {

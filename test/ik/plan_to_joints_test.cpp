@@ -139,6 +139,30 @@ TEST(PlanToJointsTest, ConversionIsFiniteWithSummary) {
   EXPECT_EQ((*col)[500], jt->qdd(SpotArticulated()->FindJoint("lf_kfe"), 500));
 }
 
+// The conversion splits the samples into fixed chunks: one thread and three
+// threads give the same joints and the same summary, bit for bit.
+TEST(PlanToJointsTest, ThreadCountDoesNotChangeTheResult) {
+  const PlanJobResult* job = BoundPlan();
+  ASSERT_NE(job, nullptr);
+  PlanToJointsOptions opt;
+  opt.rate_hz = 1000;
+  opt.threads = 1;
+  auto one = PlanToJoints(SpotArticulated(), job->problem->trajectory(), opt);
+  opt.threads = 3;
+  auto three = PlanToJoints(SpotArticulated(), job->problem->trajectory(), opt);
+  ASSERT_TRUE(one.ok() && three.ok());
+  ASSERT_GT(one->num_samples(), 1000);  // several chunks
+  EXPECT_EQ(one->q, three->q);
+  EXPECT_EQ(one->qd, three->qd);
+  EXPECT_EQ(one->qdd, three->qdd);
+  EXPECT_EQ(one->tau, three->tau);
+  EXPECT_EQ(one->summary.dump(), three->summary.dump());
+  // The statistics cover every sample once.
+  EXPECT_EQ(one->summary["model_accuracy"]["between"]["count"].get<int>() +
+                one->summary["model_accuracy"]["at_collocation"]["count"].get<int>(),
+            one->num_samples());
+}
+
 TEST(PlanToJointsTest, MasslessLegsCdEqualsTrbd) {
   const PlanJobResult* job = BoundPlan();
   ASSERT_NE(job, nullptr);

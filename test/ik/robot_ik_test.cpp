@@ -124,6 +124,25 @@ TEST(RobotIkTest, RecoversLegJointsOnShippedRobots) {
       Eigen::VectorXd q_ik = Eigen::VectorXd::Constant(model->num_joints(), 7.0);
       ASSERT_TRUE(ik->CalcLegJointPositions(r_IB, theta, X_BS, feet, &q_ik, &results).ok());
       for (int i = 0; i < model->num_torso_joints(); ++i) ASSERT_EQ(q_ik[i], 7.0);  // untouched
+      // The same answer from the segments' world poses, with the joint frames
+      // at the answer equal to forward kinematics of it.
+      {
+        std::vector<SegmentMotion> seg(X_IS.size());
+        for (size_t k = 0; k < X_IS.size(); ++k) seg[k].X_IS = X_IS[k];
+        Eigen::VectorXd q_w = Eigen::VectorXd::Constant(model->num_joints(), 7.0);
+        std::array<LegFrames, kNumFeet> frames;
+        ASSERT_TRUE(ik->CalcLegJointPositions(seg, feet, &q_w, nullptr, &frames).ok());
+        max_q_err = std::max(max_q_err, (q_w - q_ik).lpNorm<Eigen::Infinity>());
+        for (int f = 0; f < kNumFeet; ++f) {
+          LegFrames ref;
+          ik->leg(f).kinematics().CalcJointFrames(LegJoints(*model, f, q_w), &ref);
+          max_p_err = std::max(max_p_err, (ref.r_SF_S - frames[f].r_SF_S).norm());
+          for (int i = 0; i < ik->leg(f).num_joints(); ++i) {
+            max_p_err = std::max(max_p_err, (ref.origin_S[i] - frames[f].origin_S[i]).norm());
+            max_p_err = std::max(max_p_err, (ref.axis_S[i] - frames[f].axis_S[i]).norm());
+          }
+        }
+      }
       for (int f = 0; f < kNumFeet; ++f) {
         ASSERT_TRUE(results[f].reached()) << id << " " << FootName(f);
         for (int j : model->leg(f).joints) max_q_err = std::max(max_q_err, std::abs(q_ik[j] - q[j]));

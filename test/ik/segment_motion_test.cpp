@@ -3,10 +3,12 @@
 #include "vertebra/ik/segment_motion.h"
 
 #include <cmath>
+#include <cstdlib>
 
 #include <gtest/gtest.h>
 
 #include "support/plan_fixture.h"
+#include "vertebra/common/euler.h"
 #include "vertebra/model/kinematics.h"
 
 namespace vertebra {
@@ -90,6 +92,32 @@ TEST(SegmentMotionTest, RejectsWrongSizesAndNaN) {
   EXPECT_FALSE(calc.Calc(b, q3, q2, q2).ok());
   b.theta.x() = std::nan("");
   EXPECT_FALSE(calc.Calc(b, q2, q2, q2).ok());
+}
+
+// The fused base kinematics equals the euler.h forms it inlines.
+TEST(SegmentMotionTest, BaseTwistMatchesEulerForms) {
+  std::srand(7);
+  for (int i = 0; i < 100; ++i) {
+    BaseState b;
+    b.theta = Vec3::Random();
+    b.theta_d = 3.0 * Vec3::Random();
+    b.theta_dd = 10.0 * Vec3::Random();
+    b.r_d = Vec3::Random();
+    b.r_dd = 5.0 * Vec3::Random();
+    Mat3 R;
+    Vec6 V, A;
+    CalcBaseTwistAndAcceleration(b, &R, &V, &A);
+    const Mat3 R_ref = RotationFromEulerZyx(b.theta);
+    const Mat3 E = EulerRateToOmegaBody(b.theta);
+    const Vec3 w = E * b.theta_d;
+    const Vec3 wd = E * b.theta_dd + EulerRateToOmegaBodyDot(b.theta, b.theta_d) * b.theta_d;
+    const Vec3 v = R_ref.transpose() * b.r_d;
+    EXPECT_LT((R - R_ref).norm(), 1e-14);
+    EXPECT_LT((V.head<3>() - w).norm(), 1e-13);
+    EXPECT_LT((V.tail<3>() - v).norm(), 1e-13);
+    EXPECT_LT((A.head<3>() - wd).norm(), 1e-12);
+    EXPECT_LT((A.tail<3>() - (R_ref.transpose() * b.r_dd - w.cross(v))).norm(), 1e-12);
+  }
 }
 
 }  // namespace

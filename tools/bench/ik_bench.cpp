@@ -1,10 +1,12 @@
 // IK micro-benchmarks on spot_articulated: the closed-form leg IK for one
 // leg (target <= 200 ns) and a whole 3 s plan converted at 1 kHz (target
-// <= 10 ms; the plan is solved once, before timing, with the default problem).
+// <= 10 ms; the plan is solved once, before timing, with the default problem),
+// on one thread and on all hardware threads.
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -67,11 +69,14 @@ const PlanJobResult& DefaultPlan() {
 }
 
 // range(0) = 1: with the CD / TRBD model-accuracy check; 0: joints only.
+// range(1): threads (PlanToJointsOptions::threads; 0 = the hardware threads).
+// Wall time is the measure (UseRealTime): CPU time counts the calling thread only.
 void BM_PlanToJoints(benchmark::State& state) {
   const Trajectory& tr = DefaultPlan().problem->trajectory();
   PlanToJointsOptions opt;
   opt.rate_hz = 1000.0;
   opt.model_accuracy = state.range(0) != 0;
+  opt.threads = static_cast<int>(state.range(1));
   int samples = 0;
   for (auto _ : state) {
     auto jt = PlanToJoints(SpotModel(), tr, opt);
@@ -83,11 +88,19 @@ void BM_PlanToJoints(benchmark::State& state) {
     benchmark::DoNotOptimize(jt->q.data());
   }
   state.counters["samples"] = samples;
+  state.counters["threads"] = opt.threads > 0 ? opt.threads : std::thread::hardware_concurrency();
   state.SetLabel(opt.model_accuracy ? "with model accuracy" : "joints only");
 }
 
 BENCHMARK(BM_LegIkAnalytic);
-BENCHMARK(BM_PlanToJoints)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlanToJoints)
+    ->ArgNames({"accuracy", "threads"})
+    ->Args({0, 1})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace vertebra

@@ -64,12 +64,21 @@ class LegDifferentialIk {
                             const Vec3& a_SF_S, LegVector* qd, LegVector* qdd,
                             LegJacobian* J_out = nullptr) const;
 
+  // The same from the joint frames at q (LegIk::Solve or
+  // LegKinematics::CalcJointFrames): no forward kinematics.
+  DifferentialIkReport CalcFromFrames(const LegFrames& frames,
+                                      const Eigen::Ref<const Eigen::VectorXd>& q,
+                                      const Vec3& v_SF_S, const Vec3& a_SF_S, LegVector* qd,
+                                      LegVector* qdd, LegJacobian* J_out = nullptr) const;
+
   // World-frame form: converts with CalcFootMotionInSegment (using the given
-  // foot position r_IF_I for the omega terms), then calls Calc.
+  // foot position r_IF_I for the omega terms), then calls Calc (or
+  // CalcFromFrames when the frames at q are given).
   DifferentialIkReport CalcFromWorld(const Eigen::Ref<const Eigen::VectorXd>& q,
                                      const SegmentMotion& segment, const Vec3& r_IF_I,
                                      const Vec3& rd_IF_I, const Vec3& rdd_IF_I, LegVector* qd,
-                                     LegVector* qdd, LegJacobian* J_out = nullptr) const;
+                                     LegVector* qdd, LegJacobian* J_out = nullptr,
+                                     const LegFrames* frames = nullptr) const;
 
  private:
   LegDifferentialIk(LegKinematics kin, const DlsOptions& options)

@@ -85,7 +85,10 @@ class LegIk {
   // Solves for the foot position r_SF_S [m] (in S). q is resized to n.
   // seed: initial guess for the numeric path (default: nominal); ignored by
   // the closed forms, whose branch is fixed by the nominal posture.
-  LegIkResult Solve(const Vec3& r_SF_S, LegVector* q, const LegVector* seed = nullptr) const;
+  // frames (optional): the joint frames at the returned q (for the
+  // differential IK, which then needs no forward kinematics of its own).
+  LegIkResult Solve(const Vec3& r_SF_S, LegVector* q, const LegVector* seed = nullptr,
+                    LegFrames* frames = nullptr) const;
 
   // Closed-form HAA-HFE-KFE geometry, derived from the chain at construction.
   struct HaaGeometry {
@@ -123,6 +126,9 @@ class LegIk {
   bool SolvePlanar(const Vec3& r_AF_A, double knee_branch, double* q_hfe, double* q_kfe,
                    double* cos_sin) const;
   LegIkResult SolveNumeric(const Vec3& r_SF_S, LegVector* q, const LegVector* seed) const;
+  // Solve without the frames output; *frames_done when `frames` was filled.
+  LegIkResult SolveImpl(const Vec3& r_SF_S, LegVector* q, const LegVector* seed,
+                        LegFrames* frames, bool* frames_done) const;
   // Wraps angles near nominal/inside limits; returns true if some joint is outside.
   bool WrapAndCheckLimits(LegVector* q) const;
 

@@ -42,6 +42,10 @@ struct PlanToJointsOptions {
   double singular_condition = 100.0;// ... or the condition number above this
   bool model_accuracy = true;       // CD / TRBD base accelerations (section 4)
   int max_listed_times = 20;        // times listed per category in the summary
+  // Threads for whole-plan conversion (PlanToJoints, SamplesToJoints); 0: the
+  // hardware threads. Samples are split into fixed chunks whose statistics are
+  // merged in order, so the output is the same for any thread count.
+  int threads = 0;
   // Per-sample IK. A trajectory sample that ends against a joint limit is
   // flagged and refined locally from the nominal branch; the multi-start
   // closest-point search of single queries (up to ~0.8 ms) is off here.
@@ -102,6 +106,7 @@ class JointTrajectoryConverter {
   DynamicsData cd_data_, trbd_data_;
   Eigen::VectorXd torso_q_, torso_qd_, torso_qdd_;  // TRBD tree joints
   std::array<LegJacobian, kNumFeet> jacobians_;  // per leg, in its segment frame
+  std::array<LegFrames, kNumFeet> frames_;       // per leg at its IK answer, in its segment frame
 };
 
 // The whole converted plan: columns are samples.

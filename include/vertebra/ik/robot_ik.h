@@ -50,11 +50,22 @@ class RobotIk {
   // Writes the leg entries of q_joints (size num_joints(); other entries are
   // left as they are) and one LegIkResult per foot. Returns InvalidArgument on
   // size mismatches; otherwise Ok, even when a foot is unreachable (see results).
+  // frames (optional): each leg's joint frames at its answer, in its segment
+  // frame, for CalcLegJointRates.
   Status CalcLegJointPositions(const Vec3& r_IB, const Vec3& theta_IB,
                                const std::vector<Eigen::Isometry3d>& X_BS,
                                const std::array<Vec3, kNumFeet>& r_IF_I,
                                Eigen::VectorXd* q_joints,
-                               std::array<LegIkResult, kNumFeet>* results) const;
+                               std::array<LegIkResult, kNumFeet>* results,
+                               std::array<LegFrames, kNumFeet>* frames = nullptr) const;
+
+  // The same from the segments' world poses X_IS (SegmentMotion, e.g. from
+  // SegmentMotionCalculator), covering every leg's segment index.
+  Status CalcLegJointPositions(const std::vector<SegmentMotion>& segments,
+                               const std::array<Vec3, kNumFeet>& r_IF_I,
+                               Eigen::VectorXd* q_joints,
+                               std::array<LegIkResult, kNumFeet>* results,
+                               std::array<LegFrames, kNumFeet>* frames = nullptr) const;
 
   // segments[k]: motion of torso segment k (world pose, twist and its rate, in
   // S; see SegmentMotion), covering every leg's segment index. r_IF_I [m],
@@ -63,6 +74,8 @@ class RobotIk {
   // jacobians (optional): each leg's J_r_SF (3 x n, in its segment frame S).
   // Writes the leg entries of qd_joints [rad/s] and, if not null, qdd_joints
   // [rad/s^2] (both size num_joints()), and one report per foot if not null.
+  // frames (optional): the joint frames at q_joints from CalcLegJointPositions
+  // (then no forward kinematics is repeated).
   Status CalcLegJointRates(const std::vector<SegmentMotion>& segments,
                            const std::array<Vec3, kNumFeet>& r_IF_I,
                            const std::array<Vec3, kNumFeet>& rd_IF_I,
@@ -70,10 +83,15 @@ class RobotIk {
                            const Eigen::VectorXd& q_joints, Eigen::VectorXd* qd_joints,
                            Eigen::VectorXd* qdd_joints,
                            std::array<DifferentialIkReport, kNumFeet>* reports,
-                           std::array<LegJacobian, kNumFeet>* jacobians = nullptr) const;
+                           std::array<LegJacobian, kNumFeet>* jacobians = nullptr,
+                           const std::array<LegFrames, kNumFeet>* frames = nullptr) const;
 
  private:
   RobotIk() = default;
+  // Leg IK for targets r_SF_S [m] in each leg's segment frame.
+  void SolveLegs(const std::array<Vec3, kNumFeet>& r_SF_S, Eigen::VectorXd* q_joints,
+                 std::array<LegIkResult, kNumFeet>* results,
+                 std::array<LegFrames, kNumFeet>* frames) const;
   std::vector<LegIk> legs_;               // kNumFeet entries
   std::vector<LegDifferentialIk> rates_;  // kNumFeet entries
   std::array<int, kNumFeet> segment_{};

@@ -29,6 +29,15 @@ using LegVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMax
 using LegJacobian =
     Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, kMaxLegJoints>;
 
+// Joint frames of one leg at some q, all in S: origin p_i [m] and unit axis
+// a_i of joint i (before its own motion), and the foot point r_SF_S [m]. One
+// forward-kinematics pass fills it; the Jacobian and the bias are read from it.
+struct LegFrames {
+  std::array<Vec3, kMaxLegJoints> origin_S;
+  std::array<Vec3, kMaxLegJoints> axis_S;
+  Vec3 r_SF_S = Vec3::Zero();
+};
+
 // Checks that the chain has 1..kMaxLegJoints joints, nonzero finite axes and
 // finite transforms. The message names the joint index and the offending value.
 Status ValidateLegChain(const LegChain& chain);
@@ -73,6 +82,12 @@ class LegKinematics {
   void CalcJointAxes(const Eigen::Ref<const Eigen::VectorXd>& q,
                      std::array<Vec3, kMaxLegJoints>* origin_S,
                      std::array<Vec3, kMaxLegJoints>* axis_S, Vec3* r_SF_S) const;
+  void CalcJointFrames(const Eigen::Ref<const Eigen::VectorXd>& q, LegFrames* frames) const {
+    CalcJointAxes(q, &frames->origin_S, &frames->axis_S, &frames->r_SF_S);
+  }
+  // The same for an all-revolute chain from cos(q_i), sin(q_i) (layout of
+  // CalcFootPositionFromSinCos; no trigonometric calls).
+  void CalcJointFramesFromSinCos(const double* cos_sin, LegFrames* frames) const;
 
  private:
   LegKinematics() = default;
