@@ -9,7 +9,11 @@
 # -typeros2 is NOT used: the IDL spells out the ROS 2 names (module dds_,
 # trailing '_'), and -typeros2 would mangle them a second time
 # ("vertebra::srv::dds_::dds_::Echo_Request__").
+# The types' constructors do not register TypeObjects (see
+# VertebraStripTypeRegistration.cmake): Node::Create registers them once.
 # Nothing generated is ever written to the source tree.
+set(VERTEBRA_STRIP_TYPE_REGISTRATION ${CMAKE_CURRENT_LIST_DIR}/VertebraStripTypeRegistration.cmake)
+
 function(vertebra_fastddsgen out_var)
   cmake_parse_arguments(ARG "" "OUTPUT_DIR;IDL_DIR" "IDLS" ${ARGN})
   file(MAKE_DIRECTORY ${ARG_OUTPUT_DIR})
@@ -29,7 +33,9 @@ function(vertebra_fastddsgen out_var)
       OUTPUT ${outputs}
       COMMAND ${FASTDDSGEN_EXECUTABLE} -typeobject -replace -cs
               -I ${ARG_IDL_DIR} -d ${ARG_OUTPUT_DIR} ${idl}
-      DEPENDS ${idl} ${ARG_IDLS}
+      COMMAND ${CMAKE_COMMAND} -DFILE=${ARG_OUTPUT_DIR}/${stem}.cxx
+              -P ${VERTEBRA_STRIP_TYPE_REGISTRATION}
+      DEPENDS ${idl} ${ARG_IDLS} ${VERTEBRA_STRIP_TYPE_REGISTRATION}
       WORKING_DIRECTORY ${work_dir}
       COMMENT "fastddsgen ${stem}.idl"
       VERBATIM)

@@ -135,6 +135,7 @@ class ClientCoreImpl final : public ClientCore {
   mutable std::mutex mu_;
   mutable std::condition_variable cv_;
   bool stop_ = false, kicked_ = false;
+  Clock::time_point worker_wake_ = Clock::time_point::max();  // when the sleeping worker wakes
   std::set<std::string> matched_request_readers_, matched_reply_writers_;
   std::map<std::string, KnownServer> servers_;  // by instance id
   size_t round_robin_ = 0;
@@ -158,8 +159,11 @@ Status ClientCoreImpl::Start() {
 
   // Replies for other clients are filtered out (writer side when possible); if
   // Fast DDS refuses the filter, OnReplies drops them by header.client_id.
-  auto filtered = node_->CreateFilteredTopic(ReplyTopicName(ops_.service_name) + "/" + client_id_, *reply_topic,
-                                             "header.client_id = %0", {SqlString(client_id_)});
+  Result<dds::ContentFilteredTopic*> filtered = Unavailable("reply content filter off (ClientOptions)");
+  if (options_.content_filter) {
+    filtered = node_->CreateFilteredTopic(ReplyTopicName(ops_.service_name) + "/" + client_id_, *reply_topic,
+                                          "header.client_id = %0", {SqlString(client_id_)});
+  }
   dds::TopicDescription* reply_description = *reply_topic;
   if (filtered.ok()) {
     reply_filter_ = *filtered;
@@ -342,6 +346,7 @@ void ClientCoreImpl::Send(const std::shared_ptr<PendingCall>& call, const std::s
     return Complete(call, Internal("writing the request to server '" + name + "' failed"), nullptr);
   }
   Buffer early;
+  bool kick = false;
   {
     std::lock_guard<std::mutex> lock(mu_);
     ++stats_.requests_sent;
@@ -353,12 +358,15 @@ void ClientCoreImpl::Send(const std::shared_ptr<PendingCall>& call, const std::s
       RememberCompleted(params.sample_identity(), false);
     } else {
       pending_[params.sample_identity()] = call;
-      kicked_ = true;  // the worker may need an earlier wake-up for this deadline
+      // Wake the worker only when this deadline comes before its next wake-up
+      // (a wake-up per request costs latency on a busy machine).
+      kick = call->deadline < worker_wake_;
+      if (kick) kicked_ = true;
     }
   }
   if (early) {
     Complete(call, Status::Ok(), early.get());
-  } else {
+  } else if (kick) {
     cv_.notify_all();
   }
 }
@@ -414,7 +422,9 @@ void ClientCoreImpl::WorkerLoop() {
     for (auto& f : failed) Complete(f.first, f.second, nullptr);
     for (auto& s : to_send) Send(s.first, s.second.first, s.second.second);
     lock.lock();
+    worker_wake_ = wake;
     cv_.wait_until(lock, wake, [this] { return stop_ || kicked_; });
+    worker_wake_ = Clock::time_point::max();  // awake: every new call kicks (its deadline is not in `wake`)
     kicked_ = false;
   }
 }

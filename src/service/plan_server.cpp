@@ -241,8 +241,11 @@ Status PlanServer::Impl::Start() {
       node_, options, [this](const CancelService::Request& rq, CancelService::Response& rs) { return OnCancel(rq, rs); });
   if (!cancel.ok()) return cancel.status();
   cancel_server_ = std::move(cancel).value();
+  ServerOptions ik_options = options;
+  ik_options.dispatch_on_dds_thread = true;  // an IK query takes microseconds
+  ik_options.content_filter = false;         // small requests: dropped by header (HandleOne)
   auto ik = ServiceServer<IkService>::Create(
-      node_, options, [this](const IkService::Request& rq, IkService::Response& rs) { return OnIk(rq, rs); });
+      node_, ik_options, [this](const IkService::Request& rq, IkService::Response& rs) { return OnIk(rq, rs); });
   if (!ik.ok()) return ik.status();
   ik_server_ = std::move(ik).value();
   auto plan = ServiceServer<PlanService>::CreateAsync(
@@ -403,8 +406,9 @@ Status PlanServer::Impl::OnCancel(const CancelService::Request& request, CancelS
   return Status::Ok();
 }
 
-// IK queries take microseconds: answered on the IK server's own dispatch
-// thread, never queued behind plans. Not logged per request (benchmarks send 10^4).
+// IK queries take microseconds: answered on the DDS thread that delivers them
+// (ServerOptions::dispatch_on_dds_thread), never queued behind plans. Not
+// logged per request (benchmarks send 10^4).
 Status PlanServer::Impl::OnIk(const IkService::Request& request, IkService::Response& response) {
   {
     std::lock_guard<std::mutex> lock(mu_);

@@ -114,6 +114,15 @@ class ServerCoreImpl final : public ServerCore {
   };
 
   void NotifyData() noexcept {
+    if (options_.dispatch_on_dds_thread) {
+      if (stopping_.load()) return;
+      try {
+        TakeRequests(kMaxBatch);
+      } catch (...) {
+        // Nothing may escape into a DDS thread; HandleOne already answers a throwing handler.
+      }
+      return;
+    }
     {
       std::lock_guard<std::mutex> lock(mu_);
       data_pending_ = true;
@@ -134,7 +143,10 @@ class ServerCoreImpl final : public ServerCore {
     }
   }
 
+  static constexpr int kMaxBatch = 256;
   void DispatchLoop();
+  // Takes and handles up to max requests (one thread at a time); returns the number taken.
+  int TakeRequests(int max);
   void HandleOne(const dds::SampleInfo& info);
   bool WaitForReplyReader(const std::string& reader_guid);
   void AnnounceLoop();
@@ -157,6 +169,8 @@ class ServerCoreImpl final : public ServerCore {
   dds::DataWriter* announce_writer_ = nullptr;
   std::string request_reader_guid_, reply_writer_guid_;
   void* request_ = nullptr;   // sample buffer of the generated type, reused
+  std::mutex take_mu_;        // one thread takes and handles requests at a time (request_)
+  std::atomic<bool> stopping_{false};  // Shutdown began: DDS threads handle nothing more
 
   mutable std::mutex mu_;
   std::condition_variable cv_;
@@ -181,8 +195,11 @@ Status ServerCoreImpl::Start() {
 
   // Only requests addressed to this instance reach the reader; with Fast DDS's
   // writer-side filtering they are not even sent here.
-  auto filtered = node_->CreateFilteredTopic(RequestTopicName(ops_.service_name) + "/" + options_.server_name,
-                                             *request_topic, "header.target_instance = %0", {SqlString(instance_)});
+  Result<dds::ContentFilteredTopic*> filtered = Unavailable("request content filter off (ServerOptions)");
+  if (options_.content_filter) {
+    filtered = node_->CreateFilteredTopic(RequestTopicName(ops_.service_name) + "/" + options_.server_name,
+                                          *request_topic, "header.target_instance = %0", {SqlString(instance_)});
+  }
   dds::TopicDescription* request_description = *request_topic;
   if (filtered.ok()) {
     request_filter_ = *filtered;
@@ -212,23 +229,36 @@ Status ServerCoreImpl::Start() {
 }
 
 void ServerCoreImpl::DispatchLoop() {
-  constexpr int kMaxBatch = 256;
   std::unique_lock<std::mutex> lock(mu_);
   while (!stop_) {
-    // The timeout bounds the cost of a missed notification.
+    // The timeout bounds the cost of a missed notification (and, with
+    // dispatch_on_dds_thread, picks up anything a DDS thread left behind).
     cv_.wait_for(lock, std::chrono::milliseconds(200), [this] { return stop_ || data_pending_; });
     if (stop_) break;
     data_pending_ = false;
     lock.unlock();
-    int taken = 0;
-    dds::SampleInfo info;
-    while (taken < kMaxBatch && request_reader_->take_next_sample(request_, &info) == ReturnCode_t::RETCODE_OK) {
-      ++taken;
-      if (info.valid_data) HandleOne(info);
-    }
+    const int taken = TakeRequests(kMaxBatch);
     lock.lock();
     if (taken == kMaxBatch) data_pending_ = true;
   }
+}
+
+int ServerCoreImpl::TakeRequests(int max) {
+  std::lock_guard<std::mutex> take(take_mu_);
+  int taken = 0;
+  dds::SampleInfo info;
+  while (taken < max && request_reader_->take_next_sample(request_, &info) == ReturnCode_t::RETCODE_OK) {
+    ++taken;
+    if (info.valid_data) HandleOne(info);
+  }
+  if (taken == max && options_.dispatch_on_dds_thread) {  // leave the rest to the dispatch thread
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      data_pending_ = true;
+    }
+    cv_.notify_all();
+  }
+  return taken;
 }
 
 void ServerCoreImpl::HandleOne(const dds::SampleInfo& info) {
@@ -315,6 +345,7 @@ void ServerCoreImpl::Announce(uint32_t period_ms) {
 }
 
 void ServerCoreImpl::Shutdown() {
+  stopping_ = true;
   {
     std::lock_guard<std::mutex> lock(mu_);
     stop_ = true;
@@ -334,6 +365,7 @@ void ServerCoreImpl::Shutdown() {
   }
   if (request_reader_ != nullptr) {
     request_reader_->set_listener(nullptr);
+    std::lock_guard<std::mutex> take(take_mu_);  // a DDS thread may still be in TakeRequests
     node_->subscriber()->delete_datareader(request_reader_);
   }
   if (reply_writer_ != nullptr) {

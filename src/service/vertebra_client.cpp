@@ -107,7 +107,9 @@ Result<std::unique_ptr<VertebraClient>> VertebraClient::Create(std::shared_ptr<N
   auto cancel = ServiceClient<CancelService>::Create(node, co);
   if (!cancel.ok()) return cancel.status();
   impl->cancel_ = std::move(cancel).value();
-  auto ik = ServiceClient<IkService>::Create(node, co);
+  ClientOptions ik_co = co;
+  ik_co.content_filter = false;  // small replies: dropped by header.client_id (OnReplies)
+  auto ik = ServiceClient<IkService>::Create(node, ik_co);
   if (!ik.ok()) return ik.status();
   impl->ik_ = std::move(ik).value();
   return std::unique_ptr<VertebraClient>(new VertebraClient(std::move(impl)));

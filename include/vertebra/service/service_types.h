@@ -48,6 +48,17 @@ struct ServerOptions {
   std::string server_name;                                // required, see ValidateServerName
   std::chrono::milliseconds announce_period{200};         // announcement period
   std::chrono::milliseconds reply_match_timeout{3000};    // wait for the client's reply reader to match
+  // Run the handler on the DDS thread that delivers the request instead of
+  // handing it to the server's dispatch thread: one thread wake-up less per
+  // request. Only for handlers that answer in microseconds (IK); a slow one
+  // would hold up that DDS receive thread. Requests are still handled one at
+  // a time, in arrival order.
+  bool dispatch_on_dds_thread = false;
+  // Content-filter the request topic so only requests addressed to this
+  // server instance reach it. Fast DDS 2.9 evaluates a DDS-SQL filter through
+  // DynamicData and the TypeObject registry (tens of microseconds per sample);
+  // for small, frequent requests (IK) dropping the others by header is cheaper.
+  bool content_filter = true;
 };
 
 struct ServerStats {
@@ -63,6 +74,9 @@ struct ClientOptions {
   // A server is live until this long after its last announcement; 0 means
   // max(1 s, 5 announce periods of that server).
   std::chrono::milliseconds server_lease{0};
+  // Content-filter the reply topic by client id (see ServerOptions::content_filter):
+  // worth it for large replies (plans), not for small frequent ones (IK).
+  bool content_filter = true;
 };
 
 struct CallOptions {
