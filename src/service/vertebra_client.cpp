@@ -119,6 +119,7 @@ VertebraClient::VertebraClient(std::unique_ptr<Impl> impl) : impl_(std::move(imp
 VertebraClient::~VertebraClient() = default;
 
 ClientStats VertebraClient::plan_stats() const { return impl_->plan_->stats(); }
+ClientStats VertebraClient::ik_stats() const { return impl_->ik_->stats(); }
 
 const std::string& VertebraClient::plan_client_id() const { return impl_->plan_->client_id(); }
 

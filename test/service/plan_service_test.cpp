@@ -130,6 +130,25 @@ class PlanServiceTest : public ::testing::Test {
   int domain_ = 0;
 };
 
+// An IK query for spot_articulated's nominal stance (feet from forward kinematics).
+IkService::Request NominalIkRequest() {
+  auto model = LoadRobot("spot_articulated");
+  IkService::Request request;
+  request.robot("spot_articulated");
+  if (!model.ok()) return request;
+  const Vec3 r_IB(0.0, 0.0, 0.5);
+  KinematicsData data(**model);
+  CalcForwardKinematics(**model, Vec3::Zero(), r_IB, (*model)->nominal_joint_positions(), &data);
+  request.base_position().z(r_IB.z());
+  for (int f = 0; f < kNumFeet; ++f) {
+    const Vec3 p = FootPosition(**model, data, f);
+    msg::dds_::Vec3_ v;
+    v.x(p.x()), v.y(p.y()), v.z(p.z());
+    request.feet().push_back(v);
+  }
+  return request;
+}
+
 TEST_F(PlanServiceTest, RoundTripMatchesInProcessSolve) {
   auto server = StartServer("rt");
   auto client = MakeClient();
@@ -271,6 +290,9 @@ TEST_F(PlanServiceTest, EightClientsMixedRequestsEachAnsweredOnce) {
   auto stand = MakePlanRequest(Stand());
   ASSERT_TRUE(stand.ok());
   const auto kinds = MalformedKinds();
+  const IkService::Request ik_request = NominalIkRequest();
+  constexpr int kIkPerClient = 10;
+  int ik_ok = 0;
 
   std::mutex mu;
   std::map<std::string, int> codes_by_id;  // request id -> code
@@ -300,6 +322,19 @@ TEST_F(PlanServiceTest, EightClientsMixedRequestsEachAnsweredOnce) {
         futures.push_back(c.Plan(request, call));
         if (futures.size() % 5 == 0) futures[futures.size() - 5].wait();  // up to 5 in flight
       }
+      // IK queries between the plans (their replies reach every client: each
+      // must take its own and drop the others').
+      for (int k = 0; k < kIkPerClient; ++k) {
+        auto r = c.Ik(ik_request).get();
+        std::lock_guard<std::mutex> lock(mu);
+        if (!r.ok()) {
+          ++lost;
+        } else if (r->code() != 0) {
+          ++wrong_code;
+        } else {
+          ++ik_ok;
+        }
+      }
       for (size_t k = 0; k < futures.size(); ++k) {
         auto r = futures[k].get();
         std::lock_guard<std::mutex> lock(mu);
@@ -324,6 +359,7 @@ TEST_F(PlanServiceTest, EightClientsMixedRequestsEachAnsweredOnce) {
   EXPECT_EQ(mismatched, 0);
   EXPECT_EQ(wrong_code, 0);
   EXPECT_EQ(codes_by_id.size(), static_cast<size_t>(kClients * kPerClient));
+  EXPECT_EQ(ik_ok, kClients * kIkPerClient);
   EXPECT_GT(histogram[kPlanOk], 0);
   for (const auto& c : clients) {  // no call saw a second reply, no reply went unmatched
     const ClientStats stats = c->plan_stats();
@@ -331,6 +367,10 @@ TEST_F(PlanServiceTest, EightClientsMixedRequestsEachAnsweredOnce) {
     EXPECT_EQ(stats.replies_unmatched, 0u);
     EXPECT_EQ(stats.replies_foreign, 0u);
     EXPECT_EQ(stats.replies_matched, static_cast<uint64_t>(kPerClient));
+    const ClientStats ik = c->ik_stats();
+    EXPECT_EQ(ik.replies_matched, static_cast<uint64_t>(kIkPerClient));
+    EXPECT_EQ(ik.replies_duplicate, 0u);
+    EXPECT_EQ(ik.replies_unmatched, 0u);
   }
   EXPECT_TRUE(server->running());
 }
@@ -473,6 +513,23 @@ TEST_F(PlanServiceTest, TwoServersEachRequestAnsweredOnceBothServe) {
   EXPECT_GE(by_server["A"], 1);
   EXPECT_GE(by_server["B"], 1);
   EXPECT_EQ(by_server["A"] + by_server["B"], 12);
+
+  // IK queries (no content filter: every server sees every query and answers
+  // only those addressed to it) are answered once each, by both servers.
+  const IkService::Request ik_request = NominalIkRequest();
+  std::map<std::string, int> ik_by_server;
+  for (int i = 0; i < 40; ++i) {
+    auto r = client->Ik(ik_request).get();
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    EXPECT_EQ(r->code(), 0) << r->message();
+    ++ik_by_server[r->header().server_name()];
+  }
+  EXPECT_GE(ik_by_server["A"], 1);
+  EXPECT_GE(ik_by_server["B"], 1);
+  const ClientStats ik_stats = client->ik_stats();
+  EXPECT_EQ(ik_stats.replies_matched, 40u);
+  EXPECT_EQ(ik_stats.replies_duplicate, 0u);
+  EXPECT_EQ(ik_stats.replies_unmatched, 0u);
 
   // A named target is answered by that server only.
   PlanCallOptions call;

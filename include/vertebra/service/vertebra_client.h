@@ -92,6 +92,7 @@ class VertebraClient {
   bool WaitForServers(size_t count, std::chrono::milliseconds timeout) const;
 
   ClientStats plan_stats() const;             // of the Plan ServiceClient (duplicates, unmatched replies, ...)
+  ClientStats ik_stats() const;               // of the IK ServiceClient (replies_foreign: other clients' replies dropped)
   const std::string& plan_client_id() const;  // header.client_id of this client's Plan requests
   std::string NewRequestId();                 // unique on the domain
 
