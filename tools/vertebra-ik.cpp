@@ -1,7 +1,7 @@
 // vertebra-ik: joint trajectories from plans, and single IK queries.
 //
 //   vertebra-ik [--robot R] --plan DIR/plan.json [--rate 1000] [--out joints.csv] [--summary S]
-//   vertebra-ik --robot R --trajectory trajectory.csv [--out joints.csv] [--summary S]
+//   vertebra-ik --robot R --trajectory trajectory.csv [--rate R] [--out joints.csv] [--summary S]
 //   vertebra-ik --robot R --base-pose x,y,z,roll,pitch,yaw [--torso q1,...] --foot LF=x,y,z ...
 //
 // Whole plans write joints.csv and a summary JSON (schema:
@@ -171,14 +171,18 @@ int WholePlan(std::string robot, const std::string& plan_path, const std::string
   } else {
     source = csv_path;
     if (robot.empty()) throw BadInput{"--robot: required with --trajectory"};
-    if (app.count("--rate"))
-      throw BadInput{"--rate: not used with --trajectory (the CSV's own sample times are kept)"};
     model = Load(robot);
     auto table = ReadCsv(csv_path);
     if (!table.ok()) throw BadInput{"--trajectory: " + table.status().message()};
     auto samples = SamplesFromCsv(*table, *model);
     if (!samples.ok()) throw BadInput{"--trajectory: " + samples.status().message()};
+    if (app.count("--rate")) {  // else the CSV's own sample times are kept
+      auto resampled = ResampleSamples(*samples, rate);
+      if (!resampled.ok()) throw BadInput{"--rate: " + resampled.status().message()};
+      *samples = std::move(*resampled);
+    }
     jt = SamplesToJoints(model, *samples, opt);
+    if (jt.ok() && app.count("--rate")) jt->summary["rate_hz"] = rate;
     if (out.empty()) out = (std::filesystem::path(csv_path).parent_path() / "joints.csv").string();
   }
   if (!jt.ok()) throw BadInput{jt.status().message()};
@@ -217,7 +221,9 @@ int main(int argc, char** argv) {
   app.add_option("--robot", robot, "robot id or role-file path (default for --plan: the plan's)");
   app.add_option("--plan", plan, "plan.json written by vertebra-solve");
   app.add_option("--trajectory", trajectory, "trajectory.csv written by vertebra-solve");
-  app.add_option("--rate", rate, "output rate [Hz] for --plan (default 1000)");
+  app.add_option("--rate", rate,
+                 "output rate [Hz]; --plan: default 1000; --trajectory: default the CSV's rows "
+                 "(else quintic Hermite resampling)");
   app.add_option("--out", out, "joints.csv path (default: next to the input)");
   app.add_option("--summary", summary, "summary JSON path (default: <out stem>.summary.json)");
   app.add_option("--collocation-dt", opt.collocation_dt,

@@ -53,8 +53,14 @@ expect_bad "--robot: required" --trajectory "$TMP/p/trajectory.csv"
 cut -d, -f1-5 "$TMP/p/trajectory.csv" >"$TMP/short.csv"
 expect_bad "missing column" --robot spot_articulated --trajectory "$TMP/short.csv"
 expect_bad "--out" --plan "$PLAN" --out "$TMP/no_such_dir/joints.csv"
+expect_bad "--rate" --robot spot_articulated --trajectory "$TMP/p/trajectory.csv" --rate 0 --out "$TMP/x.csv"
 
 # --- good runs ------------------------------------------------------------
+# trajectory.csv (100 Hz) resampled to 200 Hz: 1 s -> 201 samples.
+"$IK" --robot spot_articulated --trajectory "$TMP/p/trajectory.csv" --rate 200 --out "$TMP/joints_rs.csv" --quiet 2>"$TMP/err"
+rc=$?
+check "trajectory resampled run exits 0 (got $rc: $(cat "$TMP/err"))" test $rc -eq 0
+check "resampled joints.csv rows (201 + header)" test "$(wc -l <"$TMP/joints_rs.csv")" -eq 202
 "$IK" --robot spot_articulated --plan "$PLAN" --rate 200 --out "$TMP/joints.csv" >"$TMP/summary_stdout.json" 2>"$TMP/err"
 rc=$?
 check "plan run exits 0 (got $rc: $(cat "$TMP/err"))" test $rc -eq 0

@@ -163,6 +163,58 @@ TEST(PlanToJointsTest, ThreadCountDoesNotChangeTheResult) {
             one->num_samples());
 }
 
+// trajectory.csv rows resampled (quintic Hermite) at a higher rate agree with
+// the plan sampled at that rate, keep the rows exactly, and keep position,
+// rate and acceleration consistent.
+TEST(PlanToJointsTest, ResampledCsvMatchesThePlan) {
+  const PlanJobResult* job = BoundPlan();
+  ASSERT_NE(job, nullptr);
+  const Trajectory& tr = job->problem->trajectory();
+  const std::string dir = ::testing::TempDir() + "/resample_test";
+  std::filesystem::create_directories(dir);
+  ASSERT_TRUE(WriteTrajectoryCsv(dir + "/trajectory.csv", tr,
+                                 {"torso_hind_pitch", "torso_front_pitch"}, 200).ok());
+  auto table = ReadCsv(dir + "/trajectory.csv");
+  ASSERT_TRUE(table.ok());
+  auto rows = SamplesFromCsv(*table, *SpotArticulated());
+  ASSERT_TRUE(rows.ok());
+  auto fine = ResampleSamples(*rows, 1000.0);
+  ASSERT_TRUE(fine.ok()) << fine.status().message();
+  ASSERT_EQ(fine->size(), OutputSampleTimes(tr.duration(), 1000.0).size());
+  double max_p = 0.0, max_theta = 0.0, max_q = 0.0;
+  TrajectorySample s;
+  for (size_t k = 0; k < fine->size(); ++k) {
+    const TrajectorySample& o = (*fine)[k];
+    tr.Sample(o.t, &s);
+    max_theta = std::max(max_theta, (o.theta - s.theta).norm());
+    max_q = std::max(max_q, (o.q - s.q).lpNorm<Eigen::Infinity>());
+    for (int f = 0; f < kNumFeet; ++f) max_p = std::max(max_p, (o.p[f] - s.p[f]).norm());
+    if (k % 5 == 0) {  // a CSV row (200 Hz): reproduced exactly
+      const TrajectorySample& row = (*rows)[k / 5];
+      EXPECT_EQ(o.t, row.t);
+      EXPECT_EQ(o.r, row.r);
+      EXPECT_EQ(o.p[2], row.p[2]);
+    }
+  }
+  std::printf("[ measured ] 200 Hz CSV -> 1 kHz vs plan: feet %.2e m, euler %.2e rad, torso %.2e rad\n",
+              max_p, max_theta, max_q);
+  EXPECT_LT(max_p, 1e-4);
+  EXPECT_LT(max_theta, 1e-4);
+  EXPECT_LT(max_q, 1e-4);
+  // Rates and accelerations are those of the interpolated positions.
+  double max_vel_err = 0.0;
+  for (size_t k = 1; k + 1 < fine->size(); ++k) {
+    const double h = 1e-3;
+    if ((k % 5) == 0) continue;  // central difference across a row mixes two polynomials
+    const Vec3 fd = ((*fine)[k + 1].r - (*fine)[k - 1].r) / (2 * h);
+    if ((k + 1) % 5 == 0 || (k - 1) % 5 == 0) continue;
+    max_vel_err = std::max(max_vel_err, (fd - (*fine)[k].r_d).norm());
+  }
+  EXPECT_LT(max_vel_err, 1e-3);
+  EXPECT_FALSE(ResampleSamples(*rows, -1.0).ok());
+  EXPECT_FALSE(ResampleSamples({}, 100.0).ok());
+}
+
 TEST(PlanToJointsTest, MasslessLegsCdEqualsTrbd) {
   const PlanJobResult* job = BoundPlan();
   ASSERT_NE(job, nullptr);

@@ -144,6 +144,17 @@ Result<JointTrajectory> SamplesToJoints(const RobotModelPtr& model,
 Result<std::vector<TrajectorySample>> SamplesFromCsv(const CsvTable& table,
                                                      const RobotModel& model);
 
+// Resamples trajectory samples (e.g. trajectory.csv rows) at rate_hz over
+// their own time span: t_0 + k / rate while below t_end, then t_end. Between
+// rows, every quantity given with its first and second derivative (base
+// position and Euler angles, torso joints, feet) follows the quintic Hermite
+// polynomial matching value, rate and acceleration at both rows, so the three
+// stay consistent; forces are interpolated linearly; contact flags are those
+// of the earlier row. A sample at a row's time is that row exactly.
+// InvalidArgument naming "rate" or "samples".
+Result<std::vector<TrajectorySample>> ResampleSamples(const std::vector<TrajectorySample>& samples,
+                                                      double rate_hz);
+
 // joints.csv (schema: joints_schema.md). Errors name the path.
 Status WriteJointsCsv(const std::string& path, const JointTrajectory& joints);
 
