@@ -18,6 +18,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <deque>
 #include <set>
 #include <shared_mutex>
 #include <thread>
@@ -38,10 +39,11 @@ struct ReplyChannel {
 
 class ReplyState {
  public:
+  // match_wait: how long a reply waits for the client's reply reader to match.
   ReplyState(std::shared_ptr<ReplyChannel> channel, std::string client_id, std::string reply_reader,
-             eprosima::fastrtps::rtps::SampleIdentity id)
+             eprosima::fastrtps::rtps::SampleIdentity id, std::chrono::milliseconds match_wait)
       : channel_(std::move(channel)), client_id_(std::move(client_id)), reply_reader_(std::move(reply_reader)),
-        id_(id) {}
+        id_(id), match_wait_(match_wait) {}
   ~ReplyState();
   ReplyState(const ReplyState&) = delete;
   ReplyState& operator=(const ReplyState&) = delete;
@@ -54,6 +56,7 @@ class ReplyState {
   std::shared_ptr<ReplyChannel> channel_;
   const std::string client_id_, reply_reader_;
   const eprosima::fastrtps::rtps::SampleIdentity id_;
+  const std::chrono::milliseconds match_wait_;
   std::atomic<bool> claimed_{false};
 };
 
@@ -87,7 +90,8 @@ class ServerCoreImpl final : public ServerCore {
 
   // Writes one reply (any thread). Needs the channel's shared lock.
   bool WriteReply(const std::string& client_id, const std::string& reply_reader,
-                  const eprosima::fastrtps::rtps::SampleIdentity& id, const Status& status, void* response);
+                  const eprosima::fastrtps::rtps::SampleIdentity& id, const Status& status, void* response,
+                  std::chrono::milliseconds match_wait);
   // A fresh response sample (for replies the handler never filled); delete with DeleteResponse.
   void* NewResponse() { return ops_.response_type.create_data(); }
   void DeleteResponse(void* p) { ops_.response_type.delete_data(p); }
@@ -147,8 +151,16 @@ class ServerCoreImpl final : public ServerCore {
   void DispatchLoop();
   // Takes and handles up to max requests (one thread at a time); returns the number taken.
   int TakeRequests(int max);
-  void HandleOne(const dds::SampleInfo& info);
-  bool WaitForReplyReader(const std::string& reader_guid);
+  // Handles one request sample (request_ or a deferred copy); match_wait as in ReplyState.
+  void HandleOne(const void* request, const eprosima::fastrtps::rtps::SampleIdentity& id,
+                 std::chrono::milliseconds match_wait);
+  bool WaitForReplyReader(const std::string& reader_guid, std::chrono::milliseconds timeout);
+  // dispatch_on_dds_thread: requests left to the dispatch thread (heap copies).
+  struct Deferred {
+    std::shared_ptr<void> request;
+    eprosima::fastrtps::rtps::SampleIdentity id;
+  };
+  void HandleDeferred();
   void AnnounceLoop();
   void Announce(uint32_t period_ms);
   void Shutdown();
@@ -171,6 +183,7 @@ class ServerCoreImpl final : public ServerCore {
   void* request_ = nullptr;   // sample buffer of the generated type, reused
   std::mutex take_mu_;        // one thread takes and handles requests at a time (request_)
   std::atomic<bool> stopping_{false};  // Shutdown began: DDS threads handle nothing more
+  std::deque<Deferred> deferred_;      // guarded by mu_
 
   mutable std::mutex mu_;
   std::condition_variable cv_;
@@ -233,13 +246,35 @@ void ServerCoreImpl::DispatchLoop() {
   while (!stop_) {
     // The timeout bounds the cost of a missed notification (and, with
     // dispatch_on_dds_thread, picks up anything a DDS thread left behind).
-    cv_.wait_for(lock, std::chrono::milliseconds(200), [this] { return stop_ || data_pending_; });
+    cv_.wait_for(lock, std::chrono::milliseconds(200),
+                 [this] { return stop_ || data_pending_ || !deferred_.empty(); });
     if (stop_) break;
     data_pending_ = false;
     lock.unlock();
+    HandleDeferred();
     const int taken = TakeRequests(kMaxBatch);
     lock.lock();
     if (taken == kMaxBatch) data_pending_ = true;
+  }
+}
+
+void ServerCoreImpl::HandleDeferred() {
+  for (;;) {
+    Deferred d;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (deferred_.empty() || stop_) return;
+      d = deferred_.front();
+    }
+    const std::string reader = ops_.request_header(d.request.get()).reply_reader();
+    const bool matched = WaitForReplyReader(reader, options_.reply_match_timeout);  // outside take_mu_
+    {
+      std::lock_guard<std::mutex> take(take_mu_);  // handlers run one at a time
+      if (matched) HandleOne(d.request.get(), d.id, std::chrono::milliseconds(0));
+      std::lock_guard<std::mutex> lock(mu_);
+      if (!matched) ++stats_.replies_unsent;  // the client never matched: it is gone
+      deferred_.pop_front();
+    }
   }
 }
 
@@ -249,7 +284,34 @@ int ServerCoreImpl::TakeRequests(int max) {
   dds::SampleInfo info;
   while (taken < max && request_reader_->take_next_sample(request_, &info) == ReturnCode_t::RETCODE_OK) {
     ++taken;
-    if (info.valid_data) HandleOne(info);
+    if (!info.valid_data) continue;
+    if (!options_.dispatch_on_dds_thread) {
+      HandleOne(request_, info.sample_identity, options_.reply_match_timeout);
+      continue;
+    }
+    // On a DDS thread: never wait for a match here (the match may need this very thread).
+    bool defer;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (ops_.request_header(request_).target_instance() != instance_) {  // another server's
+        ++stats_.requests_ignored;
+        continue;
+      }
+      defer = !deferred_.empty() ||
+              matched_readers_.count(ops_.request_header(request_).reply_reader()) == 0;
+      if (defer) {
+        deferred_.push_back({std::shared_ptr<void>(ops_.copy_request(request_),
+                                                   [type = ops_.request_type](void* p) mutable {
+                                                     type.delete_data(p);
+                                                   }),
+                             info.sample_identity});
+      }
+    }
+    if (defer) {
+      cv_.notify_all();
+    } else {
+      HandleOne(request_, info.sample_identity, std::chrono::milliseconds(0));
+    }
   }
   if (taken == max && options_.dispatch_on_dds_thread) {  // leave the rest to the dispatch thread
     {
@@ -261,18 +323,19 @@ int ServerCoreImpl::TakeRequests(int max) {
   return taken;
 }
 
-void ServerCoreImpl::HandleOne(const dds::SampleInfo& info) {
-  const RequestHeader& request_header = ops_.request_header(request_);
+void ServerCoreImpl::HandleOne(const void* request, const eprosima::fastrtps::rtps::SampleIdentity& id,
+                               std::chrono::milliseconds match_wait) {
+  const RequestHeader& request_header = ops_.request_header(const_cast<void*>(request));
   if (request_header.target_instance() != instance_) {
     std::lock_guard<std::mutex> lock(mu_);
     ++stats_.requests_ignored;
     return;
   }
   PendingReply reply(std::make_shared<ReplyState>(channel_, request_header.client_id(),
-                                                  request_header.reply_reader(), info.sample_identity));
+                                                  request_header.reply_reader(), id, match_wait));
   Status thrown;
   try {
-    handler_(request_, reply);
+    handler_(request, reply);
   } catch (const std::exception& e) {
     thrown = Internal(std::string("handler threw: ") + e.what());
   } catch (...) {
@@ -287,7 +350,7 @@ void ServerCoreImpl::HandleOne(const dds::SampleInfo& info) {
 
 bool ServerCoreImpl::WriteReply(const std::string& client_id, const std::string& reply_reader,
                                 const eprosima::fastrtps::rtps::SampleIdentity& id, const Status& status,
-                                void* response) {
+                                void* response, std::chrono::milliseconds match_wait) {
   ReplyHeader& reply_header = ops_.reply_header(response);
   reply_header.client_id(client_id);
   reply_header.server_name(options_.server_name);
@@ -295,7 +358,7 @@ bool ServerCoreImpl::WriteReply(const std::string& client_id, const std::string&
   reply_header.status(static_cast<int32_t>(status.code()));
   reply_header.error(status.message());
   bool sent = false;
-  if (WaitForReplyReader(reply_reader)) {
+  if (WaitForReplyReader(reply_reader, match_wait)) {
     eprosima::fastrtps::rtps::WriteParams params;
     params.related_sample_identity(id);
     sent = reply_writer_->write(response, params);
@@ -313,9 +376,9 @@ bool ServerCoreImpl::WriteReply(const std::string& client_id, const std::string&
 // Discovery is asymmetric: the client saw our request reader, but our reply
 // writer may not have matched its reply reader yet, and a volatile reply
 // written before that match would reach nobody.
-bool ServerCoreImpl::WaitForReplyReader(const std::string& reader_guid) {
+bool ServerCoreImpl::WaitForReplyReader(const std::string& reader_guid, std::chrono::milliseconds timeout) {
   std::unique_lock<std::mutex> lock(mu_);
-  return cv_.wait_for(lock, options_.reply_match_timeout,
+  return cv_.wait_for(lock, timeout,
                       [&] { return stop_ || matched_readers_.count(reader_guid) > 0; }) &&
          !stop_;
 }
@@ -390,7 +453,8 @@ ReplyState::~ReplyState() {
     if (response == nullptr) return;
     claimed_ = true;
     channel_->core->WriteReply(client_id_, reply_reader_, id_,
-                               Internal("the server dropped the request without answering it"), response);
+                               Internal("the server dropped the request without answering it"), response,
+                               match_wait_);
     channel_->core->DeleteResponse(response);
   } catch (...) {
   }
@@ -400,7 +464,8 @@ bool ReplyState::Send(const Status& status, void* response) {
   if (response == nullptr || claimed_.exchange(true)) return false;
   try {
     std::shared_lock<std::shared_mutex> lock(channel_->mu);
-    return channel_->core != nullptr && channel_->core->WriteReply(client_id_, reply_reader_, id_, status, response);
+    return channel_->core != nullptr &&
+           channel_->core->WriteReply(client_id_, reply_reader_, id_, status, response, match_wait_);
   } catch (...) {
     return false;
   }

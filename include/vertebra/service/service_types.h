@@ -42,6 +42,8 @@ struct ServiceTypeOps {
   eprosima::fastdds::dds::TypeSupport response_type; // <Name>_Response_PubSubType
   RequestHeader& (*request_header)(void* request) = nullptr;
   ReplyHeader& (*reply_header)(void* response) = nullptr;
+  // A heap copy of a request sample (delete with request_type.delete_data).
+  void* (*copy_request)(const void* request) = nullptr;
 };
 
 struct ServerOptions {
@@ -52,7 +54,10 @@ struct ServerOptions {
   // handing it to the server's dispatch thread: one thread wake-up less per
   // request. Only for handlers that answer in microseconds (IK); a slow one
   // would hold up that DDS receive thread. Requests are still handled one at
-  // a time, in arrival order.
+  // a time, in arrival order. A request whose client's reply reader has not
+  // matched the reply writer yet (a client that just started) goes to the
+  // dispatch thread, which waits for the match; so do all requests after it
+  // until that backlog is empty.
   bool dispatch_on_dds_thread = false;
   // Content-filter the request topic so only requests addressed to this
   // server instance reach it. Fast DDS 2.9 evaluates a DDS-SQL filter through
