@@ -83,22 +83,23 @@ class PlanServiceTest : public ::testing::Test {
  protected:
   void SetUp() override { domain_ = TestDomain(); }
 
-  std::unique_ptr<ChildProcess> StartServer(const std::string& name, int workers = 2, int queue = 16) {
+  std::unique_ptr<ChildProcess> StartServer(const std::string& name, int workers = 2, int queue = 16,
+                                            const std::string& profile = kProfile) {
     std::vector<std::string> argv = {VERTEBRA_SERVER_EXE, "--config", ConfigDir() + "/server.yaml",
                                      "--domain", std::to_string(domain_), "--name", name,
                                      "--workers", std::to_string(workers), "--queue", std::to_string(queue),
-                                     "--profiles", ProfilesFile(), "--profile-name", kProfile,
+                                     "--profiles", ProfilesFile(), "--profile-name", profile,
                                      "--lifetime-s", "120"};
     auto child = std::make_unique<ChildProcess>(argv);
     EXPECT_TRUE(child->started());
     return child;
   }
 
-  std::unique_ptr<VertebraClient> MakeClient() {
+  std::unique_ptr<VertebraClient> MakeClient(const std::string& profile = kProfile) {
     VertebraClientOptions options;
     options.node.domain_id = domain_;
     options.node.profiles_file = ProfilesFile();
-    options.node.participant_profile = kProfile;
+    options.node.participant_profile = profile;
     options.discovery_timeout = milliseconds(15000);
     auto client = VertebraClient::Create(options);
     EXPECT_TRUE(client.ok()) << client.status().message();
@@ -598,6 +599,32 @@ TEST_F(PlanServiceTest, IkQueryMatchesInProcessIkAndRejectsBadInput) {
   }
   std::sort(us.begin(), us.end());
   std::cerr << "IK round trip: median " << us[us.size() / 2] << " us, p99 " << us[us.size() * 99 / 100] << " us\n";
+}
+
+// IK is answered on the server's DDS thread. A client's first query can reach
+// the server before the server's reply writer has matched that client's reply
+// reader; such a query must be handed to the dispatch thread (which waits for
+// the match), not answered into the void or left blocking the DDS thread.
+// Shipped transports (shared memory and UDP), a client that is up before the
+// server starts: the order in which vertebra-client meets a fresh server.
+TEST_F(PlanServiceTest, FreshClientsFirstIkQueryIsAnswered) {
+  const IkService::Request request = NominalIkRequest();
+  for (int i = 0; i < 4; ++i) {
+    auto client = MakeClient("vertebra_loopback");
+    auto server = StartServer("ikfresh" + std::to_string(i), 1, 16, "vertebra_loopback");
+    ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+    const auto t0 = Clock::now();
+    auto r = client->Ik(request, kAnyServer, milliseconds(8000)).get();  // at once: no settling time
+    ASSERT_TRUE(r.ok()) << "client " << i << ": " << r.status().message();
+    EXPECT_EQ(r->code(), 0) << r->message();
+    EXPECT_LT(Since(t0), 4.0) << "client " << i;
+    // Later queries of the same client, right behind the first.
+    for (int k = 0; k < 20; ++k) {
+      auto again = client->Ik(request).get();
+      ASSERT_TRUE(again.ok()) << again.status().message();
+    }
+    EXPECT_EQ(client->ik_stats().replies_matched, 21u);
+  }
 }
 
 TEST_F(PlanServiceTest, NoServerIsExitSevenWithAClearMessage) {
