@@ -124,10 +124,19 @@ endforeach()
 if(VERTEBRA_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/vertebra-bench.cpp)
   find_package(benchmark REQUIRED)
   file(GLOB VERTEBRA_BENCH_SOURCES CONFIGURE_DEPENDS tools/bench/*.cpp)
+  # tools/bench/sweep_remote.cpp (--sweep --servers N: the grid over DDS) is
+  # the one source that needs the service library.
+  if(NOT VERTEBRA_HAVE_SERVICE)
+    list(REMOVE_ITEM VERTEBRA_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench/sweep_remote.cpp)
+  endif()
   add_executable(vertebra-bench tools/vertebra-bench.cpp ${VERTEBRA_BENCH_SOURCES})
   target_link_libraries(vertebra-bench PRIVATE vertebra benchmark::benchmark
     CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_include_directories(vertebra-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+  if(VERTEBRA_HAVE_SERVICE)
+    target_link_libraries(vertebra-bench PRIVATE vertebra_service)
+    target_compile_definitions(vertebra-bench PRIVATE VERTEBRA_BENCH_WITH_SERVICE=1)
+  endif()
   install(TARGETS vertebra-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

@@ -9,6 +9,9 @@
 // to benchmark::Initialize, which removes the flags it knows from argv; what
 // is left is ours. Vertebra's own modes (e.g. a solver sweep) plug in at the
 // marked point below, before the micro-benchmarks run.
+//
+//   vertebra-bench --sweep ... [--servers N [--domain D] [--server-timeout S]]
+//       the Figure 5-2 sweep (tools/bench/sweep.h), in process or over DDS.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -21,6 +24,20 @@ int main(int argc, char** argv) {
   // The solver sweep (thesis Figure 5-2) has its own flags; see --sweep --help.
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--sweep") return RunSweep(argc, argv);
+  // Google Benchmark prints its own flags for --help (and exits); ours come first.
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::printf(
+          "vertebra-bench: Google Benchmark micro-benchmarks of the model and IK (flags below), and\n"
+          "  vertebra-bench --sweep [--gaits ...] [--distances ...] [--out results.json] ...\n"
+          "      the thesis Figure 5-2 feasibility sweep, headline case and horizon scaling, in this process;\n"
+          "  vertebra-bench --sweep --servers N [--domain D] [--server-timeout S] [--in-flight K] ...\n"
+          "      the sweep's grid solved by N or more vertebra-server processes on DDS domain D (default 0),\n"
+          "      requests round-robin to \"any\" server, busy replies retried; the headline and horizon-scaling\n"
+          "      timings stay in this process. Exit 7 when fewer than N servers are found within S s (default 10).\n"
+          "  vertebra-bench --sweep --help lists every sweep flag.\n\n");
+      break;
+    }
   benchmark::Initialize(&argc, argv);
   std::vector<std::string> rest(argv + 1, argv + argc);
   // Vertebra-specific flags (none yet) are handled here; anything unknown is an error.

@@ -2,9 +2,11 @@
 #include "sweep.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <iostream>
@@ -16,8 +18,12 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "bench/sweep_run.h"
 #include "vertebra/problem/gait.h"
 #include "vertebra/solver/plan_job.h"
+#ifdef VERTEBRA_BENCH_WITH_SERVICE
+#include "bench/sweep_remote.h"
+#endif
 
 namespace {
 
@@ -60,33 +66,11 @@ std::string Now() {
   return buf;
 }
 
-struct Run {
-  std::string gait;
-  double distance = 0.0;
-  double duration = 0.0;
-  bool rigid = false;
-  int exit_code = 0;
-  std::string status;     // success, infeasible, time_limit, cancelled, rejected_infeasible, bad_input
-  std::string message;
-  int outer = 0, inner = 0;
-  double solve_time_s = 0.0;  // SolveResult::solve_time_s (the solve only)
-  double wall_s = 0.0;        // RunPlanJob: build + solve + dense check
-  double max_violation = NAN;  // worst family, natural units
-  std::string worst_family;
-  int variables = 0, residuals = 0;
-};
+using Run = vertebra::bench::SweepRun;
 
 Run Solve(const vertebra::RobotModelPtr& model, const std::string& robot, const std::string& gait, double distance,
           double duration, bool rigid, double max_time, int threads) {
-  ProblemConfig c;
-  c.robot = robot;
-  c.gait = gait;
-  c.distance = distance;
-  c.duration = duration;
-  c.rigid = rigid;
-  c.terrain = "flat";
-  c.max_time = max_time;
-  c.threads = threads;
+  const ProblemConfig c = vertebra::bench::SweepProblem(robot, gait, distance, duration, rigid, max_time, threads);
   vertebra::PlanJobOptions o;
   o.model = model;
   Run r;
@@ -99,7 +83,9 @@ Run Solve(const vertebra::RobotModelPtr& model, const std::string& robot, const 
   r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   r.exit_code = job.exit_code;
   r.message = job.message;
-  r.status = job.report.value("status", std::string(job.problem ? "unknown" : "rejected"));
+  // report is null for input rejected before a problem was built (json::value would throw on null).
+  r.status = job.report.is_object() ? job.report.value("status", std::string(job.problem ? "unknown" : "rejected"))
+                                    : std::string("rejected");
   if (job.problem) {
     r.outer = job.solve.outer_iterations;
     r.inner = job.solve.inner_iterations;
@@ -139,16 +125,33 @@ json ToJson(const Run& r) {
   } else {
     j["max_violation"] = nullptr;
   }
+  if (r.attempts > 0) {  // solved by a server (--servers)
+    j["server"] = r.server;
+    j["server_instance"] = r.server_instance;
+    j["request_id"] = r.request_id;
+    j["attempts"] = r.attempts;
+    j["queue_time_s"] = r.queue_time_s;
+    j["round_trip_s"] = r.round_trip_s;
+  }
   return j;
 }
 
-void PrintHeader() {
+// The last column of a row: the worst family, and with `remote` (--servers)
+// the server that answered, after the family padded to its longest name.
+std::string LastColumns(const std::string& family, bool remote, const std::string& server) {
+  if (!remote) return family;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%-18s  %s", family.c_str(), server.c_str());
+  return buf;
+}
+
+void PrintHeader(bool remote = false) {
   std::printf("%-7s %8s %6s %-12s %-20s %5s %6s %9s %9s %11s  %s\n", "gait", "dist[m]", "T[s]", "mode", "status",
-              "outer", "inner", "solve[s]", "wall[s]", "max_viol", "worst family");
+              "outer", "inner", "solve[s]", "wall[s]", "max_viol", LastColumns("worst family", remote, "server").c_str());
   std::fflush(stdout);
 }
 
-void PrintRow(const Run& r) {
+void PrintRow(const Run& r, bool remote = false) {
   char viol[32];
   if (std::isfinite(r.max_violation))
     std::snprintf(viol, sizeof viol, "%.3g", r.max_violation);
@@ -156,8 +159,32 @@ void PrintRow(const Run& r) {
     std::snprintf(viol, sizeof viol, "-");
   std::printf("%-7s %8.2f %6.2f %-12s %-20s %5d %6d %9.3f %9.3f %11s  %s\n", r.gait.c_str(), r.distance, r.duration,
               r.rigid ? "rigid" : "articulated", r.status.c_str(), r.outer, r.inner, r.solve_time_s, r.wall_s, viol,
-              r.worst_family.c_str());
+              LastColumns(r.worst_family, remote, r.server).c_str());
   std::fflush(stdout);
+}
+
+// Whole-string integer in [lo, hi]; "1.5", "2x", "" and values outside fail.
+bool ParseInt(const std::string& text, long lo, long hi, int* out) {
+  const std::string t = Trim(text);
+  if (t.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(t.c_str(), &end, 10);
+  if (errno != 0 || end != t.c_str() + t.size() || v < lo || v > hi) return false;
+  *out = static_cast<int>(v);
+  return true;
+}
+
+// Whole-string finite number.
+bool ParseDouble(const std::string& text, double* out) {
+  const std::string t = Trim(text);
+  if (t.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(t.c_str(), &end);
+  if (errno != 0 || end != t.c_str() + t.size() || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
 }
 
 double Median(std::vector<double> v) {
@@ -173,7 +200,11 @@ int RunSweep(int argc, char** argv) {
   CLI::App app{"vertebra-bench --sweep: feasibility sweep of thesis Figure 5-2 (gaits x final distances, "
                "T = 3 s, flat ground, rigid and articulated torso), the headline case (articulated bound, "
                "4 m in 3 s) timed alone, and optionally the horizon scaling of a 0.8 m/s trot.\n"
-               "Exit codes: 0 every run completed (whatever the solve statuses); 2 bad input."};
+               "With --servers N the grid is solved by N (or more) vertebra-server processes on a DDS domain "
+               "(Plan requests to \"any\" server, round-robin; busy replies retried); the headline and "
+               "horizon-scaling runs are timings and stay in this process.\n"
+               "Exit codes: 0 every run completed (whatever the solve statuses); 2 bad input; with --servers "
+               "also 7 fewer than N servers discovered within --server-timeout, 8 some grid cell got no answer."};
   app.allow_windows_style_options(false);
   bool sweep_flag = false, horizon_scaling = false, no_grid = false;
   std::string out = "results.json", robot = "spot_articulated";
@@ -194,7 +225,25 @@ int RunSweep(int argc, char** argv) {
   app.add_flag("--horizon-scaling", horizon_scaling, "also run trot at 0.8 m/s for T = 1.5, 3, 6, 12 s");
   app.add_flag("--no-grid", no_grid, "skip the gait x distance grid");
   app.add_option("--robot", robot, "robot id; the rigid mode is the same robot with --rigid")->capture_default_str();
-  app.add_option("--threads", threads, "Ceres threads per solve (0: number of cores)")->capture_default_str();
+  app.add_option("--threads", threads, "Ceres threads per solve (0: number of cores; with --servers the server "
+                 "caps it at its threads_per_job, and 0 means that)")
+      ->capture_default_str();
+  // --servers and its companions are parsed here (strings), so that every bad value names its flag.
+  std::string servers_arg, domain_arg, server_timeout_arg, in_flight_arg;
+  app.add_option("--servers", servers_arg,
+                 "solve the grid on at least N vertebra-server processes over DDS instead of in this process "
+                 "(needs the service layer: VERTEBRA_BUILD_SERVICE)")
+      ->type_name("N");
+  app.add_option("--domain", domain_arg,
+                 "with --servers: DDS domain id 0..232 (default 0, as vertebra-client and config/server.yaml)")
+      ->type_name("D");
+  app.add_option("--server-timeout", server_timeout_arg,
+                 "with --servers: how long to wait for N live servers [s] (default 10)")
+      ->type_name("S");
+  app.add_option("--in-flight", in_flight_arg,
+                 "with --servers: requests outstanding at once (default 2 x N: one solving and one queued per "
+                 "single-worker server; raise it for servers with more workers)")
+      ->type_name("K");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -216,6 +265,28 @@ int RunSweep(int argc, char** argv) {
   if (!std::isfinite(max_time) || !(max_time > 0.0)) return bad("--max-time: must be a finite number > 0");
   if (headline_runs < 0 || headline_runs > 1000) return bad("--headline-runs: must be in 0..1000");
   if (threads < 0 || threads > 256) return bad("--threads: must be in 0..256");
+  const bool remote = app.count("--servers") > 0;
+  int servers = 0, domain = 0, in_flight = 0;
+  double server_timeout_s = 10.0;
+  if (remote) {
+    if (!ParseInt(servers_arg, 1, 1024, &servers))
+      return bad("--servers: must be an integer in 1..1024, got '" + servers_arg + "'");
+    if (app.count("--domain") && !ParseInt(domain_arg, 0, 232, &domain))
+      return bad("--domain: must be an integer in 0..232, got '" + domain_arg + "'");
+    if (app.count("--server-timeout") &&
+        (!ParseDouble(server_timeout_arg, &server_timeout_s) || !(server_timeout_s > 0.0) || server_timeout_s > 3600.0))
+      return bad("--server-timeout: must be a number of seconds in (0, 3600], got '" + server_timeout_arg + "'");
+    if (app.count("--in-flight") && !ParseInt(in_flight_arg, 1, 100000, &in_flight))
+      return bad("--in-flight: must be an integer in 1..100000, got '" + in_flight_arg + "'");
+    if (no_grid) return bad("--servers: nothing to send with --no-grid (headline and horizon-scaling runs stay local)");
+#ifndef VERTEBRA_BENCH_WITH_SERVICE
+    return bad("--servers: this vertebra-bench was built without the DDS service layer (VERTEBRA_BUILD_SERVICE=OFF, "
+               "or Fast DDS / fastddsgen not found); rebuild with -DVERTEBRA_BUILD_SERVICE=ON to use it");
+#endif
+  } else {
+    for (const char* flag : {"--domain", "--server-timeout", "--in-flight"})
+      if (app.count(flag)) return bad(std::string(flag) + ": only with --servers");
+  }
   {
     std::ofstream probe(out, std::ios::app);
     if (!probe) return bad("--out: cannot write '" + out + "'");
@@ -247,19 +318,76 @@ int RunSweep(int argc, char** argv) {
   };
 
   // Grid (Figure 5-2): for each gait and distance, rigid then articulated.
+  int grid_exit = 0;
   if (!no_grid) {
-    std::printf("\n== Figure 5-2 grid: T = %.2f s, gaits x distances, rigid and articulated\n", duration);
-    PrintHeader();
     json grid = json::array();
-    for (const std::string& g : gaits)
-      for (double d : distances)
-        for (bool rigid : {true, false}) {
-          const Run r = Solve(*model, robot, g, d, duration, rigid, max_time, threads);
-          PrintRow(r);
-          grid.push_back(ToJson(r));
-          results["grid"] = grid;
-          if (!write()) return bad("--out: cannot write '" + out + "'");
-        }
+    if (!remote) {
+      std::printf("\n== Figure 5-2 grid: T = %.2f s, gaits x distances, rigid and articulated\n", duration);
+      PrintHeader();
+      for (const std::string& g : gaits)
+        for (double d : distances)
+          for (bool rigid : {true, false}) {
+            const Run r = Solve(*model, robot, g, d, duration, rigid, max_time, threads);
+            PrintRow(r);
+            grid.push_back(ToJson(r));
+            results["grid"] = grid;
+            if (!write()) return bad("--out: cannot write '" + out + "'");
+          }
+    } else {
+#ifdef VERTEBRA_BENCH_WITH_SERVICE
+      // The same cells, in the same order, as the in-process grid.
+      std::vector<ProblemConfig> problems;
+      for (const std::string& g : gaits)
+        for (double d : distances)
+          for (bool rigid : {true, false})
+            problems.push_back(vertebra::bench::SweepProblem(robot, g, d, duration, rigid, max_time, threads));
+      vertebra::bench::RemoteSweepOptions ro;
+      ro.servers = servers;
+      ro.domain = domain;
+      ro.server_timeout_s = server_timeout_s;
+      ro.in_flight = in_flight > 0 ? in_flight : 2 * servers;
+      ro.max_time = max_time;
+      std::printf("DDS domain %d: waiting up to %.1f s for %d plan server(s)\n", domain, server_timeout_s, servers);
+      std::fflush(stdout);
+      int connect_exit = 0;
+      std::string error;
+      auto sweeper = vertebra::bench::RemoteSweeper::Connect(ro, &connect_exit, &error);
+      if (!sweeper) {
+        std::cerr << "vertebra-bench --sweep: " << error << "\n";
+        return connect_exit;
+      }
+      std::string names;
+      for (const std::string& s : sweeper->servers()) names += (names.empty() ? "" : ", ") + s;
+      std::printf("servers: %s; %zu requests, at most %d in flight\n", names.c_str(), problems.size(), ro.in_flight);
+      std::printf("\n== Figure 5-2 grid: T = %.2f s, gaits x distances, rigid and articulated, on %zu server(s)\n",
+                  duration, sweeper->servers().size());
+      PrintHeader(true);
+      bool write_failed = false;
+      std::vector<Run> runs;
+      json remote_info;
+      grid_exit = sweeper->Run(
+          problems,
+          [&](size_t, const Run& r) {
+            PrintRow(r, true);
+            grid.push_back(ToJson(r));
+            results["grid"] = grid;
+            write_failed = write_failed || !write();
+          },
+          &runs, &remote_info);
+      results["remote"] = remote_info;
+      if (write_failed || !write()) return bad("--out: cannot write '" + out + "'");
+      std::string per_server;
+      for (const auto& [name, count] : remote_info["requests_per_server"].items())
+        per_server += (per_server.empty() ? "" : ", ") + name + " " + std::to_string(count.get<int>());
+      std::printf("requests per server: %s; busy replies retried: %d; %d/%zu cells answered; wall %.3f s\n",
+                  per_server.empty() ? "none" : per_server.c_str(), remote_info["busy_replies"].get<int>(),
+                  remote_info["answered"].get<int>(), problems.size(), remote_info["wall_time_s"].get<double>());
+      if (grid_exit != 0)
+        std::cerr << "vertebra-bench --sweep: " << (problems.size() - remote_info["answered"].get<size_t>())
+                  << " grid cell(s) got no answer from a server (status busy, no_server, no_reply or client_error in "
+                  << out << ")\n";
+#endif
+    }
     // Summary: the largest distance solved per gait and mode.
     std::printf("\nlargest distance solved (success) per gait:\n%-7s %12s %12s\n", "gait", "rigid", "articulated");
     json summary = json::object();
@@ -282,7 +410,8 @@ int RunSweep(int argc, char** argv) {
 
   // Headline case alone: articulated bound, 4 m in 3 s.
   if (headline_runs > 0) {
-    std::printf("\n== headline: articulated bound, 4 m in 3 s, %d runs\n", headline_runs);
+    std::printf("\n== headline: articulated bound, 4 m in 3 s, %d runs%s\n", headline_runs,
+                remote ? " (in this process: a timing)" : "");
     PrintHeader();
     json runs = json::array();
     std::vector<double> solve_times, wall_times;
@@ -308,7 +437,8 @@ int RunSweep(int argc, char** argv) {
 
   // Horizon scaling: trot at 0.8 m/s average speed.
   if (horizon_scaling) {
-    std::printf("\n== horizon scaling: articulated trot at 0.8 m/s (distance = 0.8 T)\n");
+    std::printf("\n== horizon scaling: articulated trot at 0.8 m/s (distance = 0.8 T)%s\n",
+                remote ? " (in this process: a timing)" : "");
     PrintHeader();
     json scaling = json::array();
     for (double T : {1.5, 3.0, 6.0, 12.0}) {
@@ -323,5 +453,5 @@ int RunSweep(int argc, char** argv) {
   results["finished"] = Now();
   if (!write()) return bad("--out: cannot write '" + out + "'");
   std::printf("\nwrote %s\n", out.c_str());
-  return 0;
+  return grid_exit;
 }
