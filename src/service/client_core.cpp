@@ -149,37 +149,26 @@ class ClientCoreImpl final : public ClientCore {
 };
 
 Status ClientCoreImpl::Start() {
-  auto request_topic = node_->GetOrCreateTopic(RequestTopicName(ops_.service_name), ops_.request_type);
-  if (!request_topic.ok()) return request_topic.status();
-  auto reply_topic = node_->GetOrCreateTopic(ReplyTopicName(ops_.service_name), ops_.response_type);
-  if (!reply_topic.ok()) return reply_topic.status();
-  auto announce_topic =
-      node_->GetOrCreateTopic(kAnnouncementTopic, dds::TypeSupport(new msg::dds_::ServerAnnouncement_PubSubType()));
-  if (!announce_topic.ok()) return announce_topic.status();
-
-  // Replies for other clients are filtered out (writer side when possible); if
-  // Fast DDS refuses the filter, OnReplies drops them by header.client_id.
-  Result<dds::ContentFilteredTopic*> filtered = Unavailable("reply content filter off (ClientOptions)");
-  if (options_.content_filter) {
-    filtered = node_->CreateFilteredTopic(ReplyTopicName(ops_.service_name) + "/" + client_id_, *reply_topic,
-                                          "header.client_id = %0", {SqlString(client_id_)});
-  }
-  dds::TopicDescription* reply_description = *reply_topic;
-  if (filtered.ok()) {
-    reply_filter_ = *filtered;
-    reply_description = reply_filter_;
-  }
+  auto topics = GetServiceTopics(*node_, ops_);
+  if (!topics.ok()) return topics.status();
+  // Replies for other clients are filtered out (writer side when possible);
+  // without the filter (ClientOptions::content_filter, or Fast DDS refused it)
+  // OnReplies drops them by header.client_id.
+  reply_filter_ = OptionalFilter(*node_, options_.content_filter, ReplyTopicName(ops_.service_name) + "/" + client_id_,
+                                 topics->reply, "header.client_id = %0", {SqlString(client_id_)});
+  dds::TopicDescription* reply_description =
+      reply_filter_ != nullptr ? static_cast<dds::TopicDescription*>(reply_filter_) : topics->reply;
   const dds::StatusMask reply_mask = dds::StatusMask::subscription_matched() << dds::StatusMask::data_available();
   reply_reader_ =
       node_->subscriber()->create_datareader(reply_description, ServiceReaderQos(), &reply_listener_, reply_mask);
   if (reply_reader_ == nullptr) return Internal("could not create the reply reader of '" + ops_.service_name + "'");
   reply_reader_guid_ = ToString(reply_reader_->guid());
-  request_writer_ = node_->publisher()->create_datawriter(*request_topic, ServiceWriterQos(), &writer_listener_,
+  request_writer_ = node_->publisher()->create_datawriter(topics->request, ServiceWriterQos(), &writer_listener_,
                                                            dds::StatusMask::publication_matched());
   if (request_writer_ == nullptr) return Internal("could not create the request writer of '" + ops_.service_name + "'");
   request_writer_guid_ = request_writer_->guid();
   worker_ = std::thread([this] { WorkerLoop(); });
-  announce_reader_ = node_->subscriber()->create_datareader(*announce_topic, AnnouncementReaderQos(),
+  announce_reader_ = node_->subscriber()->create_datareader(topics->announcement, AnnouncementReaderQos(),
                                                              &announce_listener_, dds::StatusMask::data_available());
   if (announce_reader_ == nullptr) return Internal("could not create the announcement reader");
   return Status::Ok();

@@ -8,6 +8,11 @@
 
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "vertebra/idl/ServiceCommonPubSubTypes.h"
+#include "vertebra/service/node.h"
+#include "vertebra/service/service_types.h"
 
 namespace vertebra::service::detail {
 
@@ -16,6 +21,37 @@ std::string ToString(const T& value) {
   std::ostringstream os;
   os << value;
   return os.str();
+}
+
+// The three topics of one service on a node: rq/<service>Request,
+// rr/<service>Reply and the shared server announcements.
+struct ServiceTopics {
+  eprosima::fastdds::dds::Topic* request = nullptr;
+  eprosima::fastdds::dds::Topic* reply = nullptr;
+  eprosima::fastdds::dds::Topic* announcement = nullptr;
+};
+inline Result<ServiceTopics> GetServiceTopics(Node& node, const ServiceTypeOps& ops) {
+  ServiceTopics t;
+  auto request = node.GetOrCreateTopic(RequestTopicName(ops.service_name), ops.request_type);
+  if (!request.ok()) return request.status();
+  auto reply = node.GetOrCreateTopic(ReplyTopicName(ops.service_name), ops.response_type);
+  if (!reply.ok()) return reply.status();
+  auto announcement = node.GetOrCreateTopic(
+      kAnnouncementTopic,
+      eprosima::fastdds::dds::TypeSupport(new msg::dds_::ServerAnnouncement_PubSubType()));
+  if (!announcement.ok()) return announcement.status();
+  t.request = *request, t.reply = *reply, t.announcement = *announcement;
+  return t;
+}
+
+// A content-filtered view of `topic` when `enabled` and Fast DDS accepts the
+// filter, else nullptr (the caller then reads `topic` and filters by header).
+inline eprosima::fastdds::dds::ContentFilteredTopic* OptionalFilter(
+    Node& node, bool enabled, const std::string& base_name, eprosima::fastdds::dds::Topic* topic,
+    const std::string& expression, const std::vector<std::string>& parameters) {
+  if (!enabled) return nullptr;
+  auto filtered = node.CreateFilteredTopic(base_name, topic, expression, parameters);
+  return filtered.ok() ? *filtered : nullptr;
 }
 
 inline std::string HandleToGuidString(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) {

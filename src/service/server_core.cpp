@@ -198,29 +198,20 @@ class ServerCoreImpl final : public ServerCore {
 Status ServerCoreImpl::Start() {
   VERTEBRA_RETURN_IF_ERROR(node_->ClaimServerName(ops_.service_name, options_.server_name));
   name_claimed_ = true;
-  auto request_topic = node_->GetOrCreateTopic(RequestTopicName(ops_.service_name), ops_.request_type);
-  if (!request_topic.ok()) return request_topic.status();
-  auto reply_topic = node_->GetOrCreateTopic(ReplyTopicName(ops_.service_name), ops_.response_type);
-  if (!reply_topic.ok()) return reply_topic.status();
-  auto announce_topic =
-      node_->GetOrCreateTopic(kAnnouncementTopic, dds::TypeSupport(new msg::dds_::ServerAnnouncement_PubSubType()));
-  if (!announce_topic.ok()) return announce_topic.status();
-
+  auto topics = GetServiceTopics(*node_, ops_);
+  if (!topics.ok()) return topics.status();
   // Only requests addressed to this instance reach the reader; with Fast DDS's
-  // writer-side filtering they are not even sent here.
-  Result<dds::ContentFilteredTopic*> filtered = Unavailable("request content filter off (ServerOptions)");
-  if (options_.content_filter) {
-    filtered = node_->CreateFilteredTopic(RequestTopicName(ops_.service_name) + "/" + options_.server_name,
-                                          *request_topic, "header.target_instance = %0", {SqlString(instance_)});
-  }
-  dds::TopicDescription* request_description = *request_topic;
-  if (filtered.ok()) {
-    request_filter_ = *filtered;
-    request_description = request_filter_;
-  }
-  reply_writer_ = node_->publisher()->create_datawriter(*reply_topic, ServiceReplyWriterQos(), &reply_listener_,
+  // writer-side filtering they are not even sent here. Without the filter
+  // (ServerOptions::content_filter, or Fast DDS refused it) HandleOne and
+  // TakeRequests drop the others by header.target_instance.
+  request_filter_ = OptionalFilter(*node_, options_.content_filter,
+                                   RequestTopicName(ops_.service_name) + "/" + options_.server_name, topics->request,
+                                   "header.target_instance = %0", {SqlString(instance_)});
+  dds::TopicDescription* request_description =
+      request_filter_ != nullptr ? static_cast<dds::TopicDescription*>(request_filter_) : topics->request;
+  reply_writer_ = node_->publisher()->create_datawriter(topics->reply, ServiceReplyWriterQos(), &reply_listener_,
                                                          dds::StatusMask::publication_matched());
-  announce_writer_ = node_->publisher()->create_datawriter(*announce_topic, AnnouncementWriterQos());
+  announce_writer_ = node_->publisher()->create_datawriter(topics->announcement, AnnouncementWriterQos());
   request_ = ops_.request_type.create_data();
   if (reply_writer_ == nullptr || announce_writer_ == nullptr || request_ == nullptr) {
     return Internal("could not create the reply or announcement writer of service '" + ops_.service_name + "'");
