@@ -3,15 +3,12 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <map>
 #include <mutex>
@@ -115,13 +112,6 @@ struct Job {
   double deadline_s = 0;
   bool running = false;  // guarded by Impl::mu_
 };
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
@@ -533,21 +523,18 @@ void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
     if (r.error_field().empty()) r.error_field("request");
   }
   if (result.problem) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::path dir = fs::temp_directory_path(ec) /
-                         ("vertebra-server-" + std::to_string(::getpid()) + "-" + std::to_string(next_id_++));
-    Status w = WritePlanOutputs(result, dir.string());
-    if (w.ok()) {
+    // The texts vertebra-solve writes (SerializePlanOutputs shares every
+    // serializer with WritePlanOutputs), straight into the reply.
+    Result<PlanOutputs> outputs = SerializePlanOutputs(result);
+    if (outputs.ok()) {
       r.has_plan(true);
-      r.plan_json(ReadFile((dir / "plan.json").string()));
-      r.report_json(ReadFile((dir / "report.json").string()));
-      r.trajectory_csv(ReadFile((dir / "trajectory.csv").string()));
+      r.plan_json(std::move(outputs->plan_json));
+      r.report_json(std::move(outputs->report_json));
+      r.trajectory_csv(std::move(outputs->trajectory_csv));
     } else {
       code = kPlanInternal;
-      message = "writing the outputs failed: " + w.message();
+      message = "serializing the outputs failed: " + outputs.status().message();
     }
-    fs::remove_all(dir, ec);
     r.outer_iterations(static_cast<uint32_t>(result.solve.outer_iterations));
     r.worst_violation(result.solve.violations.Worst());
   } else if (!result.report.is_null()) {

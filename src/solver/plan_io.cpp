@@ -277,26 +277,36 @@ json PlanToJson(const Trajectory& trajectory, const RobotModel& model, bool rigi
   return j;
 }
 
-Status WritePlanJson(const std::string& path, const Trajectory& trajectory, const RobotModel& model,
-                     bool rigid, const json& problem, const std::string& status) {
+Result<std::string> PlanJsonText(const Trajectory& trajectory, const RobotModel& model, bool rigid,
+                                 const json& problem, const std::string& status) {
   try {
     const json j = PlanToJson(trajectory, model, rigid, problem, status);
-    // What we write must be readable: run the reader's checks (NaN, sizes, ...).
+    // What we emit must be readable: run the reader's checks (NaN, sizes, ...).
     auto check = ParseNoThrow(j, &model, "plan.json");
-    if (!check.ok()) return check.status().WithContext("refusing to write " + path);
+    if (!check.ok()) return check.status();
     std::string text;
     try {
       text = j.dump(2);
     } catch (const json::exception& e) {
-      return InvalidArgument("refusing to write " + path + ": cannot serialize the plan: " + e.what());
+      return InvalidArgument(std::string("cannot serialize the plan: ") + e.what());
     }
     text += '\n';
-    return internal::WriteFileAtomically(path, text);
+    return text;
   } catch (const std::exception& e) {
-    return Internal(path + ": unexpected error while writing the plan: " + e.what());
+    return Internal(std::string("unexpected error while serializing the plan: ") + e.what());
   } catch (...) {
-    return Internal(path + ": unexpected error while writing the plan");
+    return Internal("unexpected error while serializing the plan");
   }
+}
+
+Status WritePlanJson(const std::string& path, const Trajectory& trajectory, const RobotModel& model,
+                     bool rigid, const json& problem, const std::string& status) {
+  Result<std::string> text = PlanJsonText(trajectory, model, rigid, problem, status);
+  if (!text.ok()) {
+    return text.status().code() == StatusCode::kInternal ? text.status().WithContext(path)
+                                                         : text.status().WithContext("refusing to write " + path);
+  }
+  return internal::WriteFileAtomically(path, *text);
 }
 
 Result<LoadedPlan> PlanFromJson(const json& plan, const RobotModel* model) {

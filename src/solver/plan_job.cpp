@@ -170,19 +170,45 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
   return job;
 }
 
+namespace {
+std::string ReportText(const PlanJobResult& job) { return job.report.dump(2) + "\n"; }
+std::vector<std::string> TorsoNames(const PlanningProblem& p) {
+  std::vector<std::string> names;
+  for (int j = 0; j < p.trajectory().num_torso_joints(); ++j) names.push_back(p.model().joint(j).name);
+  return names;
+}
+}  // namespace
+
 Status WritePlanOutputs(const PlanJobResult& job, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return InvalidArgument("--out: cannot create directory '" + dir + "': " + ec.message());
-  VERTEBRA_RETURN_IF_ERROR(internal::WriteFileAtomically(dir + "/report.json", job.report.dump(2) + "\n"));
+  VERTEBRA_RETURN_IF_ERROR(internal::WriteFileAtomically(dir + "/report.json", ReportText(job)));
   if (!job.problem) return Status::Ok();
   const PlanningProblem& p = *job.problem;
-  std::vector<std::string> torso_names;
-  for (int j = 0; j < p.trajectory().num_torso_joints(); ++j) torso_names.push_back(p.model().joint(j).name);
-  VERTEBRA_RETURN_IF_ERROR(WriteTrajectoryCsv(dir + "/trajectory.csv", p.trajectory(), torso_names,
+  VERTEBRA_RETURN_IF_ERROR(WriteTrajectoryCsv(dir + "/trajectory.csv", p.trajectory(), TorsoNames(p),
                                               p.config().output_rate));
   return WritePlanJson(dir + "/plan.json", p.trajectory(), p.model(), p.config().rigid, job.problem_json,
                        SolveStatusName(job.solve.status));
+}
+
+Result<PlanOutputs> SerializePlanOutputs(const PlanJobResult& job) {
+  PlanOutputs out;
+  try {
+    out.report_json = ReportText(job);
+  } catch (const std::exception& e) {
+    return Internal(std::string("report.json: cannot serialize the report: ") + e.what());
+  }
+  if (!job.problem) return out;
+  const PlanningProblem& p = *job.problem;
+  Result<std::string> csv = TrajectoryCsvText(p.trajectory(), TorsoNames(p), p.config().output_rate);
+  if (!csv.ok()) return csv.status();
+  out.trajectory_csv = std::move(csv).value();
+  Result<std::string> plan = PlanJsonText(p.trajectory(), p.model(), p.config().rigid, job.problem_json,
+                                          SolveStatusName(job.solve.status));
+  if (!plan.ok()) return plan.status().WithContext("plan.json");
+  out.plan_json = std::move(plan).value();
+  return out;
 }
 
 int RunSolveAndWrite(const ProblemConfig& config, const std::string& out_dir, std::ostream& log) {

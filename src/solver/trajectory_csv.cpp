@@ -99,6 +99,13 @@ std::vector<std::string> TrajectoryCsvHeader(const std::vector<std::string>& tor
 
 Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
                           const std::vector<std::string>& torso_joint_names, double rate_hz) {
+  Result<std::string> text = TrajectoryCsvText(trajectory, torso_joint_names, rate_hz);
+  if (!text.ok()) return text.status();
+  return internal::WriteFileAtomically(path, *text);
+}
+
+Result<std::string> TrajectoryCsvText(const Trajectory& trajectory,
+                                      const std::vector<std::string>& torso_joint_names, double rate_hz) {
   try {
     VERTEBRA_RETURN_IF_ERROR(CheckTorsoNames(torso_joint_names, trajectory.num_torso_joints()));
     const double T = trajectory.duration();
@@ -149,11 +156,11 @@ Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
       line += '\n';
       out += line;
     }
-    return internal::WriteFileAtomically(path, out);
+    return out;
   } catch (const std::exception& e) {
-    return Internal(path + ": unexpected error while writing the trajectory: " + e.what());
+    return Internal(std::string("trajectory.csv: unexpected error while sampling the trajectory: ") + e.what());
   } catch (...) {
-    return Internal(path + ": unexpected error while writing the trajectory");
+    return Internal("trajectory.csv: unexpected error while sampling the trajectory");
   }
 }
 

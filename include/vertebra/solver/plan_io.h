@@ -41,6 +41,13 @@ nlohmann::json PlanToJson(const Trajectory& trajectory, const RobotModel& model,
 Status WritePlanJson(const std::string& path, const Trajectory& trajectory, const RobotModel& model,
                      bool rigid, const nlohmann::json& problem, const std::string& status);
 
+// The text WritePlanJson writes (PlanToJson(...) after the reader's checks,
+// dumped with 2-space indent and a final newline), for callers that send the
+// plan rather than write it (the DDS service): equal to the file by
+// construction. Fails, naming the field, as WritePlanJson does.
+Result<std::string> PlanJsonText(const Trajectory& trajectory, const RobotModel& model, bool rigid,
+                                 const nlohmann::json& problem, const std::string& status);
+
 struct LoadedPlan {
   std::unique_ptr<Trajectory> trajectory;  // rebuilt with Trajectory::Create, parameters restored
   std::string robot_id;

@@ -49,6 +49,14 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
 // Writes trajectory.csv, plan.json and report.json into `dir` (created).
 Status WritePlanOutputs(const PlanJobResult& job, const std::string& dir);
 
+// The same three files as text, byte for byte what WritePlanOutputs writes
+// (both use TrajectoryCsvText, PlanJsonText and report.dump(2) + "\n").
+// plan_json and trajectory_csv are empty when the job has no problem.
+struct PlanOutputs {
+  std::string report_json, plan_json, trajectory_csv;
+};
+Result<PlanOutputs> SerializePlanOutputs(const PlanJobResult& job);
+
 // vertebra-solve's whole run: progress lines (one per outer iteration) and
 // messages go to `log`; returns the exit code.
 int RunSolveAndWrite(const ProblemConfig& config, const std::string& out_dir, std::ostream& log);

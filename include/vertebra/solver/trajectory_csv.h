@@ -25,6 +25,12 @@ std::vector<std::string> TrajectoryCsvHeader(const std::vector<std::string>& tor
 Status WriteTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
                           const std::vector<std::string>& torso_joint_names, double rate_hz);
 
+// The text of that file (WriteTrajectoryCsv writes exactly this string, so a
+// file and, e.g., a service reply built from the same arguments are equal by
+// construction). Same arguments and errors, which start with "trajectory.csv: ".
+Result<std::string> TrajectoryCsvText(const Trajectory& trajectory,
+                                      const std::vector<std::string>& torso_joint_names, double rate_hz);
+
 // A numeric CSV file: a header line of distinct names, then rows of finite numbers.
 struct CsvTable {
   std::string source;                     // path it was read from, for messages
