@@ -9,6 +9,7 @@
 // before its participant exists.
 #include "vertebra/idl/EchoTypeObject.h"
 #include "vertebra/idl/IkTypeObject.h"
+#include "vertebra/idl/JointTrajectoryTypeObject.h"
 #include "vertebra/idl/PlanTypeObject.h"
 #include "vertebra/idl/ServiceCommonTypeObject.h"
 
@@ -23,6 +24,7 @@ void RegisterAllTypeObjects() {
     registerEchoTypes();
     registerPlanTypes();
     registerIkTypes();
+    registerJointTrajectoryTypes();
   });
 }
 
