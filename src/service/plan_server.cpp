@@ -18,6 +18,7 @@
 
 #include "vertebra/model/robot_model.h"
 #include "vertebra/service/ik_service.h"
+#include "vertebra/service/joint_trajectory_service.h"
 #include "vertebra/service/plan_service.h"
 #include "vertebra/solver/plan_job.h"
 
@@ -150,6 +151,7 @@ class PlanServer::Impl {
   void OnPlan(const PlanService::Request& request, Responder<PlanService> responder);
   Status OnCancel(const CancelService::Request& request, CancelService::Response& response);
   Status OnIk(const IkService::Request& request, IkService::Response& response);
+  Status OnJointTrajectory(const JointTrajectoryService::Request& request, JointTrajectoryService::Response& response);
   void WorkerLoop();
   void WatchdogLoop();
   void RunJob(const std::shared_ptr<Job>& job);
@@ -173,6 +175,7 @@ class PlanServer::Impl {
   std::unique_ptr<ServiceServer<PlanService>> plan_server_;
   std::unique_ptr<ServiceServer<CancelService>> cancel_server_;
   std::unique_ptr<ServiceServer<IkService>> ik_server_;
+  std::unique_ptr<ServiceServer<JointTrajectoryService>> joint_trajectory_server_;
   std::map<std::string, std::shared_ptr<const RobotIk>> iks_;
   dds::DataWriter* progress_writer_ = nullptr;
   std::mutex progress_mu_;
@@ -238,6 +241,12 @@ Status PlanServer::Impl::Start() {
       node_, ik_options, [this](const IkService::Request& rq, IkService::Response& rs) { return OnIk(rq, rs); });
   if (!ik.ok()) return ik.status();
   ik_server_ = std::move(ik).value();
+  auto jt = ServiceServer<JointTrajectoryService>::Create(
+      node_, options, [this](const JointTrajectoryService::Request& rq, JointTrajectoryService::Response& rs) {
+        return OnJointTrajectory(rq, rs);
+      });
+  if (!jt.ok()) return jt.status();
+  joint_trajectory_server_ = std::move(jt).value();
   auto plan = ServiceServer<PlanService>::CreateAsync(
       node_, options, [this](const PlanService::Request& rq, Responder<PlanService> r) { OnPlan(rq, std::move(r)); });
   if (!plan.ok()) return plan.status();
@@ -422,6 +431,45 @@ Status PlanServer::Impl::OnIk(const IkService::Request& request, IkService::Resp
   return s;
 }
 
+// Whole-plan conversions run inline on the joint-trajectory server's own
+// dispatch thread, one at a time in arrival order, not on the plan worker
+// pool: a conversion costs microseconds per sample (tens of milliseconds for
+// a typical plan at 1 kHz, about a second at the reply-size limit), so it
+// neither waits behind minutes-long solves nor takes a solver worker, and it
+// needs no queue, deadline or cancel. One log line per request.
+Status PlanServer::Impl::OnJointTrajectory(const JointTrajectoryService::Request& request,
+                                           JointTrajectoryService::Response& response) {
+  const auto received = Clock::now();
+  bool accepting;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++stats_.joint_trajectories;
+    accepting = accepting_;
+  }
+  Status s;
+  std::string robot;
+  if (!accepting) {
+    response.code(kPlanBusy);
+    response.message("server '" + config_.name + "' is shutting down");
+    s = Unavailable(response.message());
+  } else {
+    s = ConvertJointTrajectoryRequest(models_, request, &response, &robot);
+  }
+  response.convert_time_s(Seconds(Clock::now() - received));
+  if (response.code() == kPlanBadRequest) {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++stats_.bad_requests;
+  }
+  const size_t samples = response.t().size(), joints = response.joint_names().size();
+  LogLine("request " + request.header().client_id() + " kind=joint_trajectory status=" +
+          std::to_string(response.code()) + " (" + PlanCodeName(response.code()) + ") time=" +
+          Fixed(response.convert_time_s()) + "s robot=" + (robot.empty() ? "-" : robot) +
+          " samples=" + std::to_string(samples) + " joints=" + std::to_string(joints) +
+          " plan_bytes=" + std::to_string(request.plan_json().size()) +
+          (response.message().empty() ? "" : ": " + response.message()));
+  return s;
+}
+
 void PlanServer::Impl::WatchdogLoop() {
   std::unique_lock<std::mutex> lock(mu_);
   while (!stop_watchdog_) {
@@ -595,6 +643,7 @@ void PlanServer::Impl::Shutdown() {
   plan_server_.reset();
   cancel_server_.reset();
   ik_server_.reset();
+  joint_trajectory_server_.reset();
   {
     std::lock_guard<std::mutex> lock(progress_mu_);
     if (progress_writer_ != nullptr) node_->publisher()->delete_datawriter(progress_writer_);

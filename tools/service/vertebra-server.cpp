@@ -1,5 +1,6 @@
-// vertebra-server: serves vertebra/plan and vertebra/cancel (and publishes
-// rt/vertebra/plan_progress) on one DDS domain until SIGINT/SIGTERM.
+// vertebra-server: serves vertebra/plan, vertebra/cancel, vertebra/ik and
+// vertebra/joint_trajectory (and publishes rt/vertebra/plan_progress) on one
+// DDS domain until SIGINT/SIGTERM.
 //
 //   vertebra-server --config config/server.yaml [--domain N] [--name NAME] [--workers N] [--queue N]
 //       [--security DIR --identity NAME]   (DDS Security; DIR from tools/make-test-certs.sh)
@@ -33,7 +34,8 @@ std::string Timestamp() {
 int main(int argc, char** argv) {
   using namespace vertebra;
   using namespace vertebra::service;
-  CLI::App app{"Serve the Vertebra motion planner over DDS (vertebra/plan, vertebra/cancel)"};
+  CLI::App app{"Serve the Vertebra motion planner over DDS (vertebra/plan, vertebra/cancel, vertebra/ik, "
+               "vertebra/joint_trajectory)"};
   std::string config_file;
   int domain = -1, workers = -1, queue = -1, threads = -1;
   std::string name, profile_name, profiles, security_dir, identity;
@@ -122,6 +124,7 @@ int main(int argc, char** argv) {
   server->reset();
   log("stopped: received=" + std::to_string(s.received) + " bad=" + std::to_string(s.bad_requests) +
       " busy=" + std::to_string(s.busy) + " solved=" + std::to_string(s.solved) +
-      " cancelled=" + std::to_string(s.cancelled) + " deadlines=" + std::to_string(s.deadlines));
+      " cancelled=" + std::to_string(s.cancelled) + " deadlines=" + std::to_string(s.deadlines) +
+      " joint_trajectories=" + std::to_string(s.joint_trajectories));
   return 0;
 }

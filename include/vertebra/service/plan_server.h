@@ -1,5 +1,6 @@
-// PlanServer: serves vertebra/plan and vertebra/cancel on a Node and
-// publishes rt/vertebra/plan_progress (used by tools/service/vertebra-server).
+// PlanServer: serves vertebra/plan, vertebra/cancel, vertebra/ik and
+// vertebra/joint_trajectory on a Node and publishes rt/vertebra/plan_progress
+// (used by tools/service/vertebra-server).
 //
 // Threads and flow:
 //  - the Plan ServiceServer's dispatch thread validates each request
@@ -15,6 +16,13 @@
 //    whose deadline passed (code 4, no plan).
 //  - the Cancel ServiceServer (synchronous) removes a queued request
 //    (answered code 6) or sets a running one's cancel flag.
+//  - the IK and JointTrajectory ServiceServers (synchronous) answer on their
+//    own dispatch threads, never queued behind plans: a single IK query takes
+//    microseconds; a whole-plan conversion (ConvertJointTrajectoryRequest,
+//    joint_trajectory_service.h) about 10 us per output sample, i.e. tens of
+//    milliseconds for a typical plan at 1 kHz and under a second at the
+//    reply-size limit. Conversions run one at a time in arrival order and need
+//    no queue, deadline or cancel; one log line each.
 // Shutdown() stops accepting, cancels everything, waits for every reply.
 #pragma once
 
@@ -49,7 +57,9 @@ struct PlanServerConfig {
 };
 
 struct PlanServerStats {
-  uint64_t received = 0, bad_requests = 0, busy = 0, solved = 0, cancelled = 0, deadlines = 0;
+  uint64_t received = 0, bad_requests = 0, busy = 0, solved = 0, cancelled = 0, deadlines = 0;  // plans
+  // (bad_requests also counts joint-trajectory requests answered with code 2)
+  uint64_t joint_trajectories = 0;  // vertebra/joint_trajectory requests received
 };
 
 class PlanServer {
