@@ -41,6 +41,23 @@ Status WritePlanReply(const PlanReply& reply, const std::string& dir) {
   return Status::Ok();
 }
 
+Status WriteJointTrajectoryReply(const JointTrajectoryService::Response& reply, const std::string& joints_csv_path,
+                                 const std::string& summary_path, const std::string& source) {
+  auto jt = JointTrajectoryFromResponse(reply);
+  if (!jt.ok()) return jt.status();
+  // As vertebra-ik: the two client-side paths, then joints.csv, then the summary.
+  jt->summary["source"] = source.empty() ? "vertebra-server:" + reply.header().server_name() : source;
+  jt->summary["joints_csv"] = joints_csv_path;
+  Status s = WriteJointsCsv(joints_csv_path, *jt);
+  if (!s.ok()) return s;
+  std::ofstream os(summary_path);
+  if (!os) return NotFound(summary_path + ": cannot open for writing");
+  os << jt->summary.dump(2) << "\n";
+  os.close();
+  if (!os) return Internal(summary_path + ": write failed");
+  return Status::Ok();
+}
+
 class VertebraClient::Impl {
  public:
   struct ProgressListener final : dds::DataReaderListener {
@@ -75,12 +92,14 @@ class VertebraClient::Impl {
     plan_.reset();
     cancel_.reset();
     ik_.reset();
+    joint_trajectory_.reset();
   }
 
   std::shared_ptr<Node> node_;
   std::unique_ptr<ServiceClient<PlanService>> plan_;
   std::unique_ptr<ServiceClient<CancelService>> cancel_;
   std::unique_ptr<ServiceClient<IkService>> ik_;
+  std::unique_ptr<ServiceClient<JointTrajectoryService>> joint_trajectory_;
   ProgressListener listener_;
   dds::DataReader* progress_reader_ = nullptr;
   dds::ContentFilteredTopic* progress_filter_ = nullptr;
@@ -112,6 +131,14 @@ Result<std::unique_ptr<VertebraClient>> VertebraClient::Create(std::shared_ptr<N
   auto ik = ServiceClient<IkService>::Create(node, ik_co);
   if (!ik.ok()) return ik.status();
   impl->ik_ = std::move(ik).value();
+  ClientOptions jt_co = co;
+  // Replies carry ~10^6 doubles, and Fast DDS 2.9's DDS-SQL filter would turn
+  // each sequence element into a DynamicData (seconds and gigabytes per reply,
+  // minutes to free at exit): dropped by header.client_id instead (OnReplies).
+  jt_co.content_filter = false;
+  auto jt = ServiceClient<JointTrajectoryService>::Create(node, jt_co);
+  if (!jt.ok()) return jt.status();
+  impl->joint_trajectory_ = std::move(jt).value();
   return std::unique_ptr<VertebraClient>(new VertebraClient(std::move(impl)));
 }
 
@@ -237,6 +264,24 @@ std::future<Result<IkService::Response>> VertebraClient::Ik(IkService::Request r
     }
     promise->set_value(std::move(result));
   });
+  return future;
+}
+
+std::future<Result<JointTrajectoryService::Response>> VertebraClient::JointTrajectory(
+    JointTrajectoryService::Request request, const std::string& target, std::chrono::milliseconds timeout) {
+  CallOptions call;
+  call.target = target;
+  call.timeout = timeout;
+  auto promise = std::make_shared<std::promise<Result<JointTrajectoryService::Response>>>();
+  auto future = promise->get_future();
+  impl_->joint_trajectory_->CallAsync(
+      std::move(request), call, [promise](Result<JointTrajectoryService::Response> result) {
+        if (result.ok() && result->header().status() != 0 && result->code() == 0) {
+          result->code(kPlanInternal);  // the server core answered for the handler
+          result->message(result->header().error());
+        }
+        promise->set_value(std::move(result));
+      });
   return future;
 }
 

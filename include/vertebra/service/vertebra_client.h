@@ -8,6 +8,11 @@
 //   Result<PlanReply> r = f.get();   // !ok(): no server (kUnavailable) or no reply in time (kDeadlineExceeded)
 //   if (r.ok() && r->code == kPlanOk) WritePlanReply(*r, "out/");
 //
+// Whole-plan IK (the service form of `vertebra-ik --plan`):
+//   auto r = (*client)->JointTrajectory(MakeJointTrajectoryRequest(plan_json_text)).get();
+//   if (r.ok() && (r->code() == 0 || r->code() == 3))
+//     WriteJointTrajectoryReply(*r, "out/joints.csv", "out/joints.summary.json", "out/plan.json");
+//
 // Every call is asynchronous and thread-safe; its future is always satisfied
 // (at the latest at its timeout). Plan calls with target "any" go to the next
 // live server round-robin, so a client spreads its requests over all servers.
@@ -21,6 +26,7 @@
 #include <vector>
 
 #include "vertebra/service/ik_service.h"
+#include "vertebra/service/joint_trajectory_service.h"
 #include "vertebra/service/plan_service.h"
 
 namespace vertebra::service {
@@ -39,6 +45,16 @@ struct PlanReply {
 
 // Writes report.json and, when the reply has a plan, plan.json and trajectory.csv into `dir` (created).
 Status WritePlanReply(const PlanReply& reply, const std::string& dir);
+
+// Writes joints.csv and the summary JSON of a code 0 / 3 joint-trajectory
+// reply byte for byte as `vertebra-ik --plan <source> --out <joints_csv_path>
+// --summary <summary_path>` writes them: the JointTrajectory rebuilt from the
+// reply (JointTrajectoryFromResponse) through WriteJointsCsv, and the summary
+// with "source" = `source` (vertebra-ik's --plan argument; empty:
+// "vertebra-server:<server name>") and "joints_csv" = `joints_csv_path`,
+// dumped with 2-space indent and a final newline. Errors name the path.
+Status WriteJointTrajectoryReply(const JointTrajectoryService::Response& reply, const std::string& joints_csv_path,
+                                 const std::string& summary_path, const std::string& source = "");
 
 struct CancelReply {
   bool found = false;             // some server had the request queued or running
@@ -81,6 +97,15 @@ class VertebraClient {
   // or kUnavailable / kDeadlineExceeded.
   std::future<Result<IkService::Response>> Ik(IkService::Request request, const std::string& target = kAnyServer,
                                               std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
+
+  // Converts a whole plan to a joint trajectory (see joint_trajectory_service.h).
+  // Ok with the reply (check reply.code(): 0 converted, every foot reached; 2 bad
+  // request naming error_field(); 3 converted, some foot unreachable or held at a
+  // joint limit at some sample; 1 internal; 5 busy), or kUnavailable (no server
+  // within the discovery timeout) / kDeadlineExceeded (no reply within `timeout`).
+  std::future<Result<JointTrajectoryService::Response>> JointTrajectory(
+      JointTrajectoryService::Request request, const std::string& target = kAnyServer,
+      std::chrono::milliseconds timeout = std::chrono::milliseconds(60000));
 
   // Progress of this client's requests (callback on a DDS thread: keep it short, no blocking).
   using ProgressCallback = std::function<void(const PlanProgress&)>;
