@@ -3,8 +3,14 @@
 //   vertebra-client [--domain N] plan --gait bound --distance 2.5 --duration 3 --out DIR
 //       [--config problem.yaml] [--robot ID] [--terrain NAME] [--rigid] [--max-time S] [--rate HZ]
 //       [--deadline S] [--target NAME|any] [--timeout S] [--request-id ID] [--threads N] [--progress]
+//   vertebra-client [--domain N] ik --plan DIR/plan.json [--rate 1000] [--out joints.csv] [--summary S] [--robot ID]
+//       [--collocation-dt S] [--sigma-min X] [--condition-max X] [--no-model-accuracy] [--quiet] [--timeout S]
+//       (whole plan, served by vertebra/joint_trajectory: writes the same joints.csv and summary JSON as
+//       `vertebra-ik --plan DIR/plan.json ...` and prints the summary)
 //   vertebra-client [--domain N] ik [--robot ID] [--base X,Y,Z] [--euler R,P,Y] [--torso Q...] [--feet 12 numbers]
-//       (default feet: the nominal stance under the base; prints the joint vector as JSON)
+//   vertebra-client [--domain N] ik [--robot ID] --base-pose x,y,z,roll,pitch,yaw [--torso q1,..] [--foot LF=x,y,z ...]
+//       (one query, served by vertebra/ik; vertebra-ik's flags are accepted too; feet not given: the
+//       nominal stance under the base; prints the joint vector as JSON)
 //   vertebra-client [--domain N] bench-ik [--requests 10000] [--robot ID]   (round-trip latency)
 //   vertebra-client [--domain N] cancel --id ID [--client-id CLIENT]
 //   vertebra-client [--domain N] servers
@@ -15,17 +21,25 @@
 // `plan` takes the problem flags of vertebra-solve and writes the same files
 // (trajectory.csv, plan.json, report.json) to --out.
 // Exit codes: 0 success; 2 bad request (the server's error names the field);
-// 3 infeasible; 4 time budget or deadline reached (best iterate written when
-// there is one); 5 server busy; 6 cancelled; 7 no server discovered;
-// 8 no reply within --timeout; 1 internal error.
+// 3 infeasible (plan), or some foot not reached (ik: at some sample of the
+// plan, or in the single query, a foot was unreachable or held at a joint
+// limit; for --plan the files are still written — vertebra-ik exits 0 there
+// and reports the same counts in the summary's "ik"); 4 time budget or
+// deadline reached (best iterate written when there is one); 5 server busy;
+// 6 cancelled; 7 no server discovered; 8 no reply within --timeout;
+// 1 internal error. (ik never exits 4 or 6: conversions have no deadline and
+// no cancel.)
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -106,10 +120,42 @@ int ExitForStatus(const Status& s) {
   return 1;
 }
 
-// An IK request from flags; feet default to the nominal stance under the base.
+// vertebra-ik's --foot NAME=x,y,z flags as foot index -> world position [m].
+Result<std::map<int, Vec3>> ParseFootFlags(const std::vector<std::string>& flags) {
+  std::map<int, Vec3> out;
+  for (const std::string& f : flags) {
+    const size_t eq = f.find('=');
+    if (eq == std::string::npos) return InvalidArgument("--foot: expected NAME=x,y,z, got '" + f + "'");
+    const std::string name = f.substr(0, eq);
+    int foot = -1;
+    for (int i = 0; i < kNumFeet; ++i)
+      if (name == FootName(i)) foot = i;
+    if (foot < 0) return InvalidArgument("--foot: unknown foot '" + name + "' (LF, RF, LH or RH)");
+    if (out.count(foot)) return InvalidArgument("--foot: foot '" + name + "' given twice");
+    std::vector<double> p;
+    std::stringstream ss(f.substr(eq + 1));
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      char* end = nullptr;
+      const double v = std::strtod(item.c_str(), &end);
+      if (item.empty() || end == item.c_str() || *end != '\0')
+        return InvalidArgument("--foot " + name + ": '" + item + "' is not a number");
+      if (!std::isfinite(v)) return InvalidArgument("--foot " + name + ": '" + item + "' is not finite");
+      p.push_back(v);
+    }
+    if (p.size() != 3)
+      return InvalidArgument("--foot " + name + ": expected 3 numbers, got " + std::to_string(p.size()));
+    out[foot] = Vec3(p[0], p[1], p[2]);
+  }
+  return out;
+}
+
+// An IK request from flags; feet default to the nominal stance under the base,
+// then `foot_overrides` (vertebra-ik's --foot) replace single feet.
 Result<IkService::Request> MakeIkRequest(const std::string& robot, const std::vector<double>& base,
                                          const std::vector<double>& euler, const std::vector<double>& torso,
-                                         const std::vector<double>& feet) {
+                                         const std::vector<double>& feet,
+                                         const std::map<int, Vec3>& foot_overrides = {}) {
   IkService::Request r;
   r.robot(robot);
   if (base.size() != 3 || euler.size() != 3) return InvalidArgument("--base and --euler take 3 numbers each");
@@ -133,12 +179,97 @@ Result<IkService::Request> MakeIkRequest(const std::string& robot, const std::ve
     }
   }
   if (f.size() != 3 * kNumFeet) return InvalidArgument("--feet takes 12 numbers (LF RF LH RH, x y z each)");
+  for (const auto& [k, p] : foot_overrides) {
+    f[3 * k] = p.x(), f[3 * k + 1] = p.y(), f[3 * k + 2] = p.z();
+  }
   for (int k = 0; k < kNumFeet; ++k) {
     msg::dds_::Vec3_ p;
     p.x(f[3 * k]), p.y(f[3 * k + 1]), p.z(f[3 * k + 2]);
     r.feet().push_back(p);
   }
   return r;
+}
+
+// vertebra-ik's default summary path: <out stem>.summary.json next to --out.
+std::string DefaultSummaryPath(const std::string& out) {
+  std::filesystem::path p(out);
+  return (p.parent_path() / (p.stem().string() + ".summary.json")).string();
+}
+
+struct WholePlanFlags {
+  std::string plan, out, summary;
+  double rate = kDefaultJointTrajectoryRateHz, collocation_dt = 0, sigma_min = 0, condition_max = 0;
+  bool no_model_accuracy = false, quiet = false;
+  double timeout_s = 60;
+};
+
+// `ik --plan`: the plan converted by a server; files as vertebra-ik writes them.
+int WholePlan(VertebraClient& c, const CLI::App& ik, const WholePlanFlags& w, const std::string& robot,
+              const std::string& target) {
+  for (auto [name, v] : {std::pair<const char*, double>{"--rate", w.rate},
+                         {"--collocation-dt", w.collocation_dt},
+                         {"--sigma-min", w.sigma_min},
+                         {"--condition-max", w.condition_max}}) {
+    if (ik.count(name) && !(std::isfinite(v) && v > 0.0)) {
+      std::cerr << "vertebra-client: " << name << ": must be a finite number > 0\n";
+      return 2;
+    }
+  }
+  if (!(std::isfinite(w.timeout_s) && w.timeout_s > 0 && w.timeout_s < 86400)) {
+    std::cerr << "vertebra-client: --timeout: must be in (0, 86400) s\n";
+    return 2;
+  }
+  std::ifstream in(w.plan, std::ios::binary);
+  if (!in) {
+    std::cerr << "vertebra-client: --plan: " << w.plan << ": cannot open the plan file\n";
+    return 2;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    std::cerr << "vertebra-client: --plan: " << w.plan << ": read failed\n";
+    return 2;
+  }
+  JointTrajectoryService::Request request = MakeJointTrajectoryRequest(text.str(), w.rate);
+  if (ik.count("--robot")) request.robot(robot);
+  if (ik.count("--collocation-dt")) request.collocation_dt(w.collocation_dt);
+  if (ik.count("--sigma-min")) request.sigma_min(w.sigma_min);
+  if (ik.count("--condition-max")) request.condition_max(w.condition_max);
+  request.model_accuracy(!w.no_model_accuracy);
+  const std::string out =
+      w.out.empty() ? (std::filesystem::path(w.plan).parent_path() / "joints.csv").string() : w.out;
+  const std::string summary = w.summary.empty() ? DefaultSummaryPath(out) : w.summary;
+
+  auto reply = c.JointTrajectory(std::move(request), target,
+                                 std::chrono::milliseconds(static_cast<int64_t>(w.timeout_s * 1000))).get();
+  if (!reply.ok()) return ExitForStatus(reply.status());
+  const JointTrajectoryService::Response& r = *reply;
+  const std::string server = r.header().server_name();
+  if (r.code() == kPlanBadRequest) {
+    std::cerr << "vertebra-client: server '" << server << "' rejected the request: " << r.message() << "\n";
+    return 2;
+  }
+  if (r.code() != kPlanOk && r.code() != kPlanInfeasible) {
+    std::cerr << "vertebra-client: server '" << server << "': " << PlanCodeName(r.code()) << ": " << r.message()
+              << "\n";
+    return r.code() == kPlanBusy ? kPlanBusy : 1;
+  }
+  Status s = WriteJointTrajectoryReply(r, out, summary, w.plan);
+  if (!s.ok()) {
+    const bool bad_reply = s.message().rfind("reply field", 0) == 0;
+    std::cerr << "vertebra-client: "
+              << (bad_reply ? "server '" + server + "': malformed " : s.message().rfind(out, 0) == 0 ? "--out: " : "--summary: ")
+              << s.message() << "\n";
+    return bad_reply ? 1 : 2;
+  }
+  if (!w.quiet) {
+    std::ifstream written(summary, std::ios::binary);
+    std::cout << written.rdbuf();
+  }
+  std::cerr << "vertebra-client: server '" << server << "': " << (r.code() == kPlanOk ? "success" : "foot not reached")
+            << ": " << r.message() << " (server time " << r.convert_time_s() << " s); wrote " << out << ", "
+            << summary << "\n";
+  return r.code();
 }
 
 double Percentile(std::vector<double> v, double p) {
@@ -181,14 +312,35 @@ int main(int argc, char** argv) {
   plan->add_flag("--progress", progress, "print the server's progress (one line per outer iteration)");
 
   std::string ik_robot = "spot_articulated";
-  std::vector<double> ik_base = {0.0, 0.0, 0.509}, ik_euler = {0.0, 0.0, 0.0}, ik_torso, ik_feet;
-  CLI::App* ik = app.add_subcommand("ik", "one whole-robot IK query; prints the joint vector (JSON)");
-  ik->add_option("--robot", ik_robot, "robot id the server has loaded");
+  std::vector<double> ik_base = {0.0, 0.0, 0.509}, ik_euler = {0.0, 0.0, 0.0}, ik_torso, ik_feet, ik_base_pose;
+  std::vector<std::string> ik_foot;
+  WholePlanFlags whole;
+  CLI::App* ik = app.add_subcommand(
+      "ik", "whole plan (--plan: joints.csv + summary as vertebra-ik writes them) or one whole-robot IK query "
+            "(prints the joint vector as JSON)");
+  ik->add_option("--robot", ik_robot,
+                 "robot id the server has loaded (single query default spot_articulated; --plan: the plan's)");
+  ik->add_option("--plan", whole.plan, "whole plan: plan.json written by vertebra-solve (or vertebra-client plan)");
+  ik->add_option("--rate", whole.rate, "--plan: output rate [Hz] (default 1000)");
+  ik->add_option("--out", whole.out, "--plan: joints.csv path (default: next to the plan)");
+  ik->add_option("--summary", whole.summary, "--plan: summary JSON path (default: <out stem>.summary.json)");
+  ik->add_option("--collocation-dt", whole.collocation_dt,
+                 "--plan: dynamics collocation spacing [s] (default: the plan's, else 0.1)");
+  ik->add_option("--sigma-min", whole.sigma_min, "--plan: near-singular below this sigma_min [m/rad] (default 0.04)");
+  ik->add_option("--condition-max", whole.condition_max,
+                 "--plan: near-singular above this condition number (default 100)");
+  ik->add_flag("--no-model-accuracy", whole.no_model_accuracy, "--plan: skip the CD / TRBD base-acceleration check");
+  ik->add_flag("--quiet", whole.quiet, "--plan: do not print the summary");
+  ik->add_option("--timeout", whole.timeout_s, "--plan: give up waiting for the reply after [s] (default 60)");
   ik->add_option("--base", ik_base, "base position r_IB x y z [m]")->expected(3)->delimiter(',');
   ik->add_option("--euler", ik_euler, "base orientation roll pitch yaw [rad]")->expected(3)->delimiter(',');
+  ik->add_option("--base-pose", ik_base_pose, "as vertebra-ik: base x,y,z [m],roll,pitch,yaw [rad]")
+      ->expected(6)
+      ->delimiter(',');
   ik->add_option("--torso", ik_torso, "torso joint positions [rad] (default nominal)")->delimiter(',');
   ik->add_option("--feet", ik_feet, "12 world foot positions LF RF LH RH [m] (default nominal stance)")
       ->delimiter(',');
+  ik->add_option("--foot", ik_foot, "as vertebra-ik: NAME=x,y,z world foot position [m] (repeat; others nominal)");
   ik->add_option("--target", target, "server name or 'any'");
   int bench_ik_requests = 10000;
   CLI::App* bench_ik = app.add_subcommand("bench-ik", "IK round-trip latency over N sequential requests");
@@ -288,8 +440,41 @@ int main(int argc, char** argv) {
       return r.code;
     }
 
+    if (ik->parsed() && !whole.plan.empty()) {
+      for (const char* single : {"--base", "--euler", "--base-pose", "--torso", "--feet", "--foot"}) {
+        if (ik->count(single)) {
+          std::cerr << "vertebra-client: " << single
+                    << ": a single-query flag; give either --plan or a single query\n";
+          return 2;
+        }
+      }
+      return WholePlan(c, *ik, whole, ik_robot, target);
+    }
+    if (ik->parsed()) {
+      for (const char* whole_only : {"--rate", "--out", "--summary", "--collocation-dt", "--sigma-min",
+                                     "--condition-max", "--no-model-accuracy", "--quiet", "--timeout"}) {
+        if (ik->count(whole_only)) {
+          std::cerr << "vertebra-client: " << whole_only << ": needs --plan\n";
+          return 2;
+        }
+      }
+      if (ik->count("--base-pose")) {
+        if (ik->count("--base") || ik->count("--euler")) {
+          std::cerr << "vertebra-client: --base-pose: give either --base-pose or --base/--euler\n";
+          return 2;
+        }
+        ik_base.assign(ik_base_pose.begin(), ik_base_pose.begin() + 3);
+        ik_euler.assign(ik_base_pose.begin() + 3, ik_base_pose.end());
+      }
+      if (ik->count("--foot") && ik->count("--feet")) {
+        std::cerr << "vertebra-client: --foot: give either --foot NAME=x,y,z or --feet (12 numbers)\n";
+        return 2;
+      }
+    }
     if (ik->parsed() || bench_ik->parsed()) {
-      auto request = MakeIkRequest(ik_robot, ik_base, ik_euler, ik_torso, ik_feet);
+      auto overrides = ParseFootFlags(ik_foot);
+      if (!overrides.ok()) return ExitForStatus(overrides.status());
+      auto request = MakeIkRequest(ik_robot, ik_base, ik_euler, ik_torso, ik_feet, *overrides);
       if (!request.ok()) return ExitForStatus(request.status());
       if (ik->parsed()) {
         auto r = c.Ik(*request, target, options.discovery_timeout + std::chrono::seconds(5)).get();
