@@ -41,14 +41,16 @@ if(TARGET vertebra_model_tests AND orocos_kdl_FOUND AND KDL_PARSER_LIBRARY AND K
 endif()
 
 # Service tests talk to real Fast DDS participants in other processes
-# (vertebra-echo-server), on loopback only, with a domain id from the PID.
+# (vertebra-echo-server, vertebra-server, vertebra-client), on loopback only,
+# with a domain id from the PID; vertebra-ik is the reference for whole-plan IK.
 if(TARGET vertebra_service_tests)
   target_link_libraries(vertebra_service_tests PRIVATE vertebra_service)
   target_compile_definitions(vertebra_service_tests PRIVATE
     VERTEBRA_ECHO_SERVER_EXE="$<TARGET_FILE:vertebra-echo-server>"
     VERTEBRA_SERVER_EXE="$<TARGET_FILE:vertebra-server>"
-    VERTEBRA_CLIENT_EXE="$<TARGET_FILE:vertebra-client>")
-  add_dependencies(vertebra_service_tests vertebra-echo-server vertebra-server vertebra-client)
+    VERTEBRA_CLIENT_EXE="$<TARGET_FILE:vertebra-client>"
+    VERTEBRA_IK_EXE="$<TARGET_FILE:vertebra-ik>")
+  add_dependencies(vertebra_service_tests vertebra-echo-server vertebra-server vertebra-client vertebra-ik)
 endif()
 
 # Command-line tests (exit codes, messages) are shell scripts under test/cli.
