@@ -191,6 +191,10 @@ Rejection Convert(const std::map<std::string, RobotModelPtr>& robots, const Join
 
 }  // namespace
 
+const char* JointTrajectoryCodeName(int32_t code) {
+  return code == kPlanInfeasible ? "foot_not_reached" : PlanCodeName(code);
+}
+
 JointTrajectoryService::Request MakeJointTrajectoryRequest(std::string plan_json, double rate_hz) {
   JointTrajectoryService::Request r;
   r.plan_json(std::move(plan_json));

@@ -462,7 +462,7 @@ Status PlanServer::Impl::OnJointTrajectory(const JointTrajectoryService::Request
   }
   const size_t samples = response.t().size(), joints = response.joint_names().size();
   LogLine("request " + request.header().client_id() + " kind=joint_trajectory status=" +
-          std::to_string(response.code()) + " (" + PlanCodeName(response.code()) + ") time=" +
+          std::to_string(response.code()) + " (" + JointTrajectoryCodeName(response.code()) + ") time=" +
           Fixed(response.convert_time_s()) + "s robot=" + (robot.empty() ? "-" : robot) +
           " samples=" + std::to_string(samples) + " joints=" + std::to_string(joints) +
           " plan_bytes=" + std::to_string(request.plan_json().size()) +

@@ -250,25 +250,26 @@ int WholePlan(VertebraClient& c, const CLI::App& ik, const WholePlanFlags& w, co
     return 2;
   }
   if (r.code() != kPlanOk && r.code() != kPlanInfeasible) {
-    std::cerr << "vertebra-client: server '" << server << "': " << PlanCodeName(r.code()) << ": " << r.message()
-              << "\n";
+    std::cerr << "vertebra-client: server '" << server << "': " << JointTrajectoryCodeName(r.code()) << ": "
+              << r.message() << "\n";
     return r.code() == kPlanBusy ? kPlanBusy : 1;
   }
   Status s = WriteJointTrajectoryReply(r, out, summary, w.plan);
   if (!s.ok()) {
+    // A reply whose sizes do not add up is the server's fault (1); a path we cannot write is ours (2).
     const bool bad_reply = s.message().rfind("reply field", 0) == 0;
-    std::cerr << "vertebra-client: "
-              << (bad_reply ? "server '" + server + "': malformed " : s.message().rfind(out, 0) == 0 ? "--out: " : "--summary: ")
-              << s.message() << "\n";
+    std::string label = s.message().rfind(out, 0) == 0 ? "--out: " : "--summary: ";
+    if (bad_reply) label = "server '" + server + "': malformed ";
+    std::cerr << "vertebra-client: " << label << s.message() << "\n";
     return bad_reply ? 1 : 2;
   }
   if (!w.quiet) {
     std::ifstream written(summary, std::ios::binary);
     std::cout << written.rdbuf();
   }
-  std::cerr << "vertebra-client: server '" << server << "': " << (r.code() == kPlanOk ? "success" : "foot not reached")
-            << ": " << r.message() << " (server time " << r.convert_time_s() << " s); wrote " << out << ", "
-            << summary << "\n";
+  std::cerr << "vertebra-client: server '" << server << "': " << JointTrajectoryCodeName(r.code()) << ": "
+            << r.message() << " (server time " << r.convert_time_s() << " s); wrote " << out << ", " << summary
+            << "\n";
   return r.code();
 }
 

@@ -28,6 +28,12 @@ struct JointTrajectoryService {
   static constexpr const char* kName = "vertebra/joint_trajectory";
 };
 
+// JointTrajectory_Response_.code uses the PlanCode values (plan_service.h):
+// 0 ok, 1 internal, 2 bad request, 3 converted but some foot not reached at
+// some sample (unreachable or held at a joint limit), 5 busy (shutting down).
+// "success", "internal_error", "bad_request", "foot_not_reached", "busy".
+const char* JointTrajectoryCodeName(int32_t code);
+
 // Defaults a 0 in the request selects (vertebra-ik's defaults).
 inline constexpr double kDefaultJointTrajectoryRateHz = 1000.0;   // [Hz]
 inline constexpr double kDefaultCollocationDt = 0.1;              // [s] when the plan names none
