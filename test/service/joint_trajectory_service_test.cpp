@@ -210,6 +210,41 @@ TEST_F(JointTrajectoryServiceTest, RoundTripWritesTheFilesVertebraIkWrites) {
   EXPECT_TRUE(server->running());
 }
 
+// A plan whose LF foot is 2 m away from where the body can reach: converted
+// (code 3, data and summary present, header status ok), vertebra-client exits
+// 3 and writes the files vertebra-ik writes (vertebra-ik itself exits 0 and
+// reports the counts in summary.ik).
+TEST_F(JointTrajectoryServiceTest, UnreachableFootIsCodeThreeWithTheFilesWritten) {
+  auto server = StartServer("jtfar");
+  const std::string d = Dir("far");
+  const std::string plan = d + "/plan.json", csv = d + "/joints.csv", summary = d + "/joints.summary.json";
+  {
+    auto j = nlohmann::json::parse(ReadFile(PlanPath()));
+    for (auto& block : j["feet"][0]["position_blocks"])
+      for (auto& v : block) v = v.get<double>() + 2.0;
+    std::ofstream(plan) << j.dump(2) << "\n";
+  }
+  std::string out;
+  ASSERT_EQ(RunCommand({VERTEBRA_IK_EXE, "--plan", plan, "--rate", "200", "--quiet"}, &out), 0) << out;
+  const std::string ik_csv = ReadFile(csv), ik_summary = ReadFile(summary);
+  const auto s = nlohmann::json::parse(ik_summary);
+  ASSERT_GT(s["ik"]["unreachable_samples"].get<int>(), 0) << "the test plan must have an unreachable foot";
+  fs::remove(csv), fs::remove(summary);
+  EXPECT_EQ(RunClientCli({"ik", "--plan", plan, "--rate", "200", "--quiet"}, &out), 3) << out;
+  EXPECT_TRUE(ReadFile(csv) == ik_csv);
+  EXPECT_EQ(ReadFile(summary), ik_summary);
+
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  const JointTrajectoryService::Response reply = Call(*client, MakeJointTrajectoryRequest(ReadFile(plan), 200));
+  EXPECT_EQ(reply.code(), kPlanInfeasible) << reply.message();
+  EXPECT_TRUE(ReplyStatus(reply.header()).ok());
+  EXPECT_TRUE(reply.error_field().empty());
+  EXPECT_NE(reply.message().find("unreachable"), std::string::npos) << reply.message();
+  EXPECT_EQ(reply.t().size(), 201u);
+  EXPECT_FALSE(reply.summary_json().empty());
+}
+
 struct Malformed {
   std::string field;
   std::function<void(JointTrajectoryService::Request&, nlohmann::json& plan)> mutate;
