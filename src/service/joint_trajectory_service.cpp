@@ -1,5 +1,6 @@
 #include "vertebra/service/joint_trajectory_service.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -71,7 +72,7 @@ std::string LoadedList(const std::map<std::string, RobotModelPtr>& robots) {
 }
 
 Rejection Convert(const std::map<std::string, RobotModelPtr>& robots, const JointTrajectoryService::Request& r,
-                  JointTrajectoryService::Response* out, std::string* robot_used) {
+                  JointTrajectoryService::Response* out, std::string* robot_used, int threads) {
   // Options: finite, 0 (default) or in range.
   Rejection k;
   if (!(k = CheckOption("rate_hz", r.rate_hz(), 1e-9, kMaxJointTrajectoryRateHz, " Hz")).ok()) return k;
@@ -124,6 +125,7 @@ Rejection Convert(const std::map<std::string, RobotModelPtr>& robots, const Join
   opt.singular_sigma_min = r.sigma_min() > 0 ? r.sigma_min() : kDefaultSingularSigmaMin;
   opt.singular_condition = r.condition_max() > 0 ? r.condition_max() : kDefaultSingularCondition;
   opt.model_accuracy = r.model_accuracy();
+  opt.threads = std::max(1, threads);
   std::string dt_field = "collocation_dt";
   opt.collocation_dt = kDefaultCollocationDt;
   if (r.collocation_dt() > 0) {
@@ -208,11 +210,12 @@ JointTrajectoryService::Request MakeJointTrajectoryRequest(std::string plan_json
 
 Status ConvertJointTrajectoryRequest(const std::map<std::string, RobotModelPtr>& robots,
                                      const JointTrajectoryService::Request& request,
-                                     JointTrajectoryService::Response* response, std::string* robot) {
+                                     JointTrajectoryService::Response* response, std::string* robot,
+                                     int threads) {
   Rejection result;
   std::string used;
   try {
-    result = Convert(robots, request, response, &used);
+    result = Convert(robots, request, response, &used, threads);
   } catch (const std::exception& e) {
     result = {kPlanInternal, "", std::string("internal error: ") + e.what()};
   }

@@ -432,11 +432,13 @@ Status PlanServer::Impl::OnIk(const IkService::Request& request, IkService::Resp
 }
 
 // Whole-plan conversions run inline on the joint-trajectory server's own
-// dispatch thread, one at a time in arrival order, not on the plan worker
-// pool: a conversion costs microseconds per sample (tens of milliseconds for
-// a typical plan at 1 kHz, about a second at the reply-size limit), so it
-// neither waits behind minutes-long solves nor takes a solver worker, and it
-// needs no queue, deadline or cancel. One log line per request.
+// dispatch thread (not a DDS thread: they take milliseconds), one at a time
+// in arrival order, not on the plan worker pool: a conversion costs about
+// 10 us per sample (tens of milliseconds for a typical plan at 1 kHz, under a
+// second at the reply-size limit), so it neither waits behind minutes-long
+// solves nor takes a solver worker, and it needs no queue, deadline or
+// cancel. It uses threads_per_job threads (PlanToJoints gives the same output
+// for any count). One log line per request.
 Status PlanServer::Impl::OnJointTrajectory(const JointTrajectoryService::Request& request,
                                            JointTrajectoryService::Response& response) {
   const auto received = Clock::now();
@@ -453,7 +455,7 @@ Status PlanServer::Impl::OnJointTrajectory(const JointTrajectoryService::Request
     response.message("server '" + config_.name + "' is shutting down");
     s = Unavailable(response.message());
   } else {
-    s = ConvertJointTrajectoryRequest(models_, request, &response, &robot);
+    s = ConvertJointTrajectoryRequest(models_, request, &response, &robot, config_.threads_per_job);
   }
   response.convert_time_s(Seconds(Clock::now() - received));
   if (response.code() == kPlanBadRequest) {

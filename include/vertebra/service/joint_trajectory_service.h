@@ -69,10 +69,12 @@ JointTrajectoryService::Request MakeJointTrajectoryRequest(std::string plan_json
 // error_field, message always; joint data and summary_json for codes 0 and 3).
 // Returns the reply header's status: Ok for codes 0 and 3, InvalidArgument for
 // code 2, Internal for code 1. `*robot` (if not null) gets the robot id used
-// (empty when the request was rejected before one was chosen).
+// (empty when the request was rejected before one was chosen). `threads`:
+// PlanToJointsOptions::threads (the output is the same for any count).
 Status ConvertJointTrajectoryRequest(const std::map<std::string, RobotModelPtr>& robots,
                                      const JointTrajectoryService::Request& request,
-                                     JointTrajectoryService::Response* response, std::string* robot = nullptr);
+                                     JointTrajectoryService::Response* response, std::string* robot = nullptr,
+                                     int threads = 1);
 
 // The client side: the JointTrajectory of a code 0 / 3 reply (joint_names,
 // leg_joint_feet, t, q, qd, qdd, tau, contact; summary parsed from

@@ -16,13 +16,15 @@
 //    whose deadline passed (code 4, no plan).
 //  - the Cancel ServiceServer (synchronous) removes a queued request
 //    (answered code 6) or sets a running one's cancel flag.
-//  - the IK and JointTrajectory ServiceServers (synchronous) answer on their
-//    own dispatch threads, never queued behind plans: a single IK query takes
-//    microseconds; a whole-plan conversion (ConvertJointTrajectoryRequest,
-//    joint_trajectory_service.h) about 10 us per output sample, i.e. tens of
-//    milliseconds for a typical plan at 1 kHz and under a second at the
-//    reply-size limit. Conversions run one at a time in arrival order and need
-//    no queue, deadline or cancel; one log line each.
+//  - the IK and JointTrajectory ServiceServers (synchronous) are never queued
+//    behind plans: a single IK query takes microseconds and is answered on the
+//    DDS thread that delivers it; a whole-plan conversion
+//    (ConvertJointTrajectoryRequest, joint_trajectory_service.h) takes about
+//    10 us per output sample, i.e. tens of milliseconds for a typical plan at
+//    1 kHz and under a second at the reply-size limit, and runs on the
+//    JointTrajectory server's own dispatch thread with threads_per_job
+//    threads. Conversions run one at a time in arrival order and need no
+//    queue, deadline or cancel; one log line each.
 // Shutdown() stops accepting, cancels everything, waits for every reply.
 #pragma once
 
