@@ -58,19 +58,19 @@ start_server ik-1 1
 "$CLIENT" --domain "$DOMAIN" bench-ik --requests "$IK_REQUESTS"
 stop_servers
 
-run_plans() {  # label
+run_plans() {  # label servers
   echo "== plan throughput: $1 ($PLANS requests, $CONCURRENCY in flight, ${PLAN_FLAGS[*]})"
-  "$CLIENT" --domain "$DOMAIN" bench-plan --requests "$PLANS" --concurrency "$CONCURRENCY" "${PLAN_FLAGS[@]}"
+  "$CLIENT" --domain "$DOMAIN" bench-plan --servers "$2" --requests "$PLANS" --concurrency "$CONCURRENCY" \
+    "${PLAN_FLAGS[@]}"
 }
 start_server w1 1
-run_plans "1 server, 1 worker"
+run_plans "1 server, 1 worker" 1
 stop_servers
 start_server w2 2
-run_plans "1 server, 2 workers"
+run_plans "1 server, 2 workers" 1
 stop_servers
 start_server sA 1
 start_server sB 1
-sleep 1
-run_plans "2 servers, 1 worker each"
+run_plans "2 servers, 1 worker each" 2
 stop_servers
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"

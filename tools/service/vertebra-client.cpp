@@ -16,7 +16,7 @@
 //   vertebra-client [--domain N] servers
 //   Global: [--security DIR [--identity NAME]]   DDS Security (DIR from tools/make-test-certs.sh;
 //       identity default "client"); a secure client only talks to secure servers of the same CA.
-//   vertebra-client [--domain N] bench-plan --requests N --concurrency C [problem flags]
+//   vertebra-client [--domain N] bench-plan --requests N --concurrency C [--servers K] [problem flags]
 //
 // `plan` takes the problem flags of vertebra-solve and writes the same files
 // (trajectory.csv, plan.json, report.json) to --out.
@@ -363,6 +363,9 @@ int main(int argc, char** argv) {
   bench->add_option("--requests", bench_requests, "number of requests")->check(CLI::Range(1, 1000000));
   bench->add_option("--concurrency", bench_concurrency, "requests in flight")->check(CLI::Range(1, 1024));
   bench->add_option("--target", target, "server name or 'any'");
+  int bench_servers = 1;
+  bench->add_option("--servers", bench_servers, "wait until this many plan servers are live before timing")
+      ->check(CLI::Range(1, 1000));
 
   try {
     app.parse(argc, argv);
@@ -538,8 +541,10 @@ int main(int argc, char** argv) {
     if (bench->parsed()) {
       ProblemConfig config;
       if (int code = bench_problem.Build(*bench, &config)) return code;
-      if (!c.WaitForServers(1, options.discovery_timeout)) {
-        return ExitForStatus(Unavailable("no plan server discovered"));
+      if (!c.WaitForServers(static_cast<size_t>(bench_servers), options.discovery_timeout)) {
+        return ExitForStatus(Unavailable(bench_servers == 1 ? std::string("no plan server discovered")
+                                                            : "fewer than " + std::to_string(bench_servers) +
+                                                                  " plan servers discovered"));
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
       std::mutex mu;
