@@ -69,4 +69,29 @@ Mat3 EulerRateToOmegaBodyDot(const Vec3& theta, const Vec3& thetad) {
   return d[0] * thetad.x() + d[1] * thetad.y();
 }
 
+EulerZyxTerms::EulerZyxTerms(const Vec3& th, bool with_rotation_derivatives) {
+  cr = std::cos(th.x()), sr = std::sin(th.x());
+  cp = std::cos(th.y()), sp = std::sin(th.y());
+  const double cy = std::cos(th.z()), sy = std::sin(th.z());
+  R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+       -sp, cp * sr, cp * cr;
+  E << 1.0, 0.0, -sp,
+       0.0, cr, sr * cp,
+       0.0, -sr, cr * cp;
+  dE[0] << 0.0, 0.0, 0.0,
+           0.0, -sr, cr * cp,
+           0.0, -cr, -sr * cp;
+  dE[1] << 0.0, 0.0, -cp,
+           0.0, 0.0, -sr * sp,
+           0.0, 0.0, -cr * sp;
+  dE[2].setZero();
+  if (!with_rotation_derivatives) return;
+  // R = Rz Ry Rx: dR/droll = R [ex]x, dR/dpitch = Rz [ey]x Rz^T R = [Rz ey]x R,
+  // dR/dyaw = [ez]x R.
+  dR[0] = R * Skew(Vec3::UnitX());
+  dR[1] = Skew(Vec3(-sy, cy, 0.0)) * R;
+  dR[2] = Skew(Vec3::UnitZ()) * R;
+}
+
 }  // namespace vertebra

@@ -8,28 +8,14 @@
 namespace vertebra {
 
 void CalcBaseTwistAndAcceleration(const BaseState& b, Mat3* R_IB, Vec6* V, Vec6* A) {
-  // R = Rz(yaw) Ry(pitch) Rx(roll); omega_IB_B = E(theta) thetad with
-  // E = [1 0 -sp; 0 cr sr cp; 0 -sr cr cp] (the forms of euler.h, with one
-  // sin/cos per angle).
-  const double cr = std::cos(b.theta.x()), sr = std::sin(b.theta.x());
-  const double cp = std::cos(b.theta.y()), sp = std::sin(b.theta.y());
-  const double cy = std::cos(b.theta.z()), sy = std::sin(b.theta.z());
-  Mat3 R, E, Edot;
-  R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-       -sp, cp * sr, cp * cr;
-  E << 1.0, 0.0, -sp,
-       0.0, cr, sr * cp,
-       0.0, -sr, cr * cp;
-  const double rd = b.theta_d.x(), pd = b.theta_d.y();
-  Edot << 0.0, 0.0, -cp * pd,
-          0.0, -sr * rd, cr * cp * rd - sr * sp * pd,
-          0.0, -cr * rd, -sr * cp * rd - cr * sp * pd;
-  const Vec3 w = E * b.theta_d;
-  const Vec3 wd = E * b.theta_dd + Edot * b.theta_d;
-  const Vec3 v = R.transpose() * b.r_d;
-  const Vec3 vd = R.transpose() * b.r_dd - w.cross(v);
-  if (R_IB) *R_IB = R;
+  const EulerZyxTerms et(b.theta, /*with_rotation_derivatives=*/false);
+  // d/dt E_B = dE_B/droll rolld + dE_B/dpitch pitchd (E_B does not depend on yaw).
+  const Mat3 Edot = et.dE[0] * b.theta_d.x() + et.dE[1] * b.theta_d.y();
+  const Vec3 w = et.E * b.theta_d;
+  const Vec3 wd = et.E * b.theta_dd + Edot * b.theta_d;
+  const Vec3 v = et.R.transpose() * b.r_d;
+  const Vec3 vd = et.R.transpose() * b.r_dd - w.cross(v);
+  if (R_IB) *R_IB = et.R;
   if (V) *V << w, v;
   if (A) *A << wd, vd;
 }

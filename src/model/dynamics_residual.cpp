@@ -24,37 +24,6 @@ Mat3 EdotThetadDerivative(double cr, double sr, double cp, double sp, const Vec3
   return out;
 }
 
-// R_IB, E_B and their Euler-angle derivatives from one set of sines and
-// cosines; the same values as RotationFromEulerZyx, EulerRateToOmegaBody,
-// EulerRateToOmegaBodyDerivatives and RotationEulerDerivatives (euler.h).
-struct EulerTerms {
-  explicit EulerTerms(const Vec3& th) {
-    cr = std::cos(th.x()), sr = std::sin(th.x());
-    cp = std::cos(th.y()), sp = std::sin(th.y());
-    const double cy = std::cos(th.z()), sy = std::sin(th.z());
-    R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-         sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-         -sp, cp * sr, cp * cr;
-    E << 1.0, 0.0, -sp,
-         0.0, cr, sr * cp,
-         0.0, -sr, cr * cp;
-    dE[0] << 0.0, 0.0, 0.0,
-             0.0, -sr, cr * cp,
-             0.0, -cr, -sr * cp;
-    dE[1] << 0.0, 0.0, -cp,
-             0.0, 0.0, -sr * sp,
-             0.0, 0.0, -cr * sp;
-    dE[2].setZero();
-    // R = Rz Ry Rx: dR/droll = R [ex]x, dR/dpitch = Rz [ey]x Rz^T R = [Rz ey]x R,
-    // dR/dyaw = [ez]x R.
-    dR[0] = R * Skew(Vec3::UnitX());
-    dR[1] = Skew(Vec3(-sy, cy, 0.0)) * R;
-    dR[2] = Skew(Vec3::UnitZ()) * R;
-  }
-  double cr, sr, cp, sp;
-  Mat3 R, E;
-  std::array<Mat3, 3> dE, dR;
-};
 
 }  // namespace
 
@@ -69,7 +38,7 @@ Vec6 CalcDynamicsResidual(const RigidBodyTree& tree, const DynamicsInput& in, Dy
   CalcTreePositions(tree, d->q, &d->tree);
 
   // Base kinematics from the Euler parameterization (Eq. 4-7).
-  const EulerTerms et(in.theta);
+  const EulerZyxTerms et(in.theta);
   const Mat3& R = et.R;
   const Mat3& E = et.E;
   const std::array<Mat3, 3>& dE = et.dE;

@@ -30,4 +30,17 @@ std::array<Mat3, 3> EulerRateToOmegaBodyDerivatives(const Vec3& theta);
 // d/dt E_B(theta(t)) for a rate thetad.
 Mat3 EulerRateToOmegaBodyDot(const Vec3& theta, const Vec3& thetad);
 
+// R_IB, E_B and their derivatives with respect to the Euler angles from one
+// set of sines and cosines (the same values as RotationFromEulerZyx,
+// EulerRateToOmegaBody, EulerRateToOmegaBodyDerivatives and
+// RotationEulerDerivatives), for code that needs several of them per call.
+struct EulerZyxTerms {
+  // with_rotation_derivatives: also fill dR (three 3x3 products).
+  explicit EulerZyxTerms(const Vec3& theta, bool with_rotation_derivatives = true);
+  double cr, sr, cp, sp;   // cos / sin of roll and pitch
+  Mat3 R, E;               // R_IB, E_B
+  std::array<Mat3, 3> dE;  // dE_B/dtheta_k (dE[2] = 0)
+  std::array<Mat3, 3> dR;  // dR_IB/dtheta_k (if requested)
+};
+
 }  // namespace vertebra
