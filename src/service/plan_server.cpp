@@ -175,6 +175,7 @@ class PlanServer::Impl {
   std::unique_ptr<ServiceServer<PlanService>> plan_server_;
   std::unique_ptr<ServiceServer<CancelService>> cancel_server_;
   std::unique_ptr<ServiceServer<IkService>> ik_server_;
+  std::atomic<uint64_t> ik_sequence_{0};  // IK requests received (their log id)
   std::unique_ptr<ServiceServer<JointTrajectoryService>> joint_trajectory_server_;
   std::map<std::string, std::shared_ptr<const RobotIk>> iks_;
   dds::DataWriter* progress_writer_ = nullptr;
@@ -406,12 +407,24 @@ Status PlanServer::Impl::OnCancel(const CancelService::Request& request, CancelS
 }
 
 // IK queries take microseconds: answered on the DDS thread that delivers them
-// (ServerOptions::dispatch_on_dds_thread), never queued behind plans. Not
-// logged per request (benchmarks send 10^4).
+// (ServerOptions::dispatch_on_dds_thread), never queued behind plans. Logged
+// like every request, with a per-server sequence number as the id (IK
+// requests carry no request_id).
 Status PlanServer::Impl::OnIk(const IkService::Request& request, IkService::Response& response) {
+  const auto received = Clock::now();
+  const uint64_t seq = ++ik_sequence_;
+  auto log = [&](const Status& s) {
+    LogLine("request " + request.header().client_id().substr(0, kMaxIdLength) + " ik#" + std::to_string(seq) +
+            " kind=ik status=" + std::to_string(response.code()) + (s.ok() ? "" : " (" + s.message().substr(0, 200) + ")") +
+            " time=" + Fixed(Seconds(Clock::now() - received), 6) + "s");
+  };
   {
     std::lock_guard<std::mutex> lock(mu_);
-    if (!accepting_) return Unavailable("server '" + config_.name + "' is shutting down");
+    if (!accepting_) {
+      Status s = Unavailable("server '" + config_.name + "' is shutting down");
+      log(s);
+      return s;
+    }
   }
   auto model = models_.find(request.robot());
   if (model == models_.end()) {
@@ -419,7 +432,9 @@ Status PlanServer::Impl::OnIk(const IkService::Request& request, IkService::Resp
     response.error_field("robot");
     response.message("field 'robot': '" + request.robot().substr(0, kMaxIdLength) + "' is not loaded by server '" +
                      config_.name + "' (loaded: " + robot_list_ + ")");
-    return InvalidArgument(response.message());
+    Status s = InvalidArgument(response.message());
+    log(s);
+    return s;
   }
   std::string field;
   Status s = SolveIkRequest(*model->second, *iks_.at(model->first), request, &response, &field);
@@ -428,6 +443,7 @@ Status PlanServer::Impl::OnIk(const IkService::Request& request, IkService::Resp
     response.error_field(field);
     response.message(s.message());
   }
+  log(s);
   return s;
 }
 

@@ -233,6 +233,22 @@ else
   fail "busy sweep JSON checks"
 fi
 
+# --- one server log line per IK request --------------------------------------
+CLIENT=$BIN/vertebra-client
+"$CLIENT" --domain "$DOMAIN" ik --target "$A" >"$TMP/ik.json" 2>"$TMP/ik.err"
+rc_good=$?
+"$CLIENT" --domain "$DOMAIN" ik --target "$A" --torso 0.1 >/dev/null 2>"$TMP/ik_bad.err"
+rc_bad=$?
+sleep 0.5
+if [[ $rc_good -ne 0 || $rc_bad -ne 2 ]]; then
+  fail "vertebra-client ik exits $rc_good / $rc_bad (want 0 / 2): $(cat "$TMP/ik.err" "$TMP/ik_bad.err")"
+elif grep -qE " request \S+ ik#[0-9]+ kind=ik status=0 time=" "$TMP/$A.log" &&
+     grep -qE " request \S+ ik#[0-9]+ kind=ik status=2 \(.*torso_joints" "$TMP/$A.log"; then
+  ok "server $A logged both IK requests: $(grep -c 'kind=ik' "$TMP/$A.log") line(s)"
+else
+  fail "server $A log has no kind=ik lines for the two requests: $(grep 'kind=ik' "$TMP/$A.log")"
+fi
+
 # --- fewer servers than asked for ------------------------------------------
 no_server() {  # no_server EXPECTED_TEXT TIMEOUT_S ARGS...
   local text=$1 wait=$2
