@@ -120,12 +120,19 @@ class ServerCoreImpl final : public ServerCore {
   void NotifyData() noexcept {
     if (options_.dispatch_on_dds_thread) {
       if (stopping_.load()) return;
-      try {
-        TakeRequests(kMaxBatch);
-      } catch (...) {
-        // Nothing may escape into a DDS thread; HandleOne already answers a throwing handler.
+      // Fast DDS holds the reader's mutex during this callback, and take_next_sample
+      // needs it: a thread holding take_mu_ while taking would deadlock with a
+      // blocking lock here. So only try; if the dispatch thread (or Shutdown) has
+      // take_mu_, leave the samples to the dispatch thread.
+      std::unique_lock<std::mutex> take(take_mu_, std::try_to_lock);
+      if (take.owns_lock()) {
+        try {
+          TakeRequestsLocked(kMaxBatch);
+          return;
+        } catch (...) {
+          // Nothing may escape into a DDS thread; HandleOne already answers a throwing handler.
+        }
       }
-      return;
     }
     {
       std::lock_guard<std::mutex> lock(mu_);
@@ -149,8 +156,10 @@ class ServerCoreImpl final : public ServerCore {
 
   static constexpr int kMaxBatch = 256;
   void DispatchLoop();
-  // Takes and handles up to max requests (one thread at a time); returns the number taken.
+  // Takes and handles up to max requests (one thread at a time: take_mu_);
+  // returns the number taken. The Locked form expects take_mu_ held.
   int TakeRequests(int max);
+  int TakeRequestsLocked(int max);
   // Handles one request sample (request_ or a deferred copy); match_wait as in ReplyState.
   void HandleOne(const void* request, const eprosima::fastrtps::rtps::SampleIdentity& id,
                  std::chrono::milliseconds match_wait);
@@ -240,10 +249,13 @@ void ServerCoreImpl::DispatchLoop() {
     cv_.wait_for(lock, std::chrono::milliseconds(200),
                  [this] { return stop_ || data_pending_ || !deferred_.empty(); });
     if (stop_) break;
+    // With dispatch_on_dds_thread, DDS threads take; this thread takes only
+    // what they left to it (data_pending_).
+    const bool take = data_pending_ || !options_.dispatch_on_dds_thread;
     data_pending_ = false;
     lock.unlock();
     HandleDeferred();
-    const int taken = TakeRequests(kMaxBatch);
+    const int taken = take ? TakeRequests(kMaxBatch) : 0;
     lock.lock();
     if (taken == kMaxBatch) data_pending_ = true;
   }
@@ -271,6 +283,10 @@ void ServerCoreImpl::HandleDeferred() {
 
 int ServerCoreImpl::TakeRequests(int max) {
   std::lock_guard<std::mutex> take(take_mu_);
+  return TakeRequestsLocked(max);
+}
+
+int ServerCoreImpl::TakeRequestsLocked(int max) {
   int taken = 0;
   dds::SampleInfo info;
   while (taken < max && request_reader_->take_next_sample(request_, &info) == ReturnCode_t::RETCODE_OK) {

@@ -4,6 +4,7 @@
 // own participant) or vertebra-client processes; one domain per test.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -625,6 +626,35 @@ TEST_F(PlanServiceTest, FreshClientsFirstIkQueryIsAnswered) {
     }
     EXPECT_EQ(client->ik_stats().replies_matched, 21u);
   }
+}
+
+// Sustained IK traffic from two clients for several seconds: the server's
+// dispatch thread wakes every 200 ms while DDS threads answer inline, so a
+// lock-order mistake between them (a deadlock that silences the IK service)
+// shows up here as unanswered queries.
+TEST_F(PlanServiceTest, SustainedIkTrafficIsAllAnswered) {
+  auto server = StartServer("iksustain", 1, 16, "vertebra_loopback");
+  const IkService::Request request = NominalIkRequest();
+  std::atomic<int> answered{0}, failed{0};
+  std::vector<std::thread> threads;
+  for (int c = 0; c < 2; ++c) {
+    threads.emplace_back([&] {
+      auto client = MakeClient("vertebra_loopback");
+      if (!client->WaitForServers(1, milliseconds(20000))) {
+        ++failed;
+        return;
+      }
+      const auto end = Clock::now() + std::chrono::seconds(4);
+      while (Clock::now() < end) {
+        auto r = client->Ik(request, kAnyServer, milliseconds(3000)).get();
+        (r.ok() && r->code() == 0 ? answered : failed)++;
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  std::cerr << "IK queries in 4 s from 2 clients: " << answered << " answered, " << failed << " failed\n";
+  EXPECT_EQ(failed.load(), 0);
+  EXPECT_GT(answered.load(), 1000);
 }
 
 TEST_F(PlanServiceTest, NoServerIsExitSevenWithAClearMessage) {
