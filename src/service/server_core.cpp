@@ -244,8 +244,9 @@ Status ServerCoreImpl::Start() {
 void ServerCoreImpl::DispatchLoop() {
   std::unique_lock<std::mutex> lock(mu_);
   while (!stop_) {
-    // The timeout bounds the cost of a missed notification (and, with
-    // dispatch_on_dds_thread, picks up anything a DDS thread left behind).
+    // The timeout bounds the cost of a missed notification (without
+    // dispatch_on_dds_thread; with it, DDS threads set data_pending_ for
+    // whatever they leave to this thread).
     cv_.wait_for(lock, std::chrono::milliseconds(200),
                  [this] { return stop_ || data_pending_ || !deferred_.empty(); });
     if (stop_) break;
