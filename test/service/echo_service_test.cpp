@@ -8,6 +8,7 @@
 #include <set>
 
 #include "service/child_process.h"
+#include "service/service_test_support.h"
 #include "vertebra/service/echo.h"
 
 namespace vertebra::service {
@@ -17,17 +18,11 @@ using std::chrono::milliseconds;
 using Clock = std::chrono::steady_clock;
 using vertebra::test::ChildProcess;
 
-std::string ProfilesFile() { return std::string(VERTEBRA_CONFIG_DIR_FOR_TESTS) + "/fastdds_profiles.xml"; }
-
-// ctest runs each test in its own process; a counter separates tests run in one process.
-int TestDomain() {
-  static int counter = 0;
-  return 10 + static_cast<int>((::getpid() * 7 + counter++) % 220);
-}
+using vertebra::test::ProfilesFile;
 
 class EchoServiceTest : public ::testing::Test {
  protected:
-  void SetUp() override { domain_ = TestDomain(); }
+  void SetUp() override { domain_ = vertebra::test::TestDomain(7); }
 
   std::unique_ptr<ChildProcess> StartServer(const std::string& name, bool builtin_qos = false) {
     const std::string profile = profile_;

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "service/child_process.h"
+#include "service/service_test_support.h"
 #include "vertebra/ik/plan_to_joints.h"
 #include "vertebra/model/robot_model.h"
 #include "vertebra/service/vertebra_client.h"
@@ -28,34 +29,11 @@ using Clock = std::chrono::steady_clock;
 using vertebra::test::ChildProcess;
 namespace fs = std::filesystem;
 
-const char* kProfile = "vertebra_udp_loopback";
-std::string ConfigDir() { return VERTEBRA_CONFIG_DIR_FOR_TESTS; }
-std::string ProfilesFile() { return ConfigDir() + "/fastdds_profiles.xml"; }
-
-int TestDomain() { return 10 + static_cast<int>((::getpid() * 17 + 3) % 220); }
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Runs `argv` through the shell (each argument single-quoted), stdout and
-// stderr into *output; returns the exit status or -1.
-int RunCommand(const std::vector<std::string>& argv, std::string* output) {
-  std::string cmd;
-  for (const auto& a : argv) cmd += (cmd.empty() ? "'" : " '") + a + "'";
-  cmd += " 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return -1;
-  char buf[4096];
-  std::string out;
-  while (size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  const int status = ::pclose(pipe);
-  if (output) *output = out;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using vertebra::test::ClientArgs;
+using vertebra::test::ReadFile;
+using vertebra::test::RunCommand;
+using vertebra::test::ServerArgs;
+const char* kProfile = vertebra::test::kUdpProfile;
 
 class JointTrajectoryServiceTest : public ::testing::Test {
  protected:
@@ -86,31 +64,22 @@ class JointTrajectoryServiceTest : public ::testing::Test {
     return d;
   }
 
-  void SetUp() override { domain_ = TestDomain(); }
+  void SetUp() override { domain_ = vertebra::test::TestDomain(3); }
 
   std::unique_ptr<ChildProcess> StartServer(const std::string& name) {
-    auto child = std::make_unique<ChildProcess>(std::vector<std::string>{
-        VERTEBRA_SERVER_EXE, "--config", ConfigDir() + "/server.yaml", "--domain", std::to_string(domain_), "--name",
-        name, "--workers", "1", "--profiles", ProfilesFile(), "--profile-name", kProfile, "--lifetime-s", "110"});
+    std::vector<std::string> argv = ServerArgs(domain_, name, kProfile);
+    argv.insert(argv.end(), {"--workers", "1", "--lifetime-s", "110"});
+    auto child = std::make_unique<ChildProcess>(argv);
     EXPECT_TRUE(child->started());
     return child;
   }
 
-  std::unique_ptr<VertebraClient> MakeClient() {
-    VertebraClientOptions options;
-    options.node.domain_id = domain_;
-    options.node.profiles_file = ProfilesFile();
-    options.node.participant_profile = kProfile;
-    options.discovery_timeout = milliseconds(15000);
-    auto client = VertebraClient::Create(options);
-    EXPECT_TRUE(client.ok()) << client.status().message();
-    return client.ok() ? std::move(client).value() : nullptr;
-  }
+  std::unique_ptr<VertebraClient> MakeClient() { return vertebra::test::MakeTestClient(domain_, kProfile); }
 
   // vertebra-client with this test's domain and profile, then `args`.
   int RunClientCli(const std::vector<std::string>& args, std::string* output) {
-    std::vector<std::string> argv = {VERTEBRA_CLIENT_EXE, "--domain", std::to_string(domain_), "--profiles",
-                                     ProfilesFile(), "--profile-name", kProfile, "--discovery-timeout", "15"};
+    std::vector<std::string> argv = ClientArgs(domain_, kProfile);
+    argv.insert(argv.end(), {"--discovery-timeout", "15"});
     argv.insert(argv.end(), args.begin(), args.end());
     return RunCommand(argv, output);
   }

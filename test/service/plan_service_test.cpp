@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "service/child_process.h"
+#include "service/service_test_support.h"
 #include "vertebra/ik/robot_ik.h"
 #include "vertebra/model/kinematics.h"
 #include "vertebra/model/robot_model.h"
@@ -30,23 +31,14 @@ using std::chrono::milliseconds;
 using Clock = std::chrono::steady_clock;
 using vertebra::test::ChildProcess;
 
-const char* kProfile = "vertebra_udp_loopback";
-std::string ConfigDir() { return VERTEBRA_CONFIG_DIR_FOR_TESTS; }
-std::string ProfilesFile() { return ConfigDir() + "/fastdds_profiles.xml"; }
-
-int TestDomain() {
-  static int counter = 0;
-  return 10 + static_cast<int>((::getpid() * 13 + 5 + counter++) % 220);
-}
+using vertebra::test::ClientArgs;
+using vertebra::test::kShmUdpProfile;
+using vertebra::test::ReadFile;
+using vertebra::test::RunCommand;
+using vertebra::test::ServerArgs;
+const char* kProfile = vertebra::test::kUdpProfile;
 
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Small, fast problems (well under a second each on one thread).
 ProblemConfig Stand() {
@@ -82,44 +74,26 @@ ProblemConfig LongGallop() {
 
 class PlanServiceTest : public ::testing::Test {
  protected:
-  void SetUp() override { domain_ = TestDomain(); }
+  void SetUp() override { domain_ = vertebra::test::TestDomain(5); }
 
   std::unique_ptr<ChildProcess> StartServer(const std::string& name, int workers = 2, int queue = 16,
                                             const std::string& profile = kProfile) {
-    std::vector<std::string> argv = {VERTEBRA_SERVER_EXE, "--config", ConfigDir() + "/server.yaml",
-                                     "--domain", std::to_string(domain_), "--name", name,
-                                     "--workers", std::to_string(workers), "--queue", std::to_string(queue),
-                                     "--profiles", ProfilesFile(), "--profile-name", profile,
-                                     "--lifetime-s", "120"};
+    std::vector<std::string> argv = ServerArgs(domain_, name, profile);
+    argv.insert(argv.end(), {"--workers", std::to_string(workers), "--queue", std::to_string(queue),
+                             "--lifetime-s", "120"});
     auto child = std::make_unique<ChildProcess>(argv);
     EXPECT_TRUE(child->started());
     return child;
   }
 
   std::unique_ptr<VertebraClient> MakeClient(const std::string& profile = kProfile) {
-    VertebraClientOptions options;
-    options.node.domain_id = domain_;
-    options.node.profiles_file = ProfilesFile();
-    options.node.participant_profile = profile;
-    options.discovery_timeout = milliseconds(15000);
-    auto client = VertebraClient::Create(options);
-    EXPECT_TRUE(client.ok()) << client.status().message();
-    return client.ok() ? std::move(client).value() : nullptr;
+    return vertebra::test::MakeTestClient(domain_, profile);
   }
 
   int RunClientCli(const std::vector<std::string>& args, std::string* output) {
-    std::string cmd = std::string(VERTEBRA_CLIENT_EXE) + " --domain " + std::to_string(domain_) + " --profiles " +
-                      ProfilesFile() + " --profile-name " + kProfile;
-    for (const auto& a : args) cmd += " '" + a + "'";
-    cmd += " 2>&1";
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    if (pipe == nullptr) return -1;
-    char buf[4096];
-    std::string out;
-    while (size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-    const int status = ::pclose(pipe);
-    if (output) *output = out;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::vector<std::string> argv = ClientArgs(domain_, kProfile);
+    argv.insert(argv.end(), args.begin(), args.end());
+    return RunCommand(argv, output);
   }
 
   std::string TempDir(const std::string& name) {
@@ -449,9 +423,10 @@ TEST_F(PlanServiceTest, KilledClientProcessDoesNotDisturbTheServer) {
   auto client = MakeClient();
   ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
   {
-    ChildProcess doomed({VERTEBRA_CLIENT_EXE, "--domain", std::to_string(domain_), "--profiles", ProfilesFile(),
-                         "--profile-name", kProfile, "plan", "--gait", "gallop", "--distance", "4", "--duration",
-                         "4", "--max-time", "6", "--threads", "1", "--deadline", "6", "--out", TempDir("doomed")});
+    std::vector<std::string> argv = ClientArgs(domain_, kProfile);
+    argv.insert(argv.end(), {"plan", "--gait", "gallop", "--distance", "4", "--duration", "4", "--max-time", "6",
+                             "--threads", "1", "--deadline", "6", "--out", TempDir("doomed")});
+    ChildProcess doomed(argv);
     std::this_thread::sleep_for(milliseconds(2500));  // discovered the server and sent the request
     doomed.Stop(SIGKILL, milliseconds(2000));
   }
@@ -611,8 +586,8 @@ TEST_F(PlanServiceTest, IkQueryMatchesInProcessIkAndRejectsBadInput) {
 TEST_F(PlanServiceTest, FreshClientsFirstIkQueryIsAnswered) {
   const IkService::Request request = NominalIkRequest();
   for (int i = 0; i < 4; ++i) {
-    auto client = MakeClient("vertebra_loopback");
-    auto server = StartServer("ikfresh" + std::to_string(i), 1, 16, "vertebra_loopback");
+    auto client = MakeClient(kShmUdpProfile);
+    auto server = StartServer("ikfresh" + std::to_string(i), 1, 16, kShmUdpProfile);
     ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
     const auto t0 = Clock::now();
     auto r = client->Ik(request, kAnyServer, milliseconds(8000)).get();  // at once: no settling time
@@ -633,13 +608,13 @@ TEST_F(PlanServiceTest, FreshClientsFirstIkQueryIsAnswered) {
 // lock-order mistake between them (a deadlock that silences the IK service)
 // shows up here as unanswered queries.
 TEST_F(PlanServiceTest, SustainedIkTrafficIsAllAnswered) {
-  auto server = StartServer("iksustain", 1, 16, "vertebra_loopback");
+  auto server = StartServer("iksustain", 1, 16, kShmUdpProfile);
   const IkService::Request request = NominalIkRequest();
   std::atomic<int> answered{0}, failed{0};
   std::vector<std::thread> threads;
   for (int c = 0; c < 2; ++c) {
     threads.emplace_back([&] {
-      auto client = MakeClient("vertebra_loopback");
+      auto client = MakeClient(kShmUdpProfile);
       if (!client->WaitForServers(1, milliseconds(20000))) {
         ++failed;
         return;

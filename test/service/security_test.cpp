@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "service/child_process.h"
+#include "service/service_test_support.h"
 #include "vertebra/service/node.h"
 
 namespace vertebra::service {
@@ -23,23 +24,11 @@ namespace {
 
 using vertebra::test::ChildProcess;
 
-const char* kProfile = "vertebra_udp_loopback";
-std::string ConfigDir() { return VERTEBRA_CONFIG_DIR_FOR_TESTS; }
-std::string ProfilesFile() { return ConfigDir() + "/fastdds_profiles.xml"; }
-
-int TestDomain() { return 10 + static_cast<int>((::getpid() * 17 + 101) % 220); }
-
-// Runs `cmd` through the shell; returns the exit code (-1 if it did not exit) and the output.
-int RunShell(const std::string& cmd, std::string* output) {
-  FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return -1;
-  char buf[4096];
-  std::string out;
-  while (size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  const int status = ::pclose(pipe);
-  if (output) *output = out;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using vertebra::test::ConfigDir;
+using vertebra::test::ProfilesFile;
+using vertebra::test::RunShell;
+using vertebra::test::ServerArgs;
+const char* kProfile = vertebra::test::kUdpProfile;
 
 class SecurityTest : public ::testing::Test {
  protected:
@@ -69,10 +58,10 @@ class SecurityTest : public ::testing::Test {
   }
 
   std::unique_ptr<ChildProcess> StartSecureServer() {
-    return std::make_unique<ChildProcess>(std::vector<std::string>{
-        VERTEBRA_SERVER_EXE, "--config", ConfigDir() + "/server.yaml", "--domain", std::to_string(domain_), "--name",
-        "secure", "--workers", "1", "--profiles", ProfilesFile(), "--profile-name", kProfile, "--security",
-        dir_.string(), "--identity", "server", "--lifetime-s", "60"});
+    std::vector<std::string> argv = ServerArgs(domain_, "secure", kProfile);
+    argv.insert(argv.end(), {"--workers", "1", "--security", dir_.string(), "--identity", "server",
+                             "--lifetime-s", "60"});
+    return std::make_unique<ChildProcess>(argv);
   }
 
   // vertebra-client ik on the test domain; `security` is appended to the global flags.
@@ -85,7 +74,7 @@ class SecurityTest : public ::testing::Test {
 
   static inline std::filesystem::path dir_;
   static inline std::string skip_;
-  int domain_ = TestDomain();
+  int domain_ = vertebra::test::TestDomain(101);
 };
 
 TEST_F(SecurityTest, OnlyAuthenticatedClientsGetReplies) {

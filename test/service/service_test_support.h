@@ -1,0 +1,92 @@
+// Shared pieces of the service tests: shipped config paths, a DDS domain per
+// test process, whole-file reads, child commands, and the common arguments of
+// test servers and clients (real vertebra-server processes, real participants).
+#pragma once
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "vertebra/service/vertebra_client.h"
+
+namespace vertebra::test {
+
+// UDP loopback only: survives server crashes and restarts (config/fastdds_profiles.xml).
+inline constexpr const char* kUdpProfile = "vertebra_udp_loopback";
+// The shipped default: shared memory plus UDP loopback.
+inline constexpr const char* kShmUdpProfile = "vertebra_loopback";
+
+inline std::string ConfigDir() { return VERTEBRA_CONFIG_DIR_FOR_TESTS; }
+inline std::string ProfilesFile() { return ConfigDir() + "/fastdds_profiles.xml"; }
+
+// A DDS domain in [10, 230): ctest runs each test in its own process, so the
+// process id separates concurrent tests; `salt` separates the test files and
+// a counter the tests that share one process.
+inline int TestDomain(int salt) {
+  static int counter = 0;
+  return 10 + static_cast<int>((::getpid() * 13 + salt + counter++) % 220);
+}
+
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Runs a shell command line, stdout and stderr into *output; returns its exit
+// status, or -1 if it did not exit.
+inline int RunShell(const std::string& cmd, std::string* output) {
+  FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return -1;
+  char buf[4096];
+  std::string out;
+  while (size_t n = std::fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  const int status = ::pclose(pipe);
+  if (output) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The same for an argument vector (each argument single-quoted).
+inline int RunCommand(const std::vector<std::string>& argv, std::string* output) {
+  std::string cmd;
+  for (const auto& a : argv) cmd += (cmd.empty() ? "'" : " '") + a + "'";
+  return RunShell(cmd, output);
+}
+
+// vertebra-server on `domain` with the shipped config and `profile`;
+// callers append --workers, --queue, --security, --lifetime-s, ...
+inline std::vector<std::string> ServerArgs(int domain, const std::string& name,
+                                           const std::string& profile = kUdpProfile) {
+  return {VERTEBRA_SERVER_EXE, "--config", ConfigDir() + "/server.yaml", "--domain", std::to_string(domain),
+          "--name", name, "--profiles", ProfilesFile(), "--profile-name", profile};
+}
+
+// vertebra-client's global flags for `domain` and `profile` (the subcommand follows).
+inline std::vector<std::string> ClientArgs(int domain, const std::string& profile = kUdpProfile) {
+  return {VERTEBRA_CLIENT_EXE, "--domain", std::to_string(domain), "--profiles", ProfilesFile(), "--profile-name",
+          profile};
+}
+
+// A VertebraClient on `domain` (nullptr, with a test failure, if it cannot be created).
+inline std::unique_ptr<service::VertebraClient> MakeTestClient(int domain, const std::string& profile = kUdpProfile) {
+  service::VertebraClientOptions options;
+  options.node.domain_id = domain;
+  options.node.profiles_file = ProfilesFile();
+  options.node.participant_profile = profile;
+  options.discovery_timeout = std::chrono::milliseconds(15000);
+  auto client = service::VertebraClient::Create(options);
+  EXPECT_TRUE(client.ok()) << client.status().message();
+  return client.ok() ? std::move(client).value() : nullptr;
+}
+
+}  // namespace vertebra::test
