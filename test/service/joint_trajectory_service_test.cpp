@@ -42,13 +42,7 @@ class JointTrajectoryServiceTest : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new std::string((fs::temp_directory_path() / ("vertebra-jt-test-" + std::to_string(::getpid()))).string());
     fs::remove_all(*dir_);
-    ProblemConfig c;
-    c.gait = "trot";
-    c.distance = 0.3;
-    c.duration = 1.0;
-    c.max_time = 20;
-    c.threads = 1;
-    PlanJobResult job = RunPlanJob(c);
+    PlanJobResult job = RunPlanJob(vertebra::test::SmallTrot());
     ASSERT_EQ(job.exit_code, kExitSuccess) << job.message;
     ASSERT_TRUE(WritePlanOutputs(job, *dir_ + "/plan").ok());
   }

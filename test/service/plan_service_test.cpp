@@ -50,15 +50,7 @@ ProblemConfig Stand() {
   c.threads = 1;
   return c;
 }
-ProblemConfig SmallTrot() {
-  ProblemConfig c;
-  c.gait = "trot";
-  c.distance = 0.3;
-  c.duration = 1.0;
-  c.max_time = 20;
-  c.threads = 1;
-  return c;
-}
+using vertebra::test::SmallTrot;
 // Takes many seconds: a long-horizon gallop with a tight tolerance.
 ProblemConfig LongGallop() {
   ProblemConfig c;

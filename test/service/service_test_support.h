@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "vertebra/problem/problem_config.h"
 #include "vertebra/service/vertebra_client.h"
 
 namespace vertebra::test {
@@ -61,6 +62,18 @@ inline int RunCommand(const std::vector<std::string>& argv, std::string* output)
   std::string cmd;
   for (const auto& a : argv) cmd += (cmd.empty() ? "'" : " '") + a + "'";
   return RunShell(cmd, output);
+}
+
+// A small plan problem that solves well under a second on one thread: trot,
+// 0.3 m in 1 s.
+inline ProblemConfig SmallTrot() {
+  ProblemConfig c;
+  c.gait = "trot";
+  c.distance = 0.3;
+  c.duration = 1.0;
+  c.max_time = 20;
+  c.threads = 1;
+  return c;
 }
 
 // vertebra-server on `domain` with the shipped config and `profile`;

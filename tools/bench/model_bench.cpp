@@ -64,8 +64,8 @@ struct State {
   DynamicsInput in;
 };
 
-void BM_TrbdResidualWithJacobian(benchmark::State& st) {
-  const RigidBodyTree& tree = Spot().trbd_tree();
+// g_d (Eq. 4-8) with its full Jacobian on `tree`, one state.
+void ResidualWithJacobian(benchmark::State& st, const RigidBodyTree& tree) {
   State s(tree, Spot());
   DynamicsData data(tree);
   DynamicsJacobians jac(tree.num_joints());
@@ -77,6 +77,8 @@ void BM_TrbdResidualWithJacobian(benchmark::State& st) {
   }
   st.counters["joints"] = tree.num_joints();
 }
+
+void BM_TrbdResidualWithJacobian(benchmark::State& st) { ResidualWithJacobian(st, Spot().trbd_tree()); }
 VERTEBRA_BENCHMARK(BM_TrbdResidualWithJacobian);
 
 void BM_TrbdResidualOnly(benchmark::State& st) {
@@ -112,19 +114,7 @@ void BM_CdMomentumMatrix(benchmark::State& st) {
 }
 VERTEBRA_BENCHMARK(BM_CdMomentumMatrix);
 
-void BM_CdResidualWithJacobian(benchmark::State& st) {
-  const RigidBodyTree& tree = Spot().full_tree();
-  State s(tree, Spot());
-  DynamicsData data(tree);
-  DynamicsJacobians jac(tree.num_joints());
-  for (auto _ : st) {
-    Vec6 g = CalcDynamicsResidual(tree, s.in, &data, &jac);
-    benchmark::DoNotOptimize(g);
-    benchmark::DoNotOptimize(jac.d_q.data());
-    benchmark::ClobberMemory();
-  }
-  st.counters["joints"] = tree.num_joints();
-}
+void BM_CdResidualWithJacobian(benchmark::State& st) { ResidualWithJacobian(st, Spot().full_tree()); }
 VERTEBRA_BENCHMARK(BM_CdResidualWithJacobian);
 
 }  // namespace
