@@ -20,22 +20,25 @@ constexpr double kConeEpsilon = 1.0;
 }  // namespace
 
 ContactForceConstraint::ContactForceConstraint(Kind kind, const Terrain& terrain, double weight, double mu,
-                                               double max_normal_force, Trajectory* traj, int foot, double t)
+                                               double max_normal_force, Trajectory* traj, int foot, double t,
+                                               Side side, double rate_time)
     : Constraint(FamilyOf(kind), t, weight),
       kind_(kind),
       terrain_(terrain),
       inv_weight_(1.0 / weight),
       mu_(mu),
-      f_max_(max_normal_force) {
-  force_ = PhaseSample::Make(traj->force(foot), t, &params_);
-  foot_ = PhaseSample::Make(traj->foot(foot), t, &params_);
+      f_max_(max_normal_force),
+      rate_time_(rate_time) {
+  force_ = PhaseSample::Make(traj->force(foot), t, &params_, side);
+  foot_ = PhaseSample::Make(traj->foot(foot), t, &params_, side);
   Finalize({RowType::kInequality});
 }
 
 bool ContactForceConstraint::Evaluate(double const* const* p, double* residuals, double** jacobians) const {
-  Vec3 pf, f;
+  Vec3 pf, f, fd;
   foot_.Eval(p, &pf, nullptr, nullptr);
-  force_.Eval(p, &f, nullptr, nullptr);
+  force_.Eval(p, &f, &fd, nullptr);
+  f += rate_time_ * fd;
   const HeightDerivatives h = terrain_.CalcHeightDerivatives(pf.x(), pf.y());
   Vec3 n;
   Mat32 dn;
@@ -73,7 +76,8 @@ bool ContactForceConstraint::Evaluate(double const* const* p, double* residuals,
   ZeroJacobians(rows, parameter_block_sizes(), jacobians);
   Jf *= inv_weight_;
   Jp *= inv_weight_;
-  AddPhaseJacobian(force_, rows, Jf.data(), nullptr, nullptr, jacobians);
+  const Eigen::Matrix<double, 4, 3, Eigen::RowMajor> Jfd = rate_time_ * Jf;
+  AddPhaseJacobian(force_, rows, Jf.data(), rate_time_ != 0.0 ? Jfd.data() : nullptr, nullptr, jacobians);
   AddPhaseJacobian(foot_, rows, Jp.data(), nullptr, nullptr, jacobians);
   return true;
 }

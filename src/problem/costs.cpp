@@ -5,11 +5,12 @@
 namespace vertebra {
 
 bool ForceRateCost::Evaluate(double const* const* p, double* residuals, double** jacobians) const {
-  for (int i = 0; i < 3; ++i) residuals[i] = k_ * p[0][3 + i];
-  if (jacobians && jacobians[0]) {
-    std::fill(jacobians[0], jacobians[0] + 18, 0.0);
-    for (int i = 0; i < 3; ++i) jacobians[0][i * 6 + 3 + i] = k_;
-  }
+  for (int i = 0; i < 3; ++i) residuals[i] = k_ * (p[1][i] - p[0][i]);
+  for (int j = 0; j < 2; ++j)
+    if (jacobians && jacobians[j]) {
+      std::fill(jacobians[j], jacobians[j] + 9, 0.0);
+      for (int i = 0; i < 3; ++i) jacobians[j][i * 3 + i] = j == 0 ? -k_ : k_;
+    }
   return true;
 }
 

@@ -7,7 +7,7 @@ namespace vertebra {
 using Row63 = Eigen::Matrix<double, 6, 3, Eigen::RowMajor>;
 
 DynamicsConstraint::DynamicsConstraint(const RigidBodyTree& tree, const Mat3& inertia_com_B,
-                                       Trajectory* traj, double t)
+                                       Trajectory* traj, double t, Side side)
     : Constraint(ConstraintFamily::kDynamics, t, kGravity),
       tree_(tree),
       W_ang_(inertia_com_B.inverse()),
@@ -15,14 +15,13 @@ DynamicsConstraint::DynamicsConstraint(const RigidBodyTree& tree, const Mat3& in
       data_(tree),
       jac_(tree.num_joints()) {
   const int nt = tree.num_joints();
-  pos_ = NodeSample::Make(traj->base_position(), t, &params_);
-  eul_ = NodeSample::Make(traj->base_euler(), t, &params_);
-  if (nt > 0) torso_ = NodeSample::Make(*traj->torso(), t, &params_);
+  pos_ = NodeSample::Make(traj->base_position(), t, &params_, side);
+  eul_ = NodeSample::Make(traj->base_euler(), t, &params_, side);
+  if (nt > 0) torso_ = NodeSample::Make(*traj->torso(), t, &params_, side);
   for (int i = 0; i < kNumFeet; ++i) {
-    PhaseSample f = PhaseSample::Make(traj->force(i), t, &params_);
-    if (!f.sample.contact) continue;
-    force_[num_contacts_] = f;
-    foot_[num_contacts_] = PhaseSample::Make(traj->foot(i), t, &params_);
+    if (!traj->phases(i).InContact(traj->phases(i).PhaseAt(t, side))) continue;
+    force_[num_contacts_] = PhaseSample::Make(traj->force(i), t, &params_, side);
+    foot_[num_contacts_] = PhaseSample::Make(traj->foot(i), t, &params_, side);
     ++num_contacts_;
   }
   q_.setZero(nt);

@@ -245,19 +245,25 @@ Result<GaitSchedule> GaitSchedule::Generate(GaitType gait, double total_duration
   s.cycle_ = nominal * scale;
 
   // Whole-body segments as (end time, contact); the last end time is exactly T.
+  // Every end time is rounded to the tick grid (common/time_grid.h), so phase switches
+  // are canonical times that knots, constraint points and output rows can hit exactly.
+  auto on_grid = [](double time) { return TickTime(NearestTick(time)); };
   std::vector<std::pair<double, std::array<bool, kNumFeet>>> segments;
-  double t = library.initial_stance();
+  double t = on_grid(library.initial_stance());
   segments.push_back({t, kAll});
   for (int c = 0; c < s.num_cycles_; ++c) {
     const double cycle_start = library.initial_stance() + c * s.cycle_;
     double offset = 0.0;
     for (const GaitSegment& seg : cycle) {
       offset += seg.duration * scale;
-      segments.push_back({cycle_start + offset, seg.contact});
+      segments.push_back({on_grid(cycle_start + offset), seg.contact});
     }
   }
-  segments.back().first = total_duration - library.final_stance();
-  segments.push_back({total_duration, kAll});
+  segments.back().first = on_grid(total_duration - library.final_stance());
+  segments.push_back({CanonicalTime(total_duration), kAll});
+  for (size_t k = 1; k < segments.size(); ++k)
+    if (!(segments[k].first > segments[k - 1].first))
+      return InvalidArgument(ctx + ": a scaled gait segment is shorter than the 0.1 ms time grid");
 
   for (int foot = 0; foot < kNumFeet; ++foot) {
     ContactPhases& p = s.phases_[foot];

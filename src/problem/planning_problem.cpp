@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include <ceres/manifold.h>
@@ -23,7 +24,7 @@ namespace {
 
 
 constexpr double kInside = 1e-6;     // [s] sample offset into a phase
-constexpr double kLeftLimit = 1e-9;  // [s] offset that selects the earlier spline piece
+constexpr double kWarmStartRhoMax = 100.0;  // penalty cap after a warm start
 
 }  // namespace
 
@@ -31,7 +32,8 @@ const RigidBodyTree& PlanningProblem::dynamics_tree() const {
   return config_.rigid ? model_->srbd_tree() : model_->trbd_tree();
 }
 
-Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Build(RobotModelPtr model, const ProblemConfig& config) {
+Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Build(RobotModelPtr model, const ProblemConfig& config,
+                                                                Mesh mesh) {
   VERTEBRA_RETURN_IF_ERROR(config.Validate());
   std::unique_ptr<PlanningProblem> p(new PlanningProblem());
   p->model_ = std::move(model);
@@ -50,7 +52,7 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Build(RobotModelPtr mo
   // Speed-adaptive cycle: shorten the gait's durations (more cycles) when a
   // foot's longest stance at the cruise speed would carry the base further
   // than 80% of the length of its range-of-motion box.
-  if (*gait != GaitType::kStand) {
+  if (*gait != GaitType::kStand && config.cycle_rule == "speed_adaptive") {
     const std::vector<GaitSegment> cycle = library.Cycle(*gait);
     double stance = 0.0;
     for (int f = 0; f < kNumFeet; ++f) {
@@ -70,8 +72,9 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Build(RobotModelPtr mo
     const double dist = config.goal_xy ? (goal_xy - config.initial_position.head<2>()).norm() : std::abs(config.distance);
     const double moving = config.duration - 0.5 * (library.initial_stance() + library.final_stance());
     const double v = moving > 0.0 ? dist / moving : 0.0;
-    if (v * stance > 0.8 * box && stance > 0.0) {
-      const double scale = std::max(0.3, 0.8 * box / (v * stance));
+    const double f = config.cycle_box_fraction;
+    if (v * stance > f * box && stance > 0.0) {
+      const double scale = std::max(0.3, f * box / (v * stance));
       for (const std::string& name : GaitLibrary::DurationNames(*gait))
         (void)library.SetDuration(*gait, name, library.duration(*gait, name) * scale);
       p->cycle_scale_ = scale;
@@ -126,6 +129,10 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Build(RobotModelPtr mo
   layout.num_torso_joints = config.rigid ? 0 : m.num_torso_joints();
   layout.swing_pieces = config.swing_pieces;
   layout.stance_force_pieces = config.stance_force_pieces;
+  layout.node_times = mesh.node_times;
+  for (double& t : mesh.check_times) t = CanonicalTime(std::clamp(t, 0.0, config.duration));
+  std::sort(mesh.check_times.begin(), mesh.check_times.end());
+  p->mesh_ = std::move(mesh);
   auto traj = Trajectory::Create(layout, p->schedule_->all_phases());
   if (!traj.ok()) return traj.status();
   p->trajectory_ = std::move(traj).value();
@@ -240,6 +247,9 @@ void PlanningProblem::SetInitialGuess() {
       *value = Vec3(0, 0, n > 0 ? weight / n : 0.0);
       rate->setZero();
     });
+    if (config_.continuous_forces)
+      for (int b = 0; b < tr.force(i).num_blocks(); ++b)
+        if (IsZeroForceNode(tr.force(i), b)) Eigen::Map<Vec3>(tr.force(i).block(b)).setZero();
   }
 }
 
@@ -261,6 +271,7 @@ Status PlanningProblem::Assemble() {
   const double T = config_.duration;
   const double weight = m.total_mass() * kGravity;
   const double h0 = m.nominal_base_height();
+  const std::vector<CollocationPoint> colloc = CollocationPoints();
 
   // Dynamics, with the composite inertia about the CoM at nominal posture.
   {
@@ -269,19 +280,34 @@ Status PlanningProblem::Assemble() {
     CalcTreePositions(tree, config_.rigid ? Eigen::VectorXd(0) : m.nominal_torso_positions(), &d);
     const Mat3 cx = Skew(d.com_total);
     const Mat3 I_com = d.I_sub[0].topLeftCorner<3, 3>() - d.mass * cx * cx.transpose();
-    // Collocation at each dynamics time from the right and, at interior
-    // times, also from the left: accelerations of cubic Hermite splines jump
-    // at nodes, and a check from one side only leaves the other end of
-    // every piece unconstrained.
-    for (double t : UniformSampleTimes(config_.dynamics_dt, T)) {
-      AddConstraint(std::make_unique<DynamicsConstraint>(tree, I_com, &tr, t));
-      if (t > 0.0 && t < T && config_.dynamics_both_sides)
-        AddConstraint(std::make_unique<DynamicsConstraint>(tree, I_com, &tr, t - kLeftLimit));
-    }
+    for (const CollocationPoint& c : colloc)
+      AddConstraint(std::make_unique<DynamicsConstraint>(tree, I_com, &tr, c.t, c.side));
   }
-  for (int i = 0; i < kNumFeet; ++i)
-    for (double t : UniformSampleTimes(config_.rom_dt, T))
-      AddConstraint(std::make_unique<RangeOfMotionConstraint>(m, i, &tr, t));
+  // Range of motion every rom_dt and at the collocation points (positions are continuous
+  // at knots, so one side of a knot suffices).
+  std::vector<double> rom_times = UniformSampleTimes(config_.rom_dt, T);
+  if (config_.dynamics_both_sides)
+    for (const CollocationPoint& c : colloc)
+      if (c.side == Side::kAfter) rom_times.push_back(c.t);
+  rom_times.insert(rom_times.end(), mesh_.check_times.begin(), mesh_.check_times.end());
+  std::sort(rom_times.begin(), rom_times.end());
+  rom_times.erase(std::unique(rom_times.begin(), rom_times.end()), rom_times.end());
+  for (int i = 0; i < kNumFeet; ++i) {
+    std::vector<double> times = rom_times;
+    // Right after lift-off and before touch-down the foot is slow in I while the base
+    // moves, so it drifts fastest in its segment frame: check it there too.
+    const ContactPhases& ph = tr.phases(i);
+    if (config_.dynamics_both_sides)
+      for (int k = 0; k < ph.num_phases(); ++k) {
+        if (ph.InContact(k)) continue;
+        const double a = ph.StartTime(k), b = ph.StartTime(k + 1), d = (b - a) / (4.0 * config_.swing_pieces);
+        if (a > 0.0) times.push_back(CanonicalTime(a + d));
+        if (b < T) times.push_back(CanonicalTime(b - d));
+      }
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    for (double t : times) AddConstraint(std::make_unique<RangeOfMotionConstraint>(m, i, &tr, t));
+  }
   // Contact: terrain and forces per phase.
   for (int i = 0; i < kNumFeet; ++i) {
     const ContactPhases& ph = tr.phases(i);
@@ -293,14 +319,24 @@ Status PlanningProblem::Assemble() {
           AddConstraint(std::make_unique<TerrainSlopeConstraint>(*terrain_, config_.max_stance_slope, &tr, i,
                                                                  0.5 * (a + b)));
         }
-        const int P = config_.stance_force_pieces;
-        for (int s = 0; s <= 2 * P; ++s) {
-          const double t = std::clamp(a + (b - a) * s / (2.0 * P), a + kInside, b - kInside);
-          using K = ContactForceConstraint::Kind;
-          for (K kind : {K::kUnilateral, K::kFriction, K::kMaxNormal})
-            AddConstraint(std::make_unique<ContactForceConstraint>(kind, *terrain_, weight, mu_,
-                                                                   m.max_normal_force(), &tr, i, t));
-        }
+        // Force checks at both ends of the stance and at every collocation point inside
+        // it. At a touch-down or lift-off whose force is fixed at zero, the check is on
+        // the force extrapolated half a piece into the stance.
+        using K = ContactForceConstraint::Kind;
+        auto add_force_checks = [&](double t, Side side, double rate_time) {
+          for (K kind : {K::kUnilateral, K::kFriction, K::kMaxNormal}) {
+            if (rate_time != 0.0 && kind == K::kMaxNormal) continue;
+            AddConstraint(std::make_unique<ContactForceConstraint>(kind, *terrain_, weight, mu_, m.max_normal_force(),
+                                                                   &tr, i, t, side, rate_time));
+          }
+        };
+        const NodeSpline& base = tr.base_position();
+        const bool zero_start = config_.continuous_forces && a > 0.0;
+        const bool zero_end = config_.continuous_forces && b < T;
+        add_force_checks(a, Side::kAfter, zero_start ? 0.5 * base.Locate(a, Side::kAfter).dt : 0.0);
+        for (const CollocationPoint& c : colloc)
+          if (c.t > a && c.t < b && c.side == Side::kAfter) add_force_checks(c.t, Side::kAfter, 0.0);
+        add_force_checks(b, Side::kBefore, zero_end ? -0.5 * base.Locate(b, Side::kBefore).dt : 0.0);
       } else {
         const int n = std::max(2, static_cast<int>(std::ceil((b - a) / config_.contact_dt)));
         for (int s = 1; s < n; ++s) {
@@ -314,11 +350,22 @@ Status PlanningProblem::Assemble() {
       }
     }
   }
-  for (double t : UniformSampleTimes(config_.dynamics_dt, T)) {
-    for (int order = 0; order < 3; ++order) AddConstraint(TorsoLimitConstraint::Make(m, order, &tr, t));
+  // Torso limits and base bounds at the collocation points. Positions and rates are
+  // continuous at knots, so a left-hand limit adds only the acceleration limit.
+  for (const CollocationPoint& c : colloc) {
+    const bool left_of_knot = c.side == Side::kBefore && c.t < T;
+    for (int order = left_of_knot ? 2 : 0; order < 3; ++order)
+      AddConstraint(TorsoLimitConstraint::Make(m, order, &tr, c.t, c.side));
+    if (left_of_knot) continue;
     AddConstraint(std::make_unique<BaseHeightConstraint>(*terrain_, config_.base_height_min * h0,
-                                                         config_.base_height_max * h0, &tr, t));
-    AddConstraint(std::make_unique<BaseAttitudeConstraint>(config_.roll_max, config_.pitch_max, &tr, t));
+                                                         config_.base_height_max * h0, &tr, c.t));
+    AddConstraint(std::make_unique<BaseAttitudeConstraint>(config_.roll_max, config_.pitch_max, &tr, c.t));
+  }
+  for (double t : mesh_.check_times) {
+    for (int order = 0; order < 3; ++order) AddConstraint(TorsoLimitConstraint::Make(m, order, &tr, t));
+    for (int i = 0; i < kNumFeet; ++i)
+      if (!tr.phases(i).InContact(tr.phases(i).PhaseAt(t)))
+        AddConstraint(std::make_unique<TerrainSwingConstraint>(*terrain_, config_.swing_clearance, &tr, i, t));
   }
   for (double t : UniformSampleTimes(config_.rom_dt, T)) {
     AddConstraint(std::make_unique<FootSeparationConstraint>(forward_B_, config_.foot_separation_min, kLF, kLH, &tr, t));
@@ -327,9 +374,15 @@ Status PlanningProblem::Assemble() {
 
   // Costs.
   if (config_.force_smoothness > 0.0)
-    for (int i = 0; i < kNumFeet; ++i)
-      for (int b = 0; b < tr.force(i).num_blocks(); ++b)
-        problem_->AddResidualBlock(new ForceRateCost(config_.force_smoothness, weight), nullptr, tr.force(i).block(b));
+    for (int i = 0; i < kNumFeet; ++i) {
+      PhaseSpline& f = tr.force(i);
+      for (int b = 0; b + 1 < f.num_blocks(); ++b) {
+        const PhaseSplineBlockInfo &u = f.block_info(b), &v = f.block_info(b + 1);
+        if (u.phase != v.phase) continue;
+        problem_->AddResidualBlock(new ForceRateCost(config_.force_smoothness, weight, v.t_begin - u.t_begin),
+                                   nullptr, f.block(b), f.block(b + 1));
+      }
+    }
   if (config_.base_smoothness > 0.0)
     for (double t : UniformSampleTimes(config_.dynamics_dt, T)) {
       auto* c = new BaseAccelerationCost(config_.base_smoothness, h0, &tr, t);
@@ -376,7 +429,88 @@ Status PlanningProblem::Assemble() {
   for (int i = 0; i < kNumFeet; ++i)
     if (tr.phases(i).first_in_contact && problem_->HasParameterBlock(tr.foot(i).block(0)))
       problem_->SetParameterBlockConstant(tr.foot(i).block(0));
+  // Continuous forces: a force node at a touch-down or lift-off has its value fixed at
+  // zero (its rate stays free).
+  if (config_.continuous_forces)
+    for (int i = 0; i < kNumFeet; ++i) {
+      PhaseSpline& f = tr.force(i);
+      for (int b = 0; b < f.num_blocks(); ++b)
+        if (IsZeroForceNode(f, b) && problem_->HasParameterBlock(f.block(b)))
+          problem_->SetParameterBlockConstant(f.block(b));
+    }
   return Status::Ok();
+}
+
+void PlanningProblem::WarmStartFrom(const PlanningProblem& other) {
+  Trajectory& tr = *trajectory_;
+  const Trajectory& o = other.trajectory();
+  auto resample = [](const NodeSpline& from, NodeSpline* to) {
+    Eigen::VectorXd x(from.dim()), xd(from.dim()), xdd(from.dim());
+    for (int k = 0; k < to->num_nodes(); ++k) {
+      from.Evaluate(to->node_time(k), x, xd, xdd);
+      to->SetNode(k, x, xd);
+    }
+  };
+  resample(o.base_position(), &tr.base_position());
+  resample(o.base_euler(), &tr.base_euler());
+  if (tr.torso() && o.torso()) resample(*o.torso(), tr.torso());
+  for (int i = 0; i < kNumFeet; ++i) {
+    // Feet have the same blocks; linear forces get nodes at the new knots, re-sampled
+    // inside their own phase (the same piecewise-linear curve).
+    if (o.foot(i).num_parameters() == tr.foot(i).num_parameters())
+      for (int b = 0; b < tr.foot(i).num_blocks(); ++b)
+        std::copy(o.foot(i).block(b), o.foot(i).block(b) + tr.foot(i).block_info(b).size, tr.foot(i).block(b));
+    PhaseSpline& f = tr.force(i);
+    for (int b = 0; b < f.num_blocks(); ++b) {
+      const PhaseSplineBlockInfo& info = f.block_info(b);
+      const Side side = info.t_begin == tr.phases(i).StartTime(info.phase) ? Side::kAfter : Side::kBefore;
+      Vec3 value, rate;
+      o.force(i).Evaluate(info.t_begin, &value, &rate, nullptr, side);
+      Eigen::Map<Vec3>(f.block(b)) = value;
+      if (info.size == 6) Eigen::Map<Vec3>(f.block(b) + 3) = rate;
+    }
+  }
+  // Penalties restart moderate: the carried multipliers hold most of the information.
+  for (int f = 0; f < kNumConstraintFamilies; ++f) rho_[f] = std::min(other.rho_[f], kWarmStartRhoMax);
+  std::map<std::pair<int, double>, std::vector<const AugmentedLagrangianResidual*>> by_key;
+  for (auto it = other.constraints_.rbegin(); it != other.constraints_.rend(); ++it)
+    by_key[{static_cast<int>((*it)->constraint().family()), (*it)->constraint().time()}].push_back(*it);
+  for (AugmentedLagrangianResidual* al : constraints_) {
+    auto found = by_key.find({static_cast<int>(al->constraint().family()), al->constraint().time()});
+    if (found == by_key.end() || found->second.empty()) continue;
+    al->SetMultipliers(found->second.back()->multipliers());
+    found->second.pop_back();
+  }
+}
+
+std::vector<PlanningProblem::CollocationPoint> PlanningProblem::CollocationPoints() const {
+  std::vector<CollocationPoint> out;
+  const double T = config_.duration;
+  if (!config_.dynamics_both_sides) {
+    // The old scheme: right-hand limits at uniform times only.
+    for (double t : UniformSampleTimes(config_.dynamics_dt, T)) out.push_back({t, Side::kAfter, false});
+    return out;
+  }
+  const std::vector<double>& knots = trajectory_->base_position().node_times();
+  for (size_t p = 0; p + 1 < knots.size(); ++p) {
+    const double a = knots[p], b = knots[p + 1];
+    const int n = std::max(config_.collocation_midpoints,
+                           static_cast<int>(std::ceil((b - a) / config_.dynamics_dt - 1e-9)) - 1);
+    out.push_back({a, Side::kAfter, false});
+    for (int j = 1; j <= n; ++j) out.push_back({CanonicalTime(a + (b - a) * j / (n + 1)), Side::kAfter, true});
+    out.push_back({b, Side::kBefore, false});
+  }
+  return out;
+}
+
+bool IsZeroForceNode(const PhaseSpline& force, int block) {
+  const PhaseSplineBlockInfo& info = force.block_info(block);
+  if (info.t_begin != info.t_end) return false;
+  const ContactPhases& ph = force.phases();
+  const double t = info.t_begin;
+  const bool touch_down = info.phase > 0 && t == ph.StartTime(info.phase);
+  const bool lift_off = info.phase + 1 < ph.num_phases() && t == ph.StartTime(info.phase + 1);
+  return touch_down || lift_off;
 }
 
 int PlanningProblem::num_parameters() const { return problem_->NumParameters(); }

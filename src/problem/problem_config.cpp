@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "../common/yaml_reader.h"
+#include "vertebra/common/time_grid.h"
 
 namespace vertebra {
 namespace {
@@ -45,7 +46,27 @@ Status ProblemConfig::Validate() const {
   }
   if (goal_yaw) VERTEBRA_RETURN_IF_ERROR(Finite("goal.yaw", *goal_yaw));
   if (friction_coefficient) VERTEBRA_RETURN_IF_ERROR(Positive("friction_coefficient", *friction_coefficient));
+  if (cycle_rule != "speed_adaptive" && cycle_rule != "fixed")
+    return FieldError("gait_cycle.rule", "must be 'speed_adaptive' or 'fixed', got '" + cycle_rule + "'");
+  if (!std::isfinite(cycle_box_fraction) || cycle_box_fraction < 0.1 || cycle_box_fraction > 1.0)
+    return FieldError("gait_cycle.box_fraction", "must be in [0.1, 1]");
+  if (!IsOnTickGrid(duration)) return FieldError("duration", "must be a multiple of the 0.1 ms time grid");
   VERTEBRA_RETURN_IF_ERROR(Positive("discretization.base_node_dt", base_node_dt));
+  if (base_node_dt < 1e-3) return FieldError("discretization.base_node_dt", "must be at least 1 ms");
+  if (dynamics_dt < 1e-3) return FieldError("discretization.dynamics_dt", "must be at least 1 ms");
+  if (collocation_midpoints < 0 || collocation_midpoints > 5)
+    return FieldError("discretization.collocation_midpoints", "must be in 0..5");
+  if (max_refinements < 0 || max_refinements > 10) return FieldError("solver.max_refinements", "must be in 0..10");
+  VERTEBRA_RETURN_IF_ERROR(Positive("dense_check.rate", dense_rate));
+  if (dense_rate > 10000.0) return FieldError("dense_check.rate", "must be at most 10000 Hz");
+  for (const auto& [f, v] : {std::pair<const char*, double>{"dense_check.tolerance.dynamics_linear", dense_tol_dynamics_linear},
+                             {"dense_check.tolerance.dynamics_angular", dense_tol_dynamics_angular},
+                             {"dense_check.tolerance.force", dense_tol_force},
+                             {"dense_check.tolerance.position", dense_tol_position},
+                             {"dense_check.tolerance.angle", dense_tol_angle},
+                             {"dense_check.tolerance.torso_velocity", dense_tol_torso_velocity},
+                             {"dense_check.tolerance.torso_acceleration", dense_tol_torso_acceleration}})
+    VERTEBRA_RETURN_IF_ERROR(Positive(f, v));
   VERTEBRA_RETURN_IF_ERROR(Positive("discretization.dynamics_dt", dynamics_dt));
   VERTEBRA_RETURN_IF_ERROR(Positive("discretization.rom_dt", rom_dt));
   VERTEBRA_RETURN_IF_ERROR(Positive("discretization.contact_dt", contact_dt));
@@ -111,7 +132,7 @@ Status LoadProblemFile(const std::string& path, ProblemConfig* c) {
     VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, root, "",
         {"schema_version", "description", "robot", "rigid", "gait", "gaits_file", "duration", "distance",
          "initial", "goal", "final_at_rest", "terrain", "friction_coefficient", "discretization", "bounds",
-         "costs", "reference", "solver", "output"}));
+         "costs", "reference", "solver", "output", "dense_check", "gait_cycle"}));
     auto num = [&](const YAML::Node& n, const std::string& f, double* v) -> Status {
       if (!n) return Status::Ok();
       return r.Double(n, f, v);
@@ -145,6 +166,11 @@ Status LoadProblemFile(const std::string& path, ProblemConfig* c) {
     VERTEBRA_RETURN_IF_ERROR(str(root["robot"], "robot", &c->robot));
     VERTEBRA_RETURN_IF_ERROR(boolean(root["rigid"], "rigid", &c->rigid));
     VERTEBRA_RETURN_IF_ERROR(str(root["gait"], "gait", &c->gait));
+    if (const YAML::Node n = root["gait_cycle"]) {
+      VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, n, "gait_cycle", {"rule", "box_fraction"}));
+      VERTEBRA_RETURN_IF_ERROR(str(n["rule"], "gait_cycle.rule", &c->cycle_rule));
+      VERTEBRA_RETURN_IF_ERROR(num(n["box_fraction"], "gait_cycle.box_fraction", &c->cycle_box_fraction));
+    }
     if (root["gaits_file"]) {
       VERTEBRA_RETURN_IF_ERROR(str(root["gaits_file"], "gaits_file", &c->gaits_file));
       std::filesystem::path p(c->gaits_file);
@@ -202,8 +228,11 @@ Status LoadProblemFile(const std::string& path, ProblemConfig* c) {
     }
     if (const YAML::Node n = root["discretization"]) {
       VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, n, "discretization",
-          {"base_node_dt", "dynamics_dt", "dynamics_both_sides", "rom_dt", "contact_dt", "swing_pieces",
-           "stance_force_pieces"}));
+          {"base_node_dt", "dynamics_dt", "dynamics_both_sides", "collocation_midpoints", "continuous_forces",
+           "rom_dt", "contact_dt", "swing_pieces", "stance_force_pieces"}));
+      VERTEBRA_RETURN_IF_ERROR(integer(n["collocation_midpoints"], "discretization.collocation_midpoints",
+                                       &c->collocation_midpoints));
+      VERTEBRA_RETURN_IF_ERROR(boolean(n["continuous_forces"], "discretization.continuous_forces", &c->continuous_forces));
       VERTEBRA_RETURN_IF_ERROR(boolean(n["dynamics_both_sides"], "discretization.dynamics_both_sides", &c->dynamics_both_sides));
       VERTEBRA_RETURN_IF_ERROR(num(n["base_node_dt"], "discretization.base_node_dt", &c->base_node_dt));
       VERTEBRA_RETURN_IF_ERROR(num(n["dynamics_dt"], "discretization.dynamics_dt", &c->dynamics_dt));
@@ -256,13 +285,35 @@ Status LoadProblemFile(const std::string& path, ProblemConfig* c) {
     }
     if (const YAML::Node n = root["solver"]) {
       VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, n, "solver",
-          {"tolerance", "max_outer_iterations", "max_inner_iterations", "max_time", "threads", "sparse_library"}));
+          {"tolerance", "max_outer_iterations", "max_inner_iterations", "max_time", "threads", "sparse_library",
+           "max_refinements"}));
+      VERTEBRA_RETURN_IF_ERROR(integer(n["max_refinements"], "solver.max_refinements", &c->max_refinements));
       VERTEBRA_RETURN_IF_ERROR(num(n["tolerance"], "solver.tolerance", &c->tolerance));
       VERTEBRA_RETURN_IF_ERROR(integer(n["max_outer_iterations"], "solver.max_outer_iterations", &c->max_outer_iterations));
       VERTEBRA_RETURN_IF_ERROR(integer(n["max_inner_iterations"], "solver.max_inner_iterations", &c->max_inner_iterations));
       VERTEBRA_RETURN_IF_ERROR(num(n["max_time"], "solver.max_time", &c->max_time));
       VERTEBRA_RETURN_IF_ERROR(integer(n["threads"], "solver.threads", &c->threads));
       VERTEBRA_RETURN_IF_ERROR(str(n["sparse_library"], "solver.sparse_library", &c->sparse_library));
+    }
+    if (const YAML::Node n = root["dense_check"]) {
+      VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, n, "dense_check", {"rate", "tolerance"}));
+      VERTEBRA_RETURN_IF_ERROR(num(n["rate"], "dense_check.rate", &c->dense_rate));
+      if (const YAML::Node t = n["tolerance"]) {
+        VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, t, "dense_check.tolerance",
+            {"dynamics_linear", "dynamics_angular", "force", "position", "angle", "torso_velocity",
+             "torso_acceleration"}));
+        VERTEBRA_RETURN_IF_ERROR(num(t["dynamics_linear"], "dense_check.tolerance.dynamics_linear",
+                                     &c->dense_tol_dynamics_linear));
+        VERTEBRA_RETURN_IF_ERROR(num(t["dynamics_angular"], "dense_check.tolerance.dynamics_angular",
+                                     &c->dense_tol_dynamics_angular));
+        VERTEBRA_RETURN_IF_ERROR(num(t["force"], "dense_check.tolerance.force", &c->dense_tol_force));
+        VERTEBRA_RETURN_IF_ERROR(num(t["position"], "dense_check.tolerance.position", &c->dense_tol_position));
+        VERTEBRA_RETURN_IF_ERROR(num(t["angle"], "dense_check.tolerance.angle", &c->dense_tol_angle));
+        VERTEBRA_RETURN_IF_ERROR(num(t["torso_velocity"], "dense_check.tolerance.torso_velocity",
+                                     &c->dense_tol_torso_velocity));
+        VERTEBRA_RETURN_IF_ERROR(num(t["torso_acceleration"], "dense_check.tolerance.torso_acceleration",
+                                     &c->dense_tol_torso_acceleration));
+      }
     }
     if (const YAML::Node n = root["output"]) {
       VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, n, "output", {"rate"}));

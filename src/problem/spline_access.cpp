@@ -12,9 +12,9 @@ int ParameterList::Add(double* block, int size) {
   return static_cast<int>(blocks_.size()) - 1;
 }
 
-NodeSample NodeSample::Make(NodeSpline& spline, double t, ParameterList* params) {
+NodeSample NodeSample::Make(NodeSpline& spline, double t, ParameterList* params, Side side) {
   NodeSample s;
-  s.loc = spline.Locate(t);
+  s.loc = spline.Locate(t, side);
   s.dim = spline.dim();
   s.index_a = params->Add(spline.node_block(s.loc.piece), spline.block_size());
   s.index_b = params->Add(spline.node_block(s.loc.piece + 1), spline.block_size());
@@ -33,9 +33,9 @@ void NodeSample::Eval(double const* const* p, double* x, double* xd, double* xdd
   }
 }
 
-PhaseSample PhaseSample::Make(PhaseSpline& spline, double t, ParameterList* params) {
+PhaseSample PhaseSample::Make(PhaseSpline& spline, double t, ParameterList* params, Side side) {
   PhaseSample s;
-  s.sample = spline.Locate(t);
+  s.sample = spline.Locate(t, side);
   for (int j = 0; j < s.sample.num_blocks; ++j) {
     const int b = s.sample.blocks[j];
     s.index[j] = params->Add(spline.block(b), spline.block_info(b).size);

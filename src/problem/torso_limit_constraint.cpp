@@ -11,16 +11,16 @@ constexpr ConstraintFamily kFamilies[3] = {ConstraintFamily::kTorsoPosition, Con
 
 }  // namespace
 
-TorsoLimitConstraint::TorsoLimitConstraint(int order, double scale, Trajectory* traj, double t)
+TorsoLimitConstraint::TorsoLimitConstraint(int order, double scale, Trajectory* traj, double t, Side side)
     : Constraint(kFamilies[order], t, scale), order_(order), n_(traj->num_torso_joints()) {
-  torso_ = NodeSample::Make(*traj->torso(), t, &params_);
+  torso_ = NodeSample::Make(*traj->torso(), t, &params_, side);
   x_.setZero(n_);
 }
 
 std::unique_ptr<TorsoLimitConstraint> TorsoLimitConstraint::Make(const RobotModel& model, int order,
-                                                                 Trajectory* traj, double t) {
+                                                                 Trajectory* traj, double t, Side side) {
   if (traj->torso() == nullptr) return nullptr;
-  std::unique_ptr<TorsoLimitConstraint> c(new TorsoLimitConstraint(order, kScales[order], traj, t));
+  std::unique_ptr<TorsoLimitConstraint> c(new TorsoLimitConstraint(order, kScales[order], traj, t, side));
   for (int j = 0; j < traj->num_torso_joints(); ++j) {
     const JointLimits& l = model.joint(j).limits;
     double lo, hi;

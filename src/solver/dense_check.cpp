@@ -2,33 +2,159 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
+#include "json_reader.h"
 #include "vertebra/common/euler.h"
 #include "vertebra/model/dynamics_residual.h"
 #include "vertebra/model/tree_kinematics.h"
 
 namespace vertebra {
+namespace {
 
-DenseCheck CheckBetweenPoints(const PlanningProblem& problem, double rate_hz) {
+using F = DenseFamily;
+
+struct FamilyInfo {
+  const char* name;
+  const char* unit;
+};
+
+constexpr FamilyInfo kInfo[kNumDenseFamilies] = {
+    {"dynamics_linear", "m/s^2"},   {"dynamics_angular", "rad/s^2"}, {"range_of_motion", "m"},
+    {"terrain_stance", "m"},        {"terrain_swing", "m"},          {"terrain_slope", "rad"},
+    {"stance_slip", "m"},           {"unilateral_force", "N"},       {"friction", "N"},
+    {"max_normal_force", "N"},      {"torso_position", "rad | m"},   {"torso_velocity", "rad/s | m/s"},
+    {"torso_acceleration", "rad/s^2 | m/s^2"}, {"base_height", "m"}, {"base_attitude", "rad"},
+    {"foot_separation", "m"},
+};
+
+double Excess(double v, double lo, double hi) { return std::max({0.0, v - hi, lo - v}); }
+
+}  // namespace
+
+const char* DenseFamilyName(DenseFamily f) { return kInfo[static_cast<int>(f)].name; }
+const char* DenseFamilyUnit(DenseFamily f) { return kInfo[static_cast<int>(f)].unit; }
+
+double DenseTolerance(const ProblemConfig& c, DenseFamily f) {
+  switch (f) {
+    case F::kDynamicsLinear: return c.dense_tol_dynamics_linear;
+    case F::kDynamicsAngular: return c.dense_tol_dynamics_angular;
+    case F::kUnilateralForce:
+    case F::kFriction:
+    case F::kMaxNormalForce: return c.dense_tol_force;
+    case F::kTorsoPosition:
+    case F::kBaseAttitude:
+    case F::kTerrainSlope: return c.dense_tol_angle;
+    case F::kTorsoVelocity: return c.dense_tol_torso_velocity;
+    case F::kTorsoAcceleration: return c.dense_tol_torso_acceleration;
+    default: return c.dense_tol_position;
+  }
+}
+
+bool DenseCheck::passed() const {
+  for (const DenseFamilyResult& r : families)
+    if (!r.passed()) return false;
+  return true;
+}
+
+DenseFamily DenseCheck::worst() const {
+  int worst = 0;
+  double ratio = -1.0;
+  for (int f = 0; f < kNumDenseFamilies; ++f) {
+    const DenseFamilyResult& r = families[f];
+    if (!r.present) continue;
+    const double q = r.max / r.tolerance;
+    if (q > ratio) ratio = q, worst = f;
+  }
+  return static_cast<DenseFamily>(worst);
+}
+
+std::string DenseCheck::WorstMessage() const {
+  const DenseFamily f = worst();
+  const DenseFamilyResult& r = families[static_cast<int>(f)];
+  std::ostringstream os;
+  os << "dense check: " << DenseFamilyName(f) << " = " << r.max << " " << DenseFamilyUnit(f) << " at t = "
+     << r.worst_time << " s" << (r.worst_before ? " (left-hand limit)" : "") << ", tolerance " << r.tolerance << " "
+     << DenseFamilyUnit(f);
+  return os.str();
+}
+
+std::vector<DenseSample> DenseSampleTimes(const Trajectory& tr, double rate_hz) {
+  const double T = tr.duration();
+  std::vector<DenseSample> out;
+  const long n = std::max(1L, std::lround(T * rate_hz));
+  for (long k = 0; k < n; ++k) {
+    const double t = CanonicalTime(static_cast<double>(k) / rate_hz);
+    if (t >= T) break;
+    out.push_back({t, Side::kAfter});
+  }
+  out.push_back({CanonicalTime(T), Side::kAfter});
+  std::vector<double> breaks = tr.base_position().node_times();
+  std::array<ContactPhases, kNumFeet> phases;
+  for (int i = 0; i < kNumFeet; ++i) phases[i] = tr.phases(i);
+  for (double s : PhaseSwitchTimes(phases)) breaks.push_back(s);
+  for (double b : breaks) {
+    if (!(b > 0.0 && b < T)) continue;
+    out.push_back({b, Side::kBefore});
+    out.push_back({b, Side::kAfter});
+  }
+  // Time order, a left-hand limit before the right-hand one; no repeats.
+  std::sort(out.begin(), out.end(), [](const DenseSample& a, const DenseSample& b) {
+    return a.t != b.t ? a.t < b.t : (a.side == Side::kBefore && b.side == Side::kAfter);
+  });
+  out.erase(std::unique(out.begin(), out.end(),
+                        [](const DenseSample& a, const DenseSample& b) { return a.t == b.t && a.side == b.side; }),
+            out.end());
+  return out;
+}
+
+DenseCheck CheckDense(const PlanningProblem& problem) {
   const Trajectory& tr = problem.trajectory();
   const RobotModel& m = problem.model();
+  const ProblemConfig& cfg = problem.config();
   const RigidBodyTree& tree = problem.dynamics_tree();
   const RigidBodyTree& trbd = m.trbd_tree();
+  const Terrain& terrain = problem.terrain();
   const double mu = problem.friction_coefficient();
+  const double h0 = m.nominal_base_height();
+  const int nt = tr.num_torso_joints();
+
+  DenseCheck out;
+  out.rate_hz = cfg.dense_rate;
+  out.samples = DenseSampleTimes(tr, cfg.dense_rate);
+  for (int f = 0; f < kNumDenseFamilies; ++f) {
+    out.families[f].present = true;
+    out.families[f].tolerance = DenseTolerance(cfg, static_cast<DenseFamily>(f));
+  }
+  // Torso families exist for the limits the robot gives.
+  bool has_limit[3] = {false, false, false};
+  for (int j = 0; j < nt; ++j) {
+    const JointLimits& l = m.joint(j).limits;
+    has_limit[0] |= std::isfinite(l.lower) || std::isfinite(l.upper);
+    has_limit[1] |= std::isfinite(l.velocity);
+    has_limit[2] |= std::isfinite(l.acceleration);
+  }
+  out.families[static_cast<int>(F::kTorsoPosition)].present = has_limit[0];
+  out.families[static_cast<int>(F::kTorsoVelocity)].present = has_limit[1];
+  out.families[static_cast<int>(F::kTorsoAcceleration)].present = has_limit[2];
+
   DynamicsData dyn(tree);
   TreeData seg(trbd);
-  DenseCheck out;
-  out.rate_hz = rate_hz;
-  out.normal_force_min = std::numeric_limits<double>::infinity();
-  out.friction_excess_max = -std::numeric_limits<double>::infinity();
-  const double T = tr.duration();
-  const int n = std::max(1, static_cast<int>(std::round(T * rate_hz)));
-  double sum_lin = 0.0, sum_ang = 0.0;
   TrajectorySample s;
   Eigen::VectorXd q_seg = m.nominal_torso_positions();
-  for (int k = 0; k <= n; ++k) {
-    const double t = std::min(T, k / rate_hz);
-    tr.Sample(t, &s);
+  const int ns = static_cast<int>(out.samples.size());
+  out.values.assign(static_cast<size_t>(ns) * kNumDenseFamilies, 0.0);
+  std::array<double, kNumDenseFamilies> sum_sq{};
+  std::array<Vec3, kNumFeet> touch_down;
+  const Vec2 fwd = problem.forward_B();
+
+  for (int k = 0; k < ns; ++k) {
+    const double t = out.samples[k].t;
+    const Side side = out.samples[k].side;
+    double* v = &out.values[static_cast<size_t>(k) * kNumDenseFamilies];
+    auto worst = [&](F f, double x) { v[static_cast<int>(f)] = std::max(v[static_cast<int>(f)], x); };
+    tr.Sample(t, &s, side);
+
     DynamicsInput in;
     in.theta = s.theta;
     in.theta_d = s.theta_d;
@@ -47,42 +173,82 @@ DenseCheck CheckBetweenPoints(const PlanningProblem& problem, double rate_hz) {
       ++in.num_feet;
     }
     const Vec6 e = BaseAccelerationError(dyn, CalcDynamicsResidual(tree, in, &dyn, nullptr));
-    const double ang = e.head<3>().norm(), lin = e.tail<3>().norm();
-    out.dynamics_angular_max = std::max(out.dynamics_angular_max, ang);
-    out.dynamics_linear_max = std::max(out.dynamics_linear_max, lin);
-    sum_ang += ang * ang;
-    sum_lin += lin * lin;
+    worst(F::kDynamicsAngular, e.head<3>().norm());
+    worst(F::kDynamicsLinear, e.tail<3>().norm());
 
-    if (s.q.size() > 0) q_seg = s.q;
+    if (nt > 0) q_seg = s.q;
     CalcTreePositions(trbd, q_seg, &seg);
     const Mat3 R = RotationFromEulerZyx(s.theta);
     for (int i = 0; i < kNumFeet; ++i) {
-      const HeightDerivatives h = problem.terrain().CalcHeightDerivatives(s.p[i].x(), s.p[i].y());
+      const HeightDerivatives h = terrain.CalcHeightDerivatives(s.p[i].x(), s.p[i].y());
       if (s.contact[i]) {
-        out.stance_height_error_max = std::max(out.stance_height_error_max, std::abs(s.p[i].z() - h.h));
+        const ContactPhases& ph = tr.phases(i);
+        const int phase = ph.PhaseAt(t, side);
+        Vec3 p0;
+        tr.foot(i).Evaluate(ph.StartTime(phase), &p0, nullptr, nullptr, Side::kAfter);
+        touch_down[i] = p0;
+        worst(F::kStanceSlip, (s.p[i] - touch_down[i]).norm());
+        worst(F::kTerrainStance, std::abs(s.p[i].z() - h.h));
+        worst(F::kTerrainSlope, std::max(0.0, std::atan(h.grad.norm()) - cfg.max_stance_slope));
         Vec3 nrm;
         Terrain::CalcNormalFromDerivatives(h, &nrm, nullptr);
         const double fn = s.f[i].dot(nrm);
         const double ft = (s.f[i] - fn * nrm).norm();
-        out.normal_force_min = std::min(out.normal_force_min, fn);
-        out.friction_excess_max = std::max(out.friction_excess_max, ft - mu * fn);
+        worst(F::kUnilateralForce, std::max(0.0, -fn));
+        worst(F::kFriction, std::max(0.0, ft - mu * fn));
+        worst(F::kMaxNormalForce, std::max(0.0, fn - m.max_normal_force()));
       } else {
-        out.terrain_penetration_max = std::max(out.terrain_penetration_max, h.h - s.p[i].z());
+        worst(F::kTerrainSwing, std::max(0.0, h.h + cfg.swing_clearance - s.p[i].z()));
       }
       const LegInfo& leg = m.leg(i);
       const Vec3 y = R.transpose() * (s.p[i] - s.r);
       const Vec3 r_SF = seg.R_BS[leg.segment].transpose() * (y - seg.r_BS[leg.segment]);
       const Vec3 d = (r_SF - leg.rom.center).cwiseAbs() - leg.rom.half_extents;
-      out.range_of_motion_max = std::max(out.range_of_motion_max, d.maxCoeff());
+      worst(F::kRangeOfMotion, std::max(0.0, d.maxCoeff()));
     }
-    ++out.samples;
+    for (int j = 0; j < nt; ++j) {
+      const JointLimits& l = m.joint(j).limits;
+      worst(F::kTorsoPosition, Excess(s.q[j], l.lower, l.upper));
+      worst(F::kTorsoVelocity, std::max(0.0, std::abs(s.q_d[j]) - l.velocity));
+      worst(F::kTorsoAcceleration, std::max(0.0, std::abs(s.q_dd[j]) - l.acceleration));
+    }
+    const double dz = s.r.z() - terrain.Height(s.r.x(), s.r.y());
+    worst(F::kBaseHeight, Excess(dz, cfg.base_height_min * h0, cfg.base_height_max * h0));
+    worst(F::kBaseAttitude, std::max(std::abs(s.theta.x()) - cfg.roll_max, std::abs(s.theta.y()) - cfg.pitch_max));
+    const double c = std::cos(s.theta.z()), sn = std::sin(s.theta.z());
+    const Vec2 u(c * fwd.x() - sn * fwd.y(), sn * fwd.x() + c * fwd.y());
+    for (auto [front, hind] : {std::pair<int, int>{kLF, kLH}, {kRF, kRH}})
+      worst(F::kFootSeparation, std::max(0.0, cfg.foot_separation_min - u.dot((s.p[front] - s.p[hind]).head<2>())));
+
+    for (int f = 0; f < kNumDenseFamilies; ++f) {
+      if (!std::isfinite(v[f])) v[f] = std::numeric_limits<double>::infinity();
+      DenseFamilyResult& r = out.families[f];
+      sum_sq[f] += v[f] * v[f];
+      if (k == 0 || v[f] > r.max) {
+        r.max = v[f];
+        r.worst_time = t;
+        r.worst_before = side == Side::kBefore;
+      }
+    }
   }
-  out.dynamics_angular_rms = std::sqrt(sum_ang / out.samples);
-  out.dynamics_linear_rms = std::sqrt(sum_lin / out.samples);
-  out.range_of_motion_max = std::max(0.0, out.range_of_motion_max);
-  if (!std::isfinite(out.normal_force_min)) out.normal_force_min = 0.0;
-  if (!std::isfinite(out.friction_excess_max)) out.friction_excess_max = 0.0;
+  for (int f = 0; f < kNumDenseFamilies; ++f) out.families[f].rms = std::sqrt(sum_sq[f] / std::max(1, ns));
+  for (int f = 0; f < kNumDenseFamilies; ++f)
+    if (!out.families[f].present) out.families[f] = DenseFamilyResult{};
   return out;
+}
+
+std::string DenseCsvText(const DenseCheck& check) {
+  std::string text = "t";
+  for (int f = 0; f < kNumDenseFamilies; ++f)
+    if (check.families[f].present) text += std::string(",") + DenseFamilyName(static_cast<DenseFamily>(f));
+  text += "\n";
+  for (size_t k = 0; k < check.samples.size(); ++k) {
+    text += internal::Num(check.samples[k].t);
+    for (int f = 0; f < kNumDenseFamilies; ++f)
+      if (check.families[f].present) text += "," + internal::Num(check.values[k * kNumDenseFamilies + f]);
+    text += "\n";
+  }
+  return text;
 }
 
 }  // namespace vertebra

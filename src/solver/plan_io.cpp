@@ -177,18 +177,15 @@ Result<LoadedPlan> Parse(const json& root, const RobotModel* model, const std::s
                                   " of robot '" + model->id() + "' is '" + model->joint(i).name + "'");
     }
   }
-  // Guard against a layout asking for far more nodes than the file holds.
+  // Base/torso knots: base_position.node_times (base_euler and torso must repeat them).
   {
     const json* bp = nullptr;
     const json* times = nullptr;
     VERTEBRA_RETURN_IF_ERROR(rd.Get(root, "", "base_position", &bp));
     VERTEBRA_RETURN_IF_ERROR(rd.Get(*bp, "base_position", "node_times", &times));
-    const double held = times->is_array() ? static_cast<double>(times->size()) : 0.0;
-    if (layout.duration / layout.base_node_dt > held + 1.0)
-      return rd.Error("layout.base_node_dt",
-                      Num(layout.base_node_dt) + " s over layout.duration = " + Num(layout.duration) +
-                          " s needs more nodes than base_position.node_times holds (" +
-                          Describe(*times) + ")");
+    if (!times->is_array() || times->size() < 2 || times->size() > 1000000)
+      return rd.Error("base_position.node_times", "expected an array of 2 to 10^6 times, got " + Describe(*times));
+    VERTEBRA_RETURN_IF_ERROR(rd.Numbers(*times, "base_position.node_times", times->size(), &layout.node_times));
   }
 
   // Contact schedules.

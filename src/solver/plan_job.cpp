@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 #include "../common/atomic_file.h"
@@ -46,6 +47,7 @@ nlohmann::json ProblemConfigToJson(const ProblemConfig& c) {
   j["rigid"] = c.rigid;
   j["gait"] = c.gait;
   j["duration"] = c.duration;
+  j["gait_cycle"] = {{"rule", c.cycle_rule}, {"box_fraction", c.cycle_box_fraction}};
   j["distance"] = c.distance;
   j["initial"] = {{"position", {c.initial_position.x(), c.initial_position.y(), c.initial_position.z()}},
                   {"yaw", c.initial_yaw},
@@ -71,7 +73,9 @@ nlohmann::json ProblemConfigToJson(const ProblemConfig& c) {
   j["terrain"] = terrain;
   if (c.friction_coefficient) j["friction_coefficient"] = *c.friction_coefficient;
   j["discretization"] = {{"base_node_dt", c.base_node_dt}, {"dynamics_dt", c.dynamics_dt},
-                         {"dynamics_both_sides", c.dynamics_both_sides}, {"rom_dt", c.rom_dt},
+                         {"dynamics_both_sides", c.dynamics_both_sides},
+                         {"collocation_midpoints", c.collocation_midpoints},
+                         {"continuous_forces", c.continuous_forces}, {"rom_dt", c.rom_dt},
                          {"contact_dt", c.contact_dt}, {"swing_pieces", c.swing_pieces},
                          {"stance_force_pieces", c.stance_force_pieces}};
   j["bounds"] = {{"base_height_min", c.base_height_min}, {"base_height_max", c.base_height_max},
@@ -82,8 +86,18 @@ nlohmann::json ProblemConfigToJson(const ProblemConfig& c) {
                 {"acceleration_jump", c.acceleration_jump}, {"swing_smoothness", c.swing_smoothness}};
   j["solver"] = {{"tolerance", c.tolerance}, {"max_outer_iterations", c.max_outer_iterations},
                  {"max_inner_iterations", c.max_inner_iterations}, {"max_time", c.max_time},
-                 {"threads", c.threads}, {"sparse_library", c.sparse_library}};
+                 {"threads", c.threads}, {"sparse_library", c.sparse_library},
+                 {"max_refinements", c.max_refinements}};
   j["output"] = {{"rate", c.output_rate}};
+  j["dense_check"] = {{"rate", c.dense_rate},
+                      {"tolerance",
+                       {{"dynamics_linear", c.dense_tol_dynamics_linear},
+                        {"dynamics_angular", c.dense_tol_dynamics_angular},
+                        {"force", c.dense_tol_force},
+                        {"position", c.dense_tol_position},
+                        {"angle", c.dense_tol_angle},
+                        {"torso_velocity", c.dense_tol_torso_velocity},
+                        {"torso_acceleration", c.dense_tol_torso_acceleration}}}};
   if (!c.reference.empty()) {
     nlohmann::json pts = nlohmann::json::array();
     for (const auto& p : c.reference) {
@@ -123,7 +137,56 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
   so.cancel = options.cancel;
   so.on_outer_iteration = options.on_outer_iteration;
   job.solve = Solve(job.problem.get(), so);
-  job.dense = CheckBetweenPoints(*job.problem, config.output_rate);
+  job.dense = CheckDense(*job.problem);
+  // Mesh refinement: split every base piece that holds a failing dense sample, warm
+  // start from the current plan and solve again.
+  while (job.solve.status == SolveStatus::kSuccess && !job.dense.passed() &&
+         static_cast<int>(job.refinements.size()) < config.max_refinements) {
+    const NodeSpline& base = job.problem->trajectory().base_position();
+    // Per failing piece: its worst sample (largest value / tolerance over the families).
+    std::map<int, std::pair<double, double>> pieces;  // piece -> (ratio, time)
+    for (size_t k = 0; k < job.dense.samples.size(); ++k)
+      for (int f = 0; f < kNumDenseFamilies; ++f) {
+        const DenseFamilyResult& r = job.dense.families[f];
+        const double ratio = job.dense.values[k * kNumDenseFamilies + f] / r.tolerance;
+        if (!r.present || !(ratio > 1.0)) continue;
+        const int p = base.Locate(job.dense.samples[k].t, job.dense.samples[k].side).piece;
+        auto [it, fresh] = pieces.try_emplace(p, ratio, job.dense.samples[k].t);
+        if (!fresh && ratio > it->second.first) it->second = {ratio, job.dense.samples[k].t};
+      }
+    PlanningProblem::Mesh mesh = job.problem->mesh();
+    std::vector<double> knots = base.node_times(), added;
+    for (const auto& [p, worst] : pieces) {
+      mesh.check_times.push_back(worst.second);
+      const double a = knots[p], b = knots[p + 1];
+      if (b - a < 4e-3) continue;  // [s] pieces are not split below 2 ms
+      added.push_back(CanonicalTime(TickTime(NearestTick(0.5 * (a + b)))));
+    }
+    if (pieces.empty()) break;
+    knots.insert(knots.end(), added.begin(), added.end());
+    std::sort(knots.begin(), knots.end());
+    knots.erase(std::unique(knots.begin(), knots.end()), knots.end());
+    mesh.node_times = knots;
+    auto next = PlanningProblem::Build(model, config, mesh);
+    if (!next.ok()) break;
+    (*next)->WarmStartFrom(*job.problem);
+    SolverOptions round = so;
+    round.max_time_s = std::max(1e-3, config.max_time - job.solve.solve_time_s);
+    SolveResult r = Solve(next->get(), round);
+    job.refinements.push_back({added, r.outer_iterations, r.inner_iterations, r.solve_time_s});
+    r.outer_iterations += job.solve.outer_iterations;
+    r.inner_iterations += job.solve.inner_iterations;
+    r.solve_time_s += job.solve.solve_time_s;
+    r.history.insert(r.history.begin(), job.solve.history.begin(), job.solve.history.end());
+    job.solve = std::move(r);
+    job.problem = std::move(next).value();
+    job.dense = CheckDense(*job.problem);
+  }
+  if (job.solve.status == SolveStatus::kSuccess && !job.dense.passed()) {
+    job.solve.status = SolveStatus::kInfeasible;
+    job.solve.message = "every family holds at its constraint points, but " + job.dense.WorstMessage() +
+                        " (after " + std::to_string(job.refinements.size()) + " mesh refinements)";
+  }
   switch (job.solve.status) {
     case SolveStatus::kSuccess: job.exit_code = kExitSuccess; break;
     case SolveStatus::kInfeasible: job.exit_code = kExitInfeasible; break;
@@ -150,17 +213,27 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
                  {"cycle_duration_s", job.problem->schedule().cycle_duration()},
                  {"cycle_scale", job.problem->cycle_scale()}};
   const DenseCheck& d = job.dense;
-  rep["dense_check"] = {{"rate_hz", d.rate_hz},
-                        {"samples", d.samples},
-                        {"dynamics",
-                         {{"linear_max", d.dynamics_linear_max}, {"linear_rms", d.dynamics_linear_rms},
-                          {"angular_max", d.dynamics_angular_max}, {"angular_rms", d.dynamics_angular_rms},
-                          {"unit", "m/s^2 | rad/s^2"}}},
-                        {"terrain_penetration_max", d.terrain_penetration_max},
-                        {"stance_height_error_max", d.stance_height_error_max},
-                        {"friction_excess_max", d.friction_excess_max},
-                        {"normal_force_min", d.normal_force_min},
-                        {"range_of_motion_max", d.range_of_motion_max}};
+  nlohmann::json dense = {{"rate_hz", d.rate_hz},
+                          {"samples", static_cast<int>(d.samples.size())},
+                          {"passed", d.passed()},
+                          {"worst", DenseFamilyName(d.worst())}};
+  for (int f = 0; f < kNumDenseFamilies; ++f) {
+    const DenseFamilyResult& fr = d.families[f];
+    if (!fr.present) continue;
+    const auto fam = static_cast<DenseFamily>(f);
+    dense[DenseFamilyName(fam)] = {{"max", fr.max}, {"rms", fr.rms}, {"tolerance", fr.tolerance},
+                                   {"unit", DenseFamilyUnit(fam)}, {"worst_time_s", fr.worst_time},
+                                   {"worst_side", fr.worst_before ? "before" : "after"},
+                                   {"passed", fr.passed()}};
+  }
+  rep["dense"] = dense;
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const RefinementRound& rr : job.refinements)
+    rounds.push_back({{"knots_added", rr.knots_added}, {"outer", rr.outer_iterations},
+                      {"inner", rr.inner_iterations}, {"solve_time_s", rr.solve_time_s}});
+  rep["refinement"] = {{"rounds", static_cast<int>(job.refinements.size())},
+                       {"base_pieces", job.problem->trajectory().base_position().num_pieces()},
+                       {"history", rounds}};
   nlohmann::json hist = nlohmann::json::array();
   for (const auto& it : r.history)
     hist.push_back({{"outer", it.outer}, {"inner", it.inner_iterations}, {"cost", it.cost},
@@ -188,6 +261,7 @@ Status WritePlanOutputs(const PlanJobResult& job, const std::string& dir) {
   const PlanningProblem& p = *job.problem;
   VERTEBRA_RETURN_IF_ERROR(WriteTrajectoryCsv(dir + "/trajectory.csv", p.trajectory(), TorsoNames(p),
                                               p.config().output_rate));
+  VERTEBRA_RETURN_IF_ERROR(internal::WriteFileAtomically(dir + "/dense.csv", DenseCsvText(job.dense)));
   return WritePlanJson(dir + "/plan.json", p.trajectory(), p.model(), p.config().rigid, job.problem_json,
                        SolveStatusName(job.solve.status));
 }
@@ -204,6 +278,7 @@ Result<PlanOutputs> SerializePlanOutputs(const PlanJobResult& job) {
   Result<std::string> csv = TrajectoryCsvText(p.trajectory(), TorsoNames(p), p.config().output_rate);
   if (!csv.ok()) return csv.status();
   out.trajectory_csv = std::move(csv).value();
+  out.dense_csv = DenseCsvText(job.dense);
   Result<std::string> plan = PlanJsonText(p.trajectory(), p.model(), p.config().rigid, job.problem_json,
                                           SolveStatusName(job.solve.status));
   if (!plan.ok()) return plan.status().WithContext("plan.json");

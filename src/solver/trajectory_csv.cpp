@@ -128,7 +128,7 @@ Result<std::string> TrajectoryCsvText(const Trajectory& trajectory,
 
     TrajectorySample s;
     for (long k = 0; k <= n; ++k) {
-      const double t = (k == n) ? T : static_cast<double>(k) / rate_hz;
+      const double t = (k == n) ? T : CanonicalTime(static_cast<double>(k) / rate_hz);
       trajectory.Sample(t, &s);
       const Vec3 omega_I = EulerRateToOmegaWorld(s.theta) * s.theta_d;
       const Vec3 omega_d_I = EulerRateToOmegaWorld(s.theta) * s.theta_dd +

@@ -8,16 +8,17 @@ namespace vertebra {
 double ContactPhases::StartTime(int phase) const {
   double t = 0.0;
   for (int i = 0; i < phase && i < num_phases(); ++i) t += durations[i];
-  return t;
+  return CanonicalTime(t);
 }
 
 double ContactPhases::TotalDuration() const { return StartTime(num_phases()); }
 
-int ContactPhases::PhaseAt(double t) const {
+int ContactPhases::PhaseAt(double t, Side side) const {
   double end = 0.0;
   for (int i = 0; i + 1 < num_phases(); ++i) {
     end += durations[i];
-    if (t < end) return i;
+    const double boundary = CanonicalTime(end);
+    if (side == Side::kAfter ? t < boundary : t <= boundary) return i;
   }
   return num_phases() - 1;
 }

@@ -29,8 +29,8 @@ Result<NodeSpline> NodeSpline::Uniform(int dim, double t0, double tf, double dt)
   const double ratio = (tf - t0) / dt;
   const int pieces = std::max(1, static_cast<int>(std::ceil(ratio - 1e-9)));
   std::vector<double> times(pieces + 1);
-  for (int k = 0; k < pieces; ++k) times[k] = t0 + k * dt;
-  times[pieces] = tf;
+  for (int k = 0; k < pieces; ++k) times[k] = CanonicalTime(t0 + k * dt);
+  times[pieces] = CanonicalTime(tf);
   return NodeSpline(dim, std::move(times));
 }
 
@@ -48,6 +48,12 @@ Result<NodeSpline> NodeSpline::FromNodeTimes(int dim, std::vector<double> node_t
                              Num(node_times[k]) + ", expected > node_times[" +
                              std::to_string(k - 1) + "] = " + Num(node_times[k - 1]));
   }
+  for (double& t : node_times) t = CanonicalTime(t);
+  for (size_t k = 1; k < node_times.size(); ++k)
+    if (!(node_times[k] > node_times[k - 1]))
+      return InvalidArgument("NodeSpline: node_times[" + std::to_string(k) + "] = " + Num(node_times[k]) +
+                             " is on the same " + Num(kTickSnap) + " s tick as node_times[" +
+                             std::to_string(k - 1) + "]");
   return NodeSpline(dim, std::move(node_times));
 }
 
@@ -71,11 +77,13 @@ void NodeSpline::SetLinear(const Eigen::Ref<const Eigen::VectorXd>& x_start,
   }
 }
 
-NodeSplineLocation NodeSpline::Locate(double t) const {
+NodeSplineLocation NodeSpline::Locate(double t, Side side) const {
   NodeSplineLocation loc;
   loc.t = std::min(std::max(t, t0()), tf());
-  // First node time strictly greater than t; the piece starts one before it.
-  const auto it = std::upper_bound(times_.begin(), times_.end(), loc.t);
+  // kAfter: first node time strictly greater than t, the piece starts one before it;
+  // kBefore: first node time >= t, so a node time ends the piece before it.
+  const auto it = side == Side::kAfter ? std::upper_bound(times_.begin(), times_.end(), loc.t)
+                                       : std::lower_bound(times_.begin(), times_.end(), loc.t);
   int piece = static_cast<int>(it - times_.begin()) - 1;
   piece = std::min(std::max(piece, 0), num_pieces() - 1);  // t == tf -> last piece
   loc.piece = piece;
@@ -99,8 +107,8 @@ void NodeSpline::EvaluateFromBlocks(const NodeSplineLocation& loc, int dim, cons
 }
 
 void NodeSpline::Evaluate(double t, Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> xd,
-                          Eigen::Ref<Eigen::VectorXd> xdd) const {
-  const NodeSplineLocation loc = Locate(t);
+                          Eigen::Ref<Eigen::VectorXd> xdd, Side side) const {
+  const NodeSplineLocation loc = Locate(t, side);
   EvaluateFromBlocks(loc, dim_, node_block(loc.piece), node_block(loc.piece + 1), x, xd, xdd);
 }
 

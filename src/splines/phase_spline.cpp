@@ -47,8 +47,8 @@ Result<PhaseSpline> PhaseSpline::FootPosition(const ContactPhases& phases, int p
   double t = 0.0;
   int prev_stance_block = -1;
   for (int i = 0; i < n_phases; ++i) {
-    const double d = phases.durations[i];
-    const double t_end = (i + 1 == n_phases) ? phases.TotalDuration() : t + d;
+    const double t_end = phases.StartTime(i + 1);
+    const double d = t_end - t;
     if (phases.InContact(i)) {
       const int blk = s.AddBlock(3, i, t, t_end);
       s.AddPiece(t, t_end, i, PieceType::kConstant, {blk, -1}, {blk, -1});
@@ -56,7 +56,7 @@ Result<PhaseSpline> PhaseSpline::FootPosition(const ContactPhases& phases, int p
     } else {
       const int n = pieces_per_swing;
       std::vector<NodeRef> nodes(n + 1);
-      auto node_time = [&](int j) { return j == n ? t_end : t + j * (d / n); };
+      auto node_time = [&](int j) { return j == n ? t_end : CanonicalTime(t + j * (d / n)); };
       nodes[0] = (i == 0) ? NodeRef{s.AddBlock(6, i, t, t), 3} : NodeRef{prev_stance_block, -1};
       for (int j = 1; j < n; ++j) nodes[j] = NodeRef{s.AddBlock(6, i, node_time(j), node_time(j)), 3};
       if (i + 1 == n_phases) {
@@ -74,7 +74,8 @@ Result<PhaseSpline> PhaseSpline::FootPosition(const ContactPhases& phases, int p
   return s;
 }
 
-Result<PhaseSpline> PhaseSpline::ContactForce(const ContactPhases& phases, int pieces_per_stance) {
+Result<PhaseSpline> PhaseSpline::ContactForce(const ContactPhases& phases, int pieces_per_stance,
+                                              const std::vector<double>* knots) {
   VERTEBRA_RETURN_IF_ERROR(phases.Validate("contact force spline: phases"));
   if (pieces_per_stance < 1)
     return InvalidArgument("contact force spline: pieces_per_stance = " +
@@ -83,15 +84,53 @@ Result<PhaseSpline> PhaseSpline::ContactForce(const ContactPhases& phases, int p
   const int n_phases = phases.num_phases();
   double t = 0.0;
   for (int i = 0; i < n_phases; ++i) {
-    const double d = phases.durations[i];
-    const double t_end = (i + 1 == n_phases) ? phases.TotalDuration() : t + d;
+    const double t_end = phases.StartTime(i + 1);
+    const double d = t_end - t;
     if (phases.InContact(i)) {
-      const int n = pieces_per_stance;
-      auto node_time = [&](int j) { return j == n ? t_end : t + j * (d / n); };
+      std::vector<double> nodes;
+      if (knots) {
+        nodes.push_back(t);
+        for (double k : *knots)
+          if (k > t && k < t_end) nodes.push_back(k);
+        nodes.push_back(t_end);
+      } else {
+        for (int j = 0; j < pieces_per_stance; ++j) nodes.push_back(CanonicalTime(t + j * (d / pieces_per_stance)));
+        nodes.push_back(t_end);
+      }
+      const int n = static_cast<int>(nodes.size()) - 1;
+      auto node_time = [&](int j) { return nodes[j]; };
       int prev = s.AddBlock(6, i, t, t);
       for (int j = 0; j < n; ++j) {
         const int next = s.AddBlock(6, i, node_time(j + 1), node_time(j + 1));
         s.AddPiece(node_time(j), node_time(j + 1), i, PieceType::kHermite, {prev, 3}, {next, 3});
+        prev = next;
+      }
+    } else {
+      s.AddPiece(t, t_end, i, PieceType::kZero, {}, {});
+    }
+    t = t_end;
+  }
+  s.total_ = t;
+  s.Finish();
+  return s;
+}
+
+Result<PhaseSpline> PhaseSpline::LinearContactForce(const ContactPhases& phases, const std::vector<double>& knots) {
+  VERTEBRA_RETURN_IF_ERROR(phases.Validate("contact force spline: phases"));
+  PhaseSpline s(Kind::kContactForce, phases);
+  const int n_phases = phases.num_phases();
+  double t = 0.0;
+  for (int i = 0; i < n_phases; ++i) {
+    const double t_end = phases.StartTime(i + 1);
+    if (phases.InContact(i)) {
+      std::vector<double> nodes = {t};
+      for (double k : knots)
+        if (k > t && k < t_end) nodes.push_back(k);
+      nodes.push_back(t_end);
+      int prev = s.AddBlock(3, i, t, t);
+      for (size_t j = 0; j + 1 < nodes.size(); ++j) {
+        const int next = s.AddBlock(3, i, nodes[j + 1], nodes[j + 1]);
+        s.AddPiece(nodes[j], nodes[j + 1], i, PieceType::kLinear, {prev, -1}, {next, -1});
         prev = next;
       }
     } else {
@@ -125,10 +164,11 @@ void PhaseSpline::SetFromFunction(const std::function<void(double, Vec3*, Vec3*)
   }
 }
 
-PhaseSplineSample PhaseSpline::Locate(double t) const {
+PhaseSplineSample PhaseSpline::Locate(double t, Side side) const {
   PhaseSplineSample out;
   out.t = std::min(std::max(t, 0.0), total_);
-  const auto it = std::upper_bound(piece_start_.begin(), piece_start_.end(), out.t);
+  const auto it = side == Side::kAfter ? std::upper_bound(piece_start_.begin(), piece_start_.end(), out.t)
+                                       : std::lower_bound(piece_start_.begin(), piece_start_.end(), out.t);
   int k = static_cast<int>(it - piece_start_.begin()) - 1;
   k = std::min(std::max(k, 0), static_cast<int>(pieces_.size()) - 1);
   const Piece& p = pieces_[k];
@@ -143,6 +183,16 @@ PhaseSplineSample PhaseSpline::Locate(double t) const {
       out.num_terms = 1;
       out.terms[0] = PhaseSplineTerm{0, 0, 1.0, 0.0, 0.0};
       break;
+    case PieceType::kLinear: {
+      const double u = (out.t - piece_start_[k]) / p.dt;
+      out.num_blocks = 2;
+      out.blocks[0] = p.a.block;
+      out.blocks[1] = p.b.block;
+      out.num_terms = 2;
+      out.terms[0] = PhaseSplineTerm{0, 0, 1.0 - u, -1.0 / p.dt, 0.0};
+      out.terms[1] = PhaseSplineTerm{1, 0, u, 1.0 / p.dt, 0.0};
+      break;
+    }
     case PieceType::kHermite: {
       const HermiteBasis h = CalcHermiteBasis(p.dt, out.t - piece_start_[k]);
       out.num_blocks = 2;
@@ -177,8 +227,8 @@ void PhaseSpline::EvaluateFromBlocks(const PhaseSplineSample& sample, const doub
   }
 }
 
-void PhaseSpline::Evaluate(double t, Vec3* x, Vec3* xd, Vec3* xdd) const {
-  const PhaseSplineSample sample = Locate(t);
+void PhaseSpline::Evaluate(double t, Vec3* x, Vec3* xd, Vec3* xdd, Side side) const {
+  const PhaseSplineSample sample = Locate(t, side);
   const double* b[2] = {nullptr, nullptr};
   for (int j = 0; j < sample.num_blocks; ++j) b[j] = block(sample.blocks[j]);
   EvaluateFromBlocks(sample, b, x, xd, xdd);

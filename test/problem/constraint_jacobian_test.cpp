@@ -86,7 +86,6 @@ TEST_P(ConstraintJacobians, MatchCentralDifferences) {
   std::map<ConstraintFamily, int> checked;
   for (const AugmentedLagrangianResidual* al : (*problem)->constraints()) {
     const Constraint& con = al->constraint();
-    if (checked[con.family()] >= 40) continue;
     // Perturb the current (initial-guess) values: forces by ~10 N, the rest by ~0.05.
     std::vector<std::vector<double>> x;
     for (std::size_t b = 0; b < con.parameters().blocks().size(); ++b) {
@@ -103,6 +102,27 @@ TEST_P(ConstraintJacobians, MatchCentralDifferences) {
     EXPECT_LT(e, 1e-6) << c.name << ": " << FamilyName(con.family()) << " at t = " << con.time();
   }
   for (const auto& [f, e] : worst) RecordProperty(FamilyName(f), std::to_string(e));
+
+  // Costs (every residual block that is not a constraint).
+  std::vector<ceres::ResidualBlockId> ids;
+  (*problem)->ceres_problem().GetResidualBlocks(&ids);
+  int costs = 0;
+  for (ceres::ResidualBlockId id : ids) {
+    const ceres::CostFunction* f = (*problem)->ceres_problem().GetCostFunctionForResidualBlock(id);
+    if (dynamic_cast<const AugmentedLagrangianResidual*>(f)) continue;
+    std::vector<double*> blocks;
+    (*problem)->ceres_problem().GetParameterBlocksForResidualBlock(id, &blocks);
+    std::vector<std::vector<double>> x;
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      std::vector<double> v(blocks[b], blocks[b] + f->parameter_block_sizes()[b]);
+      for (double& e : v) e += 0.05 * noise(rng);
+      x.push_back(v);
+    }
+    const double e = CheckCostFunction(*f, x);
+    EXPECT_LT(e, 1e-6) << c.name << ": cost residual block " << costs;
+    ++costs;
+  }
+  EXPECT_GT(costs, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -111,7 +131,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"spot_trot_slope", "spot_articulated", "trot", "slope", false},
                       Case{"spot_rigid_gallop_gap", "spot_articulated", "gallop", "gap", true},
                       Case{"sparc_walk_block", "sparc_spined_dog", "walk", "block", false},
-                      Case{"anymal_pace_stairs", "anymal_c", "pace", "stairs", false}),
+                      Case{"anymal_pace_stairs", "anymal_c", "pace", "stairs", false},
+                      Case{"prismatic_bound_flat", "../../test/data/robots/spot_prismatic", "bound", "flat", false}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // The check catches a wrong Jacobian: an AL residual with a corrupted

@@ -258,12 +258,12 @@ TEST(PlanSerialization, CorruptedPlansNameTheField) {
        "plan.json: field 'base_position.nodes[3]': expected 6 numbers, got 5"},
       {"NaN", [nan](json& j) { j["base_euler"]["nodes"][2][1] = nan; },
        "plan.json: field 'base_euler.nodes[2][1]': expected a finite number, got nan"},
-      {"null (a NaN once dumped)", [](json& j) { j["feet"][2]["force_blocks"][0][4] = nullptr; },
-       "plan.json: field 'feet[2].force_blocks[0][4]': expected a number, got null"},
+      {"null (a NaN once dumped)", [](json& j) { j["feet"][2]["force_blocks"][0][2] = nullptr; },
+       "plan.json: field 'feet[2].force_blocks[0][2]': expected a number, got null"},
       {"string number", [](json& j) { j["torso"]["nodes"][0][0] = "0.5"; },
        "field 'torso.nodes[0][0]': expected a number, got \"0.5\""},
-      {"schema version", [](json& j) { j["schema_version"] = 2; },
-       "plan.json: field 'schema_version': version 2 is not supported; this build reads version 1"},
+      {"schema version", [](json& j) { j["schema_version"] = 1; },
+       "plan.json: field 'schema_version': version 1 is not supported; this build reads version 2"},
       {"missing schema version", [](json& j) { j.erase("schema_version"); },
        "missing field 'schema_version'"},
       {"block count", [](json& j) { j["feet"][1]["position_blocks"].erase(0); },
@@ -271,8 +271,10 @@ TEST(PlanSerialization, CorruptedPlansNameTheField) {
            " blocks (from feet[1].phases and layout.swing_pieces), got " + std::to_string(n_lf_blocks - 1)},
       {"node count", [](json& j) { j["torso"]["nodes"].erase(0); },
        "field 'torso.nodes': expected " + std::to_string(n_nodes) + " nodes"},
-      {"node times", [](json& j) { j["base_position"]["node_times"][3] = 0.3; },  // the layout gives 3 * 0.1
-       "field 'base_position.node_times[3]': 0.3 differs from the node time the layout gives, 0.30000000000000004"},
+      {"node times", [](json& j) { j["base_euler"]["node_times"][3] = 0.31; },  // base_position's knots rule
+       "field 'base_euler.node_times[3]': 0.31 differs from the node time the layout gives"},
+      {"knots miss a switch", [](json& j) { j["base_position"]["node_times"] = json::array({0.0, 1.7}); },
+       "node_times must contain every phase switch"},
       {"durations sum", [](json& j) { j["feet"][0]["phases"]["durations"][0] = 0.45; },
        "field 'feet[0].phases.durations': sum to 1.8 s, expected layout.duration = 1.7 s"},
       {"negative duration", [](json& j) { j["feet"][3]["phases"]["durations"][1] = -0.4; },
@@ -286,8 +288,8 @@ TEST(PlanSerialization, CorruptedPlansNameTheField) {
        "field 'layout.swing_pieces': expected an integer, got 2.5"},
       {"rigid with torso", [](json& j) { j["robot"]["rigid"] = true; },
        "field 'layout.num_torso_joints': expected 0 for a rigid plan"},
-      {"tiny node dt", [](json& j) { j["layout"]["base_node_dt"] = 1e-9; },
-       "field 'layout.base_node_dt': 1e-09 s over layout.duration = 1.7 s needs more nodes"},
+      {"knots not increasing", [](json& j) { j["base_position"]["node_times"][2] = j["base_position"]["node_times"][1]; },
+       "node_times[2]"},
       {"zero duration", [](json& j) { j["layout"]["duration"] = 0; },
        "field 'layout.duration': expected > 0, got 0"},
       {"missing torso", [](json& j) { j.erase("torso"); }, "missing field 'torso'"},
@@ -344,7 +346,7 @@ TEST(PlanSerialization, BadFilesGiveClearErrors) {
   r = ReadPlanJson(path, nullptr);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().message(),
-            path + ": field 'schema_version': version 7 is not supported; this build reads version 1");
+            path + ": field 'schema_version': version 7 is not supported; this build reads version 2");
 }
 
 TEST(PlanSerialization, WriteRefusesPlansItCouldNotReadBack) {
@@ -478,9 +480,12 @@ TEST(CsvSerialization, AngularAccelerationIsTheDerivativeOfAngularVelocity) {
     return Vec3(EulerRateToOmegaWorld(s.theta) * s.theta_d);
   };
   int checked = 0;
-  for (int k = 1; k + 1 < table->num_rows(); k += 2) {  // t = 0.05, 0.15, ...: inside a piece
+  const std::vector<double>& knots = traj->base_position().node_times();
+  for (int k = 1; k + 1 < table->num_rows(); k += 2) {  // t = 0.05, 0.15, ...
     const auto& row = table->rows[k];
     const double t = row[0], h = 1e-6;
+    // Angular accelerations jump at knots: probe inside pieces only.
+    if (std::any_of(knots.begin(), knots.end(), [&](double n) { return std::abs(n - t) < 10 * h; })) continue;
     const Vec3 fd = (omega(t + h) - omega(t - h)) / (2 * h);
     for (int a = 0; a < 3; ++a) {
       EXPECT_EQ(row[table->FindColumn(w[a])], omega(t)[a]);

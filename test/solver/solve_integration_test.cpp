@@ -186,9 +186,9 @@ TEST(SolveIntegration, GallopAcrossGapKeepsStanceFeetOutOfTheGap) {
       EXPECT_GT(s.p[i].z(), -0.01) << "foot " << i << " stands in the gap at t = " << tm << " s, x = " << s.p[i].x();
     }
   }
-  const json& d = r.job.report["dense_check"];
-  EXPECT_LT(d["terrain_penetration_max"].get<double>(), 0.02) << d.dump();
-  EXPECT_LT(d["range_of_motion_max"].get<double>(), 0.2) << d.dump();
+  const json& d = r.job.report["dense"];
+  EXPECT_TRUE(d["passed"].get<bool>()) << d.dump();
+  EXPECT_LE(d["terrain_swing"]["max"].get<double>(), d["terrain_swing"]["tolerance"].get<double>()) << d.dump();
 }
 
 TEST(SolveIntegration, InfeasibleRequestIsNeverSuccess) {

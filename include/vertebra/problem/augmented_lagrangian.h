@@ -30,6 +30,11 @@ class AugmentedLagrangianResidual final : public ceres::CostFunction {
   // Multiplier update at the current parameter values.
   void UpdateMultipliers();
   void ResetMultipliers();
+  // Multipliers carried over from another problem (warm start); ignored unless the
+  // size matches.
+  void SetMultipliers(const std::vector<double>& lambda) {
+    if (lambda.size() == lambda_.size()) lambda_ = lambda;
+  }
   const std::vector<double>& multipliers() const { return lambda_; }
 
  private:

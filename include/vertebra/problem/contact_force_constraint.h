@@ -5,7 +5,11 @@
 //               (the exact cone |f_t| <= mu f.n, smoothed at its apex with
 //               eps = 1 N, and conservative: it implies |f_t| < mu f.n)
 //   max normal  c = (f.n - f_max) / (m g)                         <= 0
-// Blocks: the force spline's blocks at t and the foot's stance block.
+// f is the force at t or, with rate_time = tau != 0, its first-order prediction
+// f(t) + tau fd(t) at t + tau: at a touch-down (tau > 0) or lift-off (tau < 0) node,
+// whose force is fixed at zero, this keeps the force ramp inside the cone.
+// Blocks: the force spline's blocks at t (on `side` of a phase boundary) and the
+// foot's stance block.
 #pragma once
 
 #include "vertebra/problem/constraint.h"
@@ -19,13 +23,14 @@ class ContactForceConstraint final : public Constraint {
   enum class Kind { kUnilateral, kFriction, kMaxNormal };
   // weight = m g [N]; mu [-]; max_normal_force [N].
   ContactForceConstraint(Kind kind, const Terrain& terrain, double weight, double mu, double max_normal_force,
-                         Trajectory* trajectory, int foot, double t);
+                         Trajectory* trajectory, int foot, double t, Side side = Side::kAfter,
+                         double rate_time = 0.0);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
   Kind kind_;
   const Terrain& terrain_;
-  double inv_weight_, mu_, f_max_;
+  double inv_weight_, mu_, f_max_, rate_time_;
   PhaseSample foot_, force_;
 };
 

@@ -1,5 +1,6 @@
 // Optional costs (residuals, weight applied inside):
-//  - ForceRateCost: w * fd / (m g) [1/s] for one force node block [f, fd].
+//  - ForceRateCost: w * (f_b - f_a) / (dt m g) [1/s], the slope of one linear force
+//    piece between nodes a and b.
 //  - BaseAccelerationCost: w * (rdd / g, thetadd * h_nom / g) at one time.
 //  - ReferenceTrackingCost: (w_p (r - r_ref), w_theta (theta - theta_ref)) at
 //    one time: the "smoother" use, a rough path from another planner made
@@ -16,9 +17,10 @@
 
 namespace vertebra {
 
-class ForceRateCost final : public ceres::SizedCostFunction<3, 6> {
+class ForceRateCost final : public ceres::SizedCostFunction<3, 3, 3> {
  public:
-  ForceRateCost(double weight, double robot_weight) : k_(weight / robot_weight) {}
+  // Two consecutive linear force nodes [f (3)] of one stance, dt [s] apart.
+  ForceRateCost(double weight, double robot_weight, double dt) : k_(weight / (robot_weight * dt)) {}
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:

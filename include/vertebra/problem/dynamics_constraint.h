@@ -6,8 +6,9 @@
 // with Ibar_C the composite rotational inertia about the CoM at the nominal
 // torso posture, in B. c * g is the base acceleration error (rad/s^2; m/s^2)
 // to first order; the report uses the exact (A_G base columns)^-1 g_d.
-// Blocks: base position and Euler nodes around t, torso nodes (if any), and
-// per foot in stance at t its position block and force node blocks.
+// Blocks: base position and Euler nodes of the piece on `side` of t, torso
+// nodes (if any), and per foot in stance at t (on the same side of a phase
+// switch) its position block and force node blocks.
 #pragma once
 
 #include <array>
@@ -23,7 +24,8 @@ class DynamicsConstraint final : public Constraint {
  public:
   // `tree` is the TRBD tree (or the SRBD tree in rigid mode); its joint count
   // must equal the trajectory's torso joints. `inertia_com_B` is Ibar_C.
-  DynamicsConstraint(const RigidBodyTree& tree, const Mat3& inertia_com_B, Trajectory* trajectory, double t);
+  DynamicsConstraint(const RigidBodyTree& tree, const Mat3& inertia_com_B, Trajectory* trajectory, double t,
+                     Side side = Side::kAfter);
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 

@@ -20,8 +20,10 @@
 //     is filled with n = max(1, round(R / C)) cycles, C the nominal cycle duration, and
 //     every cycle segment is scaled by R / (n C) so the cycles fit exactly.
 //   - Per foot, consecutive segments with the same contact state merge into one phase.
-//     Every foot starts and ends in contact; phase boundaries are cumulative times and the
-//     last one is exactly T, so each foot's durations sum to T (up to rounding, < 1e-12 s).
+//     Every foot starts and ends in contact; phase boundaries are rounded to the 0.1 ms
+//     tick grid (common/time_grid.h) and the last one is exactly T, so each foot's
+//     durations sum to T (up to rounding, < 1e-12 s) and ContactPhases::StartTime gives
+//     the same double for the same switch of every foot.
 #pragma once
 
 #include <array>
@@ -29,6 +31,7 @@
 #include <vector>
 
 #include "vertebra/common/status.h"
+#include "vertebra/common/time_grid.h"
 #include "vertebra/model/robot_model.h"
 #include "vertebra/splines/contact_phases.h"
 

@@ -37,12 +37,32 @@ namespace vertebra {
 
 class DynamicsConstraint;
 
+// Whether force-spline block `block` is the node at a touch-down or lift-off (a stance
+// boundary strictly inside (0, T)), whose force is zero with continuous forces.
+bool IsZeroForceNode(const PhaseSpline& force, int block);
+
 class PlanningProblem {
  public:
   // Validates the config against the robot and builds the problem. Errors
   // name the field (kInvalidArgument) or explain why the request is
   // infeasible up front (kFailedPrecondition).
-  static Result<std::unique_ptr<PlanningProblem>> Build(RobotModelPtr model, const ProblemConfig& config);
+  // Mesh refinement (plan_job.cpp): base/torso knots when not the default (they must
+  // contain every phase switch, trajectory.h), and extra times at which the range of
+  // motion, swing-foot terrain clearance and torso limits are also checked.
+  struct Mesh {
+    std::vector<double> node_times;
+    std::vector<double> check_times;
+  };
+  static Result<std::unique_ptr<PlanningProblem>> Build(RobotModelPtr model, const ProblemConfig& config,
+                                                        Mesh mesh = {});
+  const Mesh& mesh() const { return mesh_; }
+
+  // Warm start from `other`, the same request on knots that this problem's knots
+  // contain: the base and torso splines re-sampled at this problem's knots (the same
+  // curves: a cubic Hermite piece split at an interior point is unchanged), feet and
+  // forces copied, the penalty weights, and the multipliers of every constraint that
+  // has a counterpart at the same family and time (matched in creation order).
+  void WarmStartFrom(const PlanningProblem& other);
 
   ceres::Problem& ceres_problem() { return *problem_; }
   Trajectory& trajectory() { return *trajectory_; }
@@ -56,6 +76,8 @@ class PlanningProblem {
   const RigidBodyTree& dynamics_tree() const;
   double friction_coefficient() const { return mu_; }
   const Vec3& goal_position() const { return goal_; }
+  // Horizontal unit vector in B from the hind to the front nominal feet.
+  const Eigen::Vector2d& forward_B() const { return forward_B_; }
   // Factor applied to the gait's durations by the speed-adaptive cycle rule (1 = none).
   double cycle_scale() const { return cycle_scale_; }
 
@@ -67,6 +89,16 @@ class PlanningProblem {
 
   // Initial guess only (boundary values included); called by Build.
   void SetInitialGuess();
+
+  // Where dynamics is collocated (and torso limits and base bounds checked): for each
+  // base piece [a, b], a from the right, interior points (interior = true) and b from
+  // the left (config.dynamics_both_sides; otherwise uniform times from the right).
+  struct CollocationPoint {
+    double t;       // canonical time [s]
+    Side side;
+    bool interior;  // strictly inside a piece
+  };
+  std::vector<CollocationPoint> CollocationPoints() const;
 
  private:
   PlanningProblem() = default;
@@ -85,6 +117,7 @@ class PlanningProblem {
   std::array<double, kNumConstraintFamilies> rho_{};
   double mu_ = 0.8;
   double cycle_scale_ = 1.0;
+  Mesh mesh_;
   Vec3 start_ = Vec3::Zero(), goal_ = Vec3::Zero();
   double heading_ = 0.0;
   Eigen::Vector2d forward_B_ = Eigen::Vector2d::UnitX();

@@ -27,6 +27,11 @@ struct ProblemConfig {
   std::string gait = "bound";
   double duration = 3.0;           // T [s]
   std::string gaits_file;          // optional gait durations (config/problems/gaits.yaml)
+  // Gait cycle rule (planning_problem.h): "speed_adaptive" scales every duration by
+  // s = max(0.3, f L / (v T_st)) when v T_st > f L (v cruise speed, T_st longest stance,
+  // L shortest range-of-motion box length, f = cycle_box_fraction); "fixed" never does.
+  std::string cycle_rule = "speed_adaptive";
+  double cycle_box_fraction = 0.7;
 
   // Start: base at rest, nominal height above the terrain, level.
   Vec3 initial_position = Vec3::Zero();   // x, y [m]; z is ignored (nominal height used)
@@ -42,10 +47,16 @@ struct ProblemConfig {
   TerrainParams terrain_params;
   std::optional<double> friction_coefficient;  // problem-level mu (terrain's wins)
 
-  // Discretization [s].
+  // Discretization [s]. Base/torso knots: every phase switch, plus equal pieces of at
+  // most base_node_dt between them (trajectory.h BaseKnotTimes).
   double base_node_dt = 0.1;
+  // Dynamics collocation per base piece: both ends (each one-sided limit at a knot) and
+  // interior points, at least collocation_midpoints and at most dynamics_dt apart.
   double dynamics_dt = 0.1;
-  bool dynamics_both_sides = false;  // also collocate just before each interior time
+  bool dynamics_both_sides = true;   // false: right-hand limit at knots only (the old scheme)
+  int collocation_midpoints = 0;
+  // Stance forces start at zero at touch-down and return to zero at lift-off.
+  bool continuous_forces = true;
   double rom_dt = 0.08;
   double contact_dt = 0.05;        // force and swing-terrain checks
   int swing_pieces = 2;
@@ -78,6 +89,19 @@ struct ProblemConfig {
   // Eigen's sparse Cholesky measured ~1.7x faster per solve than CHOLMOD here.
   std::string sparse_library = "eigen";  // or "suite_sparse"
   double output_rate = 100.0;      // [Hz] trajectory.csv
+  // Mesh refinement: rounds of splitting the base pieces where the dense check fails.
+  int max_refinements = 4;
+
+  // Dense check (solver/dense_check.h): success needs every family within these
+  // tolerances at dense_rate samples and on both sides of every knot and switch.
+  double dense_rate = 1000.0;              // [Hz]
+  double dense_tol_dynamics_linear = 0.5;  // [m/s^2] base linear-acceleration error
+  double dense_tol_dynamics_angular = 1.0; // [rad/s^2] base angular-acceleration error
+  double dense_tol_force = 0.5;            // [N] unilateral, friction, maximum normal force
+  double dense_tol_position = 1e-3;        // [m] terrain, range of motion, base height, separation
+  double dense_tol_angle = 1e-3;           // [rad] torso position (or m), base attitude, slope
+  double dense_tol_torso_velocity = 1e-2;  // [rad/s or m/s]
+  double dense_tol_torso_acceleration = 0.1;  // [rad/s^2 or m/s^2]
 
   // Checks every field; messages name the field.
   Status Validate() const;

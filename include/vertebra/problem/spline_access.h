@@ -39,7 +39,7 @@ struct NodeSample {
   int dim = 0;
   int index_a = -1, index_b = -1;  // positions of the two node blocks in the ParameterList
 
-  static NodeSample Make(NodeSpline& spline, double t, ParameterList* params);
+  static NodeSample Make(NodeSpline& spline, double t, ParameterList* params, Side side = Side::kAfter);
   // x, xd, xdd (each of size dim) from the residual's parameters.
   void Eval(double const* const* parameters, double* x, double* xd, double* xdd) const;
 };
@@ -50,7 +50,7 @@ struct PhaseSample {
   std::array<int, 2> index{{-1, -1}};  // ParameterList positions of sample.blocks
   std::array<int, 2> block_size{{0, 0}};
 
-  static PhaseSample Make(PhaseSpline& spline, double t, ParameterList* params);
+  static PhaseSample Make(PhaseSpline& spline, double t, ParameterList* params, Side side = Side::kAfter);
   void Eval(double const* const* parameters, Vec3* x, Vec3* xd, Vec3* xdd) const;
 };
 

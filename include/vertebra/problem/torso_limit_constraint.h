@@ -16,11 +16,11 @@ class TorsoLimitConstraint final : public Constraint {
  public:
   // Returns null when no torso joint has a finite limit of this order.
   static std::unique_ptr<TorsoLimitConstraint> Make(const RobotModel& model, int order, Trajectory* trajectory,
-                                                    double t);
+                                                    double t, Side side = Side::kAfter);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
-  TorsoLimitConstraint(int order, double scale, Trajectory* trajectory, double t);
+  TorsoLimitConstraint(int order, double scale, Trajectory* trajectory, double t, Side side);
   int order_;
   int n_;
   std::vector<int> joint_;            // per row pair: torso joint index

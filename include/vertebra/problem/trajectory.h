@@ -2,11 +2,12 @@
 // parameter blocks (Ceres points into them, so a Trajectory never moves once
 // a problem is built; keep it behind a unique_ptr).
 //
-//   base_position  r_IB(t) [m]           NodeSpline, dim 3, a node every base_node_dt
-//   base_euler     theta_IB(t) [rad]     NodeSpline, dim 3, same nodes
-//   torso          phi_t(t) [rad or m]   NodeSpline, dim n_t (absent in rigid mode)
+//   base_position  r_IB(t) [m]           NodeSpline, dim 3, knots: BaseKnotTimes
+//   base_euler     theta_IB(t) [rad]     NodeSpline, dim 3, same knots
+//   torso          phi_t(t) [rad or m]   NodeSpline, dim n_t, same knots (absent in rigid mode)
 //   feet[i]        p_i(t) [m] in I       PhaseSpline (constant in stance)
-//   forces[i]      f_i(t) [N] in I       PhaseSpline (zero in swing)
+//   forces[i]      f_i(t) [N] in I       PhaseSpline, piecewise linear on the base knots
+//                                        in stance, zero in swing
 #pragma once
 
 #include <array>
@@ -24,11 +25,24 @@ namespace vertebra {
 
 struct TrajectoryLayout {
   double duration = 3.0;
-  double base_node_dt = 0.1;
+  double base_node_dt = 0.1;  // longest base/torso piece of the default knots [s]
   int num_torso_joints = 0;   // 0 in rigid mode
   int swing_pieces = 2;
   int stance_force_pieces = 3;
+  // Base/torso knots [s] when not the default (mesh refinement, a plan read back):
+  // strictly increasing from 0 to duration, containing every phase boundary.
+  std::vector<double> node_times;
 };
+
+// Default knots of the base and torso splines: 0, T and every phase boundary of every
+// foot (so the contact set is constant inside each piece), with each interval between
+// two consecutive ones split into ceil(length / base_node_dt) equal pieces. Canonical
+// times (common/time_grid.h).
+std::vector<double> BaseKnotTimes(double duration, double base_node_dt,
+                                  const std::array<ContactPhases, kNumFeet>& phases);
+
+// Every phase boundary of every foot strictly inside (0, T), sorted, without repeats.
+std::vector<double> PhaseSwitchTimes(const std::array<ContactPhases, kNumFeet>& phases);
 
 // Everything at one time t, evaluated from the splines.
 struct TrajectorySample {
@@ -41,7 +55,7 @@ struct TrajectorySample {
 };
 
 // Sample times 0, dt, 2 dt, ... and T itself (a multiple closer than 1e-9 s
-// to T is replaced by T): the planner's collocation times for a given dt.
+// to T is replaced by T), canonical (common/time_grid.h).
 std::vector<double> UniformSampleTimes(double dt, double T);
 
 class Trajectory {
@@ -68,7 +82,8 @@ class Trajectory {
   // Number of decision variables.
   int num_parameters() const;
 
-  void Sample(double t, TrajectorySample* out) const;
+  // Everything at t; at a knot or phase switch `side` picks the piece and phase.
+  void Sample(double t, TrajectorySample* out, Side side = Side::kAfter) const;
 
  private:
   Trajectory() = default;

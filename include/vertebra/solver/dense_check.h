@@ -1,25 +1,98 @@
-// Re-check of a plan between constraint points, at the output sample rate
-// (reported, not part of success): dynamics as maximum and RMS base
-// acceleration error (section 6-4), terrain penetration, the true friction
-// cone, and the range of motion.
+// The dense check: every constraint family evaluated between the constraint
+// points, in natural units, at `dense_check.rate` samples t_k = k / rate and
+// on both sides of every base knot and phase switch (Side::kBefore and
+// kAfter, common/time_grid.h). A plan succeeds only when every family is
+// within its dense tolerance (ProblemConfig::dense_tol_*).
+//
+// Per family, the value at one sample (>= 0, 0 = satisfied):
+//   dynamics_linear    |e_lin|, e = (A_G base columns)^-1 g_d   [m/s^2]
+//   dynamics_angular   |e_ang|                                   [rad/s^2]
+//   range_of_motion    box excess of the foot in its segment frame [m]
+//   terrain_stance     |p_z - h(p_x, p_y)| of a stance foot      [m]
+//   terrain_swing      max(0, h + clearance - p_z) of a swing foot [m]
+//   terrain_slope      max(0, atan |grad h| - max_stance_slope)  [rad]
+//   stance_slip        |p(t) - p(touch-down)| of a stance foot   [m]
+//   unilateral_force   max(0, -f.n)                              [N]
+//   friction           max(0, |f_t| - mu f.n), the true cone     [N]
+//   max_normal_force   max(0, f.n - f_max)                       [N]
+//   torso_position / _velocity / _acceleration   excess over the joint limit
+//   base_height        excess of z - h outside [h_min, h_max]    [m]
+//   base_attitude      excess of |roll|, |pitch| over the bounds [rad]
+//   foot_separation    max(0, d_min - u . (p_front - p_hind))    [m]
+// Each value is the worst over feet, joints and components at that sample.
 #pragma once
+
+#include <array>
+#include <string>
+#include <vector>
 
 #include "vertebra/problem/planning_problem.h"
 
 namespace vertebra {
 
-struct DenseCheck {
-  double rate_hz = 0.0;
-  int samples = 0;
-  double dynamics_linear_max = 0.0, dynamics_linear_rms = 0.0;    // [m/s^2]
-  double dynamics_angular_max = 0.0, dynamics_angular_rms = 0.0;  // [rad/s^2]
-  double terrain_penetration_max = 0.0;  // [m] swing foot below the terrain (>= 0)
-  double stance_height_error_max = 0.0;  // [m] |p_z - h| in stance
-  double friction_excess_max = 0.0;      // [N] max(|f_t| - mu f_n) over stance samples (<= 0 inside the cone)
-  double normal_force_min = 0.0;         // [N] smallest f.n over stance samples
-  double range_of_motion_max = 0.0;      // [m] largest box violation
+enum class DenseFamily : int {
+  kDynamicsLinear = 0,
+  kDynamicsAngular,
+  kRangeOfMotion,
+  kTerrainStance,
+  kTerrainSwing,
+  kTerrainSlope,
+  kStanceSlip,
+  kUnilateralForce,
+  kFriction,
+  kMaxNormalForce,
+  kTorsoPosition,
+  kTorsoVelocity,
+  kTorsoAcceleration,
+  kBaseHeight,
+  kBaseAttitude,
+  kFootSeparation,
+  kCount
+};
+constexpr int kNumDenseFamilies = static_cast<int>(DenseFamily::kCount);
+
+const char* DenseFamilyName(DenseFamily f);  // e.g. "dynamics_linear"
+const char* DenseFamilyUnit(DenseFamily f);  // e.g. "m/s^2"
+// The family's dense tolerance in `config` (natural units).
+double DenseTolerance(const ProblemConfig& config, DenseFamily f);
+
+struct DenseFamilyResult {
+  bool present = false;     // the problem has this family (e.g. no torso families on a rigid plan)
+  double max = 0.0;         // largest value over the samples
+  double rms = 0.0;         // RMS over the samples
+  double worst_time = 0.0;  // [s] where max occurs
+  bool worst_before = false;  // max is the left-hand limit at worst_time
+  double tolerance = 0.0;
+  bool passed() const { return !present || max <= tolerance; }
 };
 
-DenseCheck CheckBetweenPoints(const PlanningProblem& problem, double rate_hz);
+struct DenseSample {
+  double t = 0.0;
+  Side side = Side::kAfter;
+};
+
+struct DenseCheck {
+  double rate_hz = 0.0;
+  std::vector<DenseSample> samples;                 // in time order
+  std::array<DenseFamilyResult, kNumDenseFamilies> families;
+  // values[k * kNumDenseFamilies + f]: family f at samples[k] (0 when absent).
+  std::vector<double> values;
+
+  bool passed() const;
+  // The family with the largest max / tolerance ratio (the first one when all pass).
+  DenseFamily worst() const;
+  // "dense check: friction = 3.2 N at t = 1.2 s (before the switch), tolerance 0.5 N"
+  std::string WorstMessage() const;
+};
+
+// The sample times: k / rate for k = 0 .. round(T rate) (canonical), and both sides of
+// every base knot and phase switch strictly inside (0, T).
+std::vector<DenseSample> DenseSampleTimes(const Trajectory& trajectory, double rate_hz);
+
+DenseCheck CheckDense(const PlanningProblem& problem);
+
+// dense.csv: header `t,<family>,...` (present families, in DenseFamily order), one row
+// per sample (a knot appears twice: left-hand limit first), shortest round-trip decimals.
+std::string DenseCsvText(const DenseCheck& check);
 
 }  // namespace vertebra

@@ -24,7 +24,7 @@
 
 namespace vertebra {
 
-constexpr int kPlanSchemaVersion = 1;
+constexpr int kPlanSchemaVersion = 2;  // 2: knots at phase switches (node_times from the file)
 
 // The plan as JSON. `problem` is stored verbatim under "problem" (it should be
 // a JSON object; WritePlanJson rejects anything else). `status` is a free-form

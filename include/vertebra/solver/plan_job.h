@@ -26,12 +26,22 @@ enum PlanExitCode : int {
   kExitCancelled = 6,
 };
 
+// One round of mesh refinement (plan_job.cpp): knots added at the midpoints of the
+// base pieces where the dense check failed, and the warm-started solve after it.
+struct RefinementRound {
+  std::vector<double> knots_added;  // [s]
+  int outer_iterations = 0;
+  int inner_iterations = 0;
+  double solve_time_s = 0.0;
+};
+
 struct PlanJobResult {
   int exit_code = kExitBadInput;
   std::string message;                        // names the field for bad input
   std::unique_ptr<PlanningProblem> problem;   // null when the request was rejected
   SolveResult solve;
-  DenseCheck dense;
+  DenseCheck dense;                           // of the final plan
+  std::vector<RefinementRound> refinements;
   nlohmann::json report;                      // report.json
   nlohmann::json problem_json;                // the problem as solved
 };
@@ -46,14 +56,14 @@ nlohmann::json ProblemConfigToJson(const ProblemConfig& config);
 
 PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& options = {});
 
-// Writes trajectory.csv, plan.json and report.json into `dir` (created).
+// Writes trajectory.csv, plan.json, report.json and dense.csv into `dir` (created).
 Status WritePlanOutputs(const PlanJobResult& job, const std::string& dir);
 
 // The same three files as text, byte for byte what WritePlanOutputs writes
 // (both use TrajectoryCsvText, PlanJsonText and report.dump(2) + "\n").
 // plan_json and trajectory_csv are empty when the job has no problem.
 struct PlanOutputs {
-  std::string report_json, plan_json, trajectory_csv;
+  std::string report_json, plan_json, trajectory_csv, dense_csv;
 };
 Result<PlanOutputs> SerializePlanOutputs(const PlanJobResult& job);
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vertebra/common/status.h"
+#include "vertebra/common/time_grid.h"
 
 namespace vertebra {
 
@@ -16,12 +17,16 @@ struct ContactPhases {
 
   int num_phases() const { return static_cast<int>(durations.size()); }
   bool InContact(int phase) const { return first_in_contact == (phase % 2 == 0); }
-  double StartTime(int phase) const;   // sum of the durations before `phase` [s]
-  double TotalDuration() const;        // sum of all durations [s]
+  // Sum of the durations before `phase` [s], as a canonical time (time_grid.h): the
+  // one value of that boundary that every spline, constraint and sample uses.
+  double StartTime(int phase) const;
+  double TotalDuration() const;        // sum of all durations [s], canonical
 
-  // Phase containing t, t clamped to [0, T]. A boundary belongs to the later phase,
-  // except t = T which belongs to the last phase. O(num_phases), no allocation.
-  int PhaseAt(double t) const;
+  // Phase containing t, t clamped to [0, T]. With Side::kAfter a boundary belongs to
+  // the later phase, except t = T which belongs to the last phase; with kBefore it
+  // belongs to the earlier phase, except t = 0 which belongs to phase 0.
+  // O(num_phases), no allocation.
+  int PhaseAt(double t, Side side = Side::kAfter) const;
 
   // Non-empty, every duration finite and > 0. Errors read "<context>.durations[i] = v, ...".
   Status Validate(const std::string& context) const;

@@ -6,7 +6,9 @@
 //   [ x_k (D) , xd_k (D) ].
 // Piece p spans [t_p, t_{p+1}] and is the Hermite cubic of nodes p and p+1
 // (see hermite.h). Evaluation time t is clamped to [t0, tf]; t == tf lies in the last
-// piece, and a node time t_k (0 < k < N) starts piece k.
+// piece, and a node time t_k (0 < k < N) starts piece k (Side::kAfter, the default) or
+// ends piece k - 1 (Side::kBefore): values and first derivatives agree there, second
+// derivatives jump. Node times are canonical times (common/time_grid.h).
 //
 // Storage: the spline owns its parameters in one buffer allocated at construction and
 // never resized, so node_block(k) pointers stay valid for the life of the object (and
@@ -18,6 +20,7 @@
 #include <Eigen/Core>
 
 #include "vertebra/common/status.h"
+#include "vertebra/common/time_grid.h"
 #include "vertebra/splines/hermite.h"
 
 namespace vertebra {
@@ -41,7 +44,7 @@ class NodeSpline {
   // dim >= 1, finite t0 < tf, finite dt > 0.
   static Result<NodeSpline> Uniform(int dim, double t0, double tf, double dt);
 
-  // Nodes at the given strictly increasing, finite times (at least two).
+  // Nodes at the given strictly increasing, finite times (at least two), canonicalized.
   static Result<NodeSpline> FromNodeTimes(int dim, std::vector<double> node_times);
 
   int dim() const { return dim_; }
@@ -65,13 +68,13 @@ class NodeSpline {
                  const Eigen::Ref<const Eigen::VectorXd>& x_end);
 
   // Piece and Hermite weights at time t (clamped to [t0, tf]). No allocation.
-  NodeSplineLocation Locate(double t) const;
+  NodeSplineLocation Locate(double t, Side side = Side::kAfter) const;
 
   // Value x(t), derivative xd(t) [unit/s] and second derivative xdd(t) [unit/s^2] from
   // the spline's own parameters. Outputs are caller storage of size dim() (fixed-size
   // vectors, maps, segments). No allocation.
   void Evaluate(double t, Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> xd,
-                Eigen::Ref<Eigen::VectorXd> xdd) const;
+                Eigen::Ref<Eigen::VectorXd> xdd, Side side = Side::kAfter) const;
   void EvaluateValue(double t, Eigen::Ref<Eigen::VectorXd> x) const;
 
   // The same evaluation from raw parameter blocks (e.g. the pointers Ceres passes to a

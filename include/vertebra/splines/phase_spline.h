@@ -10,7 +10,8 @@
 //     that starts at t = 0 or ends at t = T has its own free 6-block for that endpoint.
 //   Hence p is C1 everywhere and pd = 0 in every stance.
 // Contact force (PhaseSpline::ContactForce):
-//   - stance phase: `pieces_per_stance` cubic pieces (default 3); every node of the
+//   - stance phase: `pieces_per_stance` cubic pieces (default 3), or one piece per base
+//     knot interval (Trajectory: force nodes on the base knots); every node of the
 //     stance, both ends included, is a free 6-block = [f (3), fd (3) [N/s]].
 //   - swing phase: f = 0 identically, no parameters.
 //
@@ -20,8 +21,10 @@
 //     x(t)   = sum_k terms[k].value  * B[terms[k].slot][terms[k].offset .. +2]
 //     xd(t)  = sum_k terms[k].first  * (same)      xdd(t) = sum_k terms[k].second * (same)
 // so d x / d B_slot[offset .. +2] = weight * I3. Sampling at a phase boundary gives the
-// later phase (the force at the exact end of a stance is that of the following swing,
-// i.e. zero), except t = T which lies in the last phase; t is clamped to [0, T].
+// later phase with Side::kAfter (the default; the force at the exact end of a stance is
+// that of the following swing, i.e. zero), except t = T which lies in the last phase,
+// and the earlier phase with Side::kBefore; t is clamped to [0, T]. Piece and phase
+// boundaries are canonical times (common/time_grid.h), equal to ContactPhases::StartTime.
 // No evaluation function allocates.
 #pragma once
 
@@ -57,7 +60,7 @@ struct PhaseSplineSample {
 };
 
 struct PhaseSplineBlockInfo {
-  int size = 0;          // 3 (stance foot position) or 6 ([value (3), rate (3)])
+  int size = 0;          // 3 (stance foot position, linear force node) or 6 ([value (3), rate (3)])
   int phase = 0;         // phase the block belongs to
   double t_begin = 0.0;  // stance position block: its stance [t_begin, t_end];
   double t_end = 0.0;    // node block: its node time (t_begin == t_end)
@@ -69,7 +72,15 @@ class PhaseSpline {
 
   // Errors name the argument: invalid phases (see ContactPhases::Validate), pieces < 1.
   static Result<PhaseSpline> FootPosition(const ContactPhases& phases, int pieces_per_swing = 2);
-  static Result<PhaseSpline> ContactForce(const ContactPhases& phases, int pieces_per_stance = 3);
+  // With `knots` (sorted times, e.g. the base spline's), a stance's force nodes are its
+  // two ends and every knot inside it; otherwise `pieces_per_stance` equal pieces.
+  // Piecewise-linear contact force (the planner's): in each stance, nodes at both ends
+  // and at every knot inside it, each a free 3-block [f (3)]; linear in between, so a
+  // force inside a convex cone at the nodes stays inside it, and a sum of such forces
+  // is linear on every piece of a cubic base spline with the same knots.
+  static Result<PhaseSpline> LinearContactForce(const ContactPhases& phases, const std::vector<double>& knots);
+  static Result<PhaseSpline> ContactForce(const ContactPhases& phases, int pieces_per_stance = 3,
+                                          const std::vector<double>* knots = nullptr);
 
   Kind kind() const { return kind_; }
   const ContactPhases& phases() const { return phases_; }
@@ -89,10 +100,10 @@ class PhaseSpline {
   void SetFromFunction(const std::function<void(double t, Vec3* value, Vec3* rate)>& f);
 
   // Blocks and weights at time t. No allocation.
-  PhaseSplineSample Locate(double t) const;
+  PhaseSplineSample Locate(double t, Side side = Side::kAfter) const;
 
   // x(t), dx/dt, d2x/dt2 from the spline's own parameters; any output may be null.
-  void Evaluate(double t, Vec3* x, Vec3* xd, Vec3* xdd) const;
+  void Evaluate(double t, Vec3* x, Vec3* xd, Vec3* xdd, Side side = Side::kAfter) const;
 
   // The same from raw blocks: blocks[j] is the parameter array of sample.blocks[j]
   // (e.g. the pointers Ceres hands to a residual). Any output may be null.
@@ -105,7 +116,7 @@ class PhaseSpline {
     int block = -1;
     int rate_offset = -1;  // -1: rate is zero (stance endpoint); else 3
   };
-  enum class PieceType { kConstant, kHermite, kZero };
+  enum class PieceType { kConstant, kHermite, kLinear, kZero };
   struct Piece {
     double dt = 0.0;
     int phase = 0;
