@@ -289,7 +289,7 @@ TEST(PlanSerialization, CorruptedPlansNameTheField) {
       {"rigid with torso", [](json& j) { j["robot"]["rigid"] = true; },
        "field 'layout.num_torso_joints': expected 0 for a rigid plan"},
       {"knots not increasing", [](json& j) { j["base_position"]["node_times"][2] = j["base_position"]["node_times"][1]; },
-       "node_times[2]"},
+       "trajectory layout: node_times"},
       {"zero duration", [](json& j) { j["layout"]["duration"] = 0; },
        "field 'layout.duration': expected > 0, got 0"},
       {"missing torso", [](json& j) { j.erase("torso"); }, "missing field 'torso'"},
@@ -486,7 +486,10 @@ TEST(CsvSerialization, AngularAccelerationIsTheDerivativeOfAngularVelocity) {
     const double t = row[0], h = 1e-6;
     // Angular accelerations jump at knots: probe inside pieces only.
     if (std::any_of(knots.begin(), knots.end(), [&](double n) { return std::abs(n - t) < 10 * h; })) continue;
-    const Vec3 fd = (omega(t + h) - omega(t - h)) / (2 * h);
+    // Richardson-extrapolated central difference (error O(h^4)): the random nodes give
+    // short pieces with very large higher derivatives.
+    auto central = [&](double step) { return Vec3((omega(t + step) - omega(t - step)) / (2 * step)); };
+    const Vec3 fd = (4.0 * central(0.5 * h) - central(h)) / 3.0;
     for (int a = 0; a < 3; ++a) {
       EXPECT_EQ(row[table->FindColumn(w[a])], omega(t)[a]);
       EXPECT_NEAR(row[table->FindColumn(dw[a])], fd[a], 1e-5 * std::max(1.0, std::abs(fd[a]))) << "t = " << t;
