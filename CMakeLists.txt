@@ -107,6 +107,25 @@ if(VERTEBRA_HAVE_SERVICE)
   endforeach()
 endif()
 
+# ---------------------------------------------------------------------- viewer
+# vertebra_view: the HTML viewer generator (tools/view/view_html.*), used by
+# vertebra-view, vertebra-solve --view and vertebra-client plan --view. Its
+# JavaScript, CSS and HTML template are real files in tools/view/, read at
+# generation time from the source tree or the installed share/vertebra/view.
+set(VERTEBRA_SOURCE_VIEW_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tools/view")
+set(VERTEBRA_INSTALL_VIEW_DIR "${CMAKE_INSTALL_FULL_DATADIR}/vertebra/view")
+add_library(vertebra_view STATIC tools/view/view_html.cpp)
+target_include_directories(vertebra_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools
+  PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(vertebra_view PUBLIC vertebra nlohmann_json::nlohmann_json
+  PRIVATE ${urdfdom_LIBRARIES})
+target_compile_definitions(vertebra_view PRIVATE
+  VERTEBRA_SOURCE_VIEW_DIR="${VERTEBRA_SOURCE_VIEW_DIR}"
+  VERTEBRA_INSTALL_VIEW_DIR="${VERTEBRA_INSTALL_VIEW_DIR}")
+target_compile_options(vertebra_view PRIVATE -Wall -Wextra -Wno-unused-parameter)
+install(FILES tools/view/viewer.js tools/view/viewer.css tools/view/template.html
+  tools/view/vertebra-view-browser.py DESTINATION ${CMAKE_INSTALL_DATADIR}/vertebra/view)
+
 # ---------------------------------------------------------------------- tools
 function(vertebra_tool name)
   add_executable(${name} tools/${name}.cpp ${ARGN})
@@ -120,6 +139,11 @@ foreach(src ${VERTEBRA_TOOL_SOURCES})
     vertebra_tool(${tool})
   endif()
 endforeach()
+target_link_libraries(vertebra-view PRIVATE vertebra_view)
+target_link_libraries(vertebra-solve PRIVATE vertebra_view)
+if(TARGET vertebra-client)
+  target_link_libraries(vertebra-client PRIVATE vertebra_view)
+endif()
 
 if(VERTEBRA_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/vertebra-bench.cpp)
   find_package(benchmark REQUIRED)

@@ -60,3 +60,12 @@ foreach(script ${cli_tests})
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE_DIR:vertebra-model> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 900)
 endforeach()
+
+# Viewer pages in real headless chromium (Debian chromium, driven over the
+# DevTools pipe by tools/view/vertebra-view-browser.py; python3 stdlib only).
+foreach(case default terrains)
+  add_test(NAME view.browser_${case}
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/view/browser_test.py ${case}
+      $<TARGET_FILE_DIR:vertebra-view> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(view.browser_${case} PROPERTIES TIMEOUT 600)
+endforeach()

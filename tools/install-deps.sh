@@ -11,4 +11,8 @@ $SUDO apt-get install -y --no-install-recommends \
   liburdfdom-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
   libgtest-dev libbenchmark-dev \
   liborocos-kdl-dev libkdl-parser-dev \
-  libfastrtps-dev fastddsgen openssl
+  libfastrtps-dev fastddsgen openssl \
+  chromium libjs-three libjs-chart.js python3
+# chromium, libjs-three, libjs-chart.js: vertebra-view inlines three.js and
+# Chart.js into its HTML and renders PNGs / runs the browser tests in headless
+# chromium, driven by tools/view/vertebra-view-browser.py (python3 stdlib only).

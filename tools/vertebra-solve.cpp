@@ -9,6 +9,7 @@
 
 #include "vertebra/solver/solver.h"
 #include "vertebra/solver/plan_job.h"
+#include "view/view_html.h"
 
 int main(int argc, char** argv) {
   using namespace vertebra;
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
                "iteration limits or rejected up front; 4 time budget reached (best iterate written)."};
   std::string config_file, robot, gait, terrain, out_dir;
   double distance = NAN, duration = NAN, max_time = NAN, rate = NAN;
-  bool rigid = false;
+  bool rigid = false, view = false;
   app.add_option("--config", config_file, "YAML problem file (config/problems/*.yaml)");
   app.add_option("--robot", robot, "robot id or role-file path (default spot_articulated)");
   app.add_option("--gait", gait, "stand, walk, trot, pace, bound, gallop or pronk");
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-time", max_time, "wall-clock budget [s]");
   app.add_option("--rate", rate, "trajectory.csv sample rate [Hz] (default 100)");
   app.add_option("--out", out_dir, "output directory")->required();
+  app.add_flag("--view", view, "also write OUT/view.html (vertebra-view) when a plan was written");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -63,7 +65,15 @@ int main(int argc, char** argv) {
         return 2;
       }
     }
-    return RunSolveAndWrite(config, out_dir, std::cerr);
+    const int rc = RunSolveAndWrite(config, out_dir, std::cerr);
+    if (!view || !std::filesystem::exists(std::filesystem::path(out_dir) / "plan.json")) return rc;
+    const view::ViewOutcome v = view::WriteViewHtml(out_dir);
+    if (v.exit_code != 0) {
+      std::cerr << "vertebra-solve: --view: " << v.message << "\n";
+      return rc == 0 ? v.exit_code : rc;
+    }
+    std::cerr << "vertebra-solve: view: " << v.html_path << "\n";
+    return rc;
   } catch (const std::exception& e) {
     std::cerr << "vertebra-solve: internal error: " << e.what() << "\n";
     return 1;

@@ -46,6 +46,7 @@
 
 #include "vertebra/model/kinematics.h"
 #include "vertebra/service/vertebra_client.h"
+#include "view/view_html.h"
 
 namespace {
 
@@ -311,6 +312,8 @@ int main(int argc, char** argv) {
   plan->add_option("--timeout", timeout_s, "give up waiting for the reply after [s] (default deadline + 30)");
   plan->add_option("--request-id", request_id, "request id (for cancel); default generated");
   plan->add_flag("--progress", progress, "print the server's progress (one line per outer iteration)");
+  bool plan_view = false;
+  plan->add_flag("--view", plan_view, "also write OUT/view.html (vertebra-view) when a plan came back");
 
   std::string ik_robot = "spot_articulated";
   std::vector<double> ik_base = {0.0, 0.0, 0.509}, ik_euler = {0.0, 0.0, 0.0}, ik_torso, ik_feet, ik_base_pose;
@@ -441,6 +444,11 @@ int main(int argc, char** argv) {
       else
         std::cerr << " (no plan)";
       std::cerr << "\n";
+      if (plan_view && r.has_plan) {
+        const vertebra::view::ViewOutcome v = vertebra::view::WriteViewHtml(out_dir);
+        std::cerr << "vertebra-client: " << (v.exit_code ? "--view: " + v.message : "view: " + v.html_path) << "\n";
+        if (v.exit_code && r.code == 0) return v.exit_code;
+      }
       return r.code;
     }
 
