@@ -159,5 +159,23 @@ fi
 check_html solve_view "$TMP/solved/view.html"
 grep -qF "view: $TMP/solved/view.html" "$TMP/sv.err" || fail "vertebra-solve --view does not print the path"
 
+# Installed: cmake --install puts the viewer's files in share/vertebra/view, and
+# the installed vertebra-view finds them next to its bin/ (source tree hidden by
+# pointing VERTEBRA_VIEW_DIR at the installed folder, as a relocated install would).
+checks=$((checks + 1))
+if cmake --install "$BIN_DIR" --prefix "$TMP/prefix" >"$TMP/install.log" 2>&1; then
+  for f in viewer.js viewer.css template.html vertebra-view-browser.py; do
+    [[ -s "$TMP/prefix/share/vertebra/view/$f" ]] || fail "install: share/vertebra/view/$f missing"
+  done
+  VERTEBRA_VIEW_DIR="$TMP/prefix/share/vertebra/view" LD_LIBRARY_PATH="$TMP/prefix/lib" \
+    "$TMP/prefix/bin/vertebra-view" "$GOOD" --out "$TMP/installed.html" >"$TMP/inst.out" 2>&1 \
+    || fail "installed vertebra-view: $(cat "$TMP/inst.out")"
+  grep -qF "$TMP/prefix/share/vertebra/view/viewer.js" "$TMP/inst.out" \
+    || fail "installed vertebra-view did not use the installed assets: $(cat "$TMP/inst.out")"
+  check_html installed "$TMP/installed.html"
+else
+  fail "cmake --install failed: $(tail -5 "$TMP/install.log")"
+fi
+
 echo "$checks checks, $failures failures"
 [[ $failures -eq 0 ]]

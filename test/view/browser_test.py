@@ -12,6 +12,7 @@ import csv
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -95,6 +96,12 @@ def check_page(b, c, name, results, src, html):
         c.check(a.get('dense') == 'absent' and names.get('dense') == [], '%s: dense without dense.csv' % name)
         note = b.evaluate('document.getElementById("plot-dense").textContent')
         c.check('dense check not available' in note, '%s: dense panel says %r' % (name, note))
+    lines = json.loads(a.get('limitLines', '{}'))
+    for foot in ('LF', 'RF', 'LH', 'RH'):
+        # Position limits (2 per joint), rate and effort limits (+-, 2 per joint) from the URDF.
+        for kind in ('q_', 'qd_', 'tau_'):
+            c.check(lines.get(kind + foot) == 2 * len(names.get(kind + foot, [])), '%s: %s%s limit lines %s' % (
+                name, kind, foot, lines.get(kind + foot)))
     n_series = sum(len(v) for v in names.values())
     c.check(a.get('series') == str(n_series), '%s: data-series %s, names give %d' % (name, a.get('series'), n_series))
     n_plots = sum(1 for v in names.values() if v)
@@ -178,6 +185,37 @@ def test_default(bin_dir, src):
         print('page: load %s ms, playback %s frames/s (%s ms work per frame) in headless chromium' % (
             a.get('loadMs'), at.get('fps'), at.get('frameWorkMs')))
         c.check(not b.console_errors, 'console errors after playback: %s' % b.console_errors)
+
+        # The dense-check plot: a dense.csv and a report.json "dense" block in the
+        # solver's format (one column per family, tolerance per family).
+        dres = os.path.join(work, 'dense')
+        shutil.copytree(res, dres)
+        os.remove(os.path.join(dres, 'view.html'))
+        with open(os.path.join(res, 'trajectory.csv')) as f:
+            rows = list(csv.reader(f))
+        ts = [float(r[rows[0].index('t')]) for r in rows[1:]]
+        with open(os.path.join(dres, 'dense.csv'), 'w') as f:
+            f.write('t,dynamics,friction\n')
+            for t in ts:
+                f.write('%r,%r,%r\n' % (t, 1e-4 * (1 + math.sin(t)), 0.02 * abs(math.sin(3 * t))))
+        with open(os.path.join(dres, 'report.json')) as f:
+            report = json.load(f)
+        report['dense'] = {'dynamics': {'tolerance': 1e-4, 'max': 2e-4, 'rms': 1e-4, 'unit': 'm/s^2 | rad/s^2'},
+                           'friction': {'tolerance': 0.01, 'max': 0.05, 'rms': 0.01, 'unit': 'N'}}
+        with open(os.path.join(dres, 'report.json'), 'w') as f:
+            json.dump(report, f)
+        run([os.path.join(bin_dir, 'vertebra-view'), dres, '--quiet'])
+        a2, _, names2 = check_page(b, c, 'dense', dres, src, os.path.join(dres, 'view.html'))
+        c.check(names2['dense'] == ['dynamics [m/s^2 | rad/s^2]', 'friction [N]'], 'dense series %s' % names2['dense'])
+        lines = json.loads(a2.get('limitLines', '{}'))
+        c.check(lines.get('dense') == 2, 'dense tolerance lines: %s' % lines.get('dense'))
+        table = b.evaluate('document.getElementById("report-table").textContent')
+        c.check('worst family densely' in table and 'friction 0.05 N' in table,
+                'report lacks the dense worst family (friction, 5x its tolerance): %r' % table)
+    if not c.failures:
+        shutil.rmtree(work, ignore_errors=True)
+    else:
+        print('kept ' + work)
     return c.finish()
 
 
@@ -198,6 +236,9 @@ def test_terrains(bin_dir, src):
                                    '--distance', '0.5']))
     cases.append(('rigid_trot', ['--rigid', '--gait', 'trot', '--duration', '1.0', '--distance', '0.4']))
     cases.append(('articulated_trot', ['--gait', 'trot', '--duration', '1.0', '--distance', '0.4']))
+    # A robot whose URDF has meshes (not shipped): collision shapes and bone lines instead.
+    cases.append(('anymal_c_meshes', ['--robot', 'anymal_c', '--gait', 'trot', '--duration', '1.0',
+                                      '--distance', '0.3']))
     with vvb.Browser(width=1200, height=900) as b:
         for name, flags in cases:
             out = os.path.join(work, name)
@@ -215,6 +256,10 @@ def test_terrains(bin_dir, src):
             c.check(colours > 50, '%s: 3-D view looks blank (%d colours)' % (name, colours))
             print('%-22s %5.1f s  links %s frames %s plots %s series %s' % (
                 name, time.time() - t0, a['links'], a['frames'], a['plots'], a['series']))
+    if not c.failures:
+        shutil.rmtree(work, ignore_errors=True)
+    else:
+        print('kept ' + work)
     return c.finish()
 
 

@@ -145,6 +145,8 @@ class Browser:
         """Loads a file and waits for <body data-ready="1"> (and, with plots, for every plot
         built: data-plots-ready="1"); returns the wall time [s]."""
         url = 'file://' + os.path.abspath(path) + (('#' + hash_part) if hash_part else '')
+        # Through about:blank, so a new hash on the same file still loads it afresh.
+        self.call('Page.navigate', {'url': 'about:blank'}, session=True)
         self.console_errors = []
         t0 = time.time()
         self.call('Page.navigate', {'url': url}, session=True)

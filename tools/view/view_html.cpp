@@ -442,16 +442,33 @@ std::unique_ptr<Terrain> TerrainFromProblem(const json& problem, const std::stri
 }
 
 // ------------------------------------------------------------------ the page
-std::string EscapeForScript(std::string s) {
-  // Inside <script> the only sequence that ends the element is "</script"; "<!--" can also confuse parsers.
+// Script text inside <script>: only "</script" (any case) would end the element
+// early; "<\/script" means the same in JavaScript strings and regular expressions.
+std::string EscapeScriptText(const std::string& s) {
   std::string out;
   out.reserve(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '<' && i + 1 < s.size() && (s[i + 1] == '/' || s[i + 1] == '!')) {
-      out += "<\\";
+    if (s[i] == '<' && i + 1 < s.size() && s[i + 1] == '/' &&
+        (s.compare(i + 2, 6, "script") == 0 || s.compare(i + 2, 6, "SCRIPT") == 0)) {
+      out += "<\\/";
+      ++i;
       continue;
     }
     out += s[i];
+  }
+  return out;
+}
+
+// JSON inside <script type="application/json">: '<' only occurs in strings, where
+// \u003c is the same character, so no tag can start inside the data.
+std::string EscapeJsonText(const std::string& s) {
+  std::string out;
+  out.reserve(s.size() + 16);
+  for (char c : s) {
+    if (c == '<')
+      out += "\\u003c";
+    else
+      out += c;
   }
   return out;
 }
@@ -767,10 +784,11 @@ ViewOutcome Generate(const std::string& dir, const ViewOptions& options) {
   }
 
   json plots_json = json::array();
-  int nseries = 0;
+  int nseries = 0, ncharts = 0;  // as the page counts them: plots with at least one series
   for (const Plot& p : plots) {
     plots_json.push_back(PlotJson(p));
     nseries += static_cast<int>(p.series.size());
+    ncharts += !p.series.empty();
   }
 
   json joint_meta = json::array();
@@ -797,18 +815,20 @@ ViewOutcome Generate(const std::string& dir, const ViewOptions& options) {
   std::string html = ReadText((fs::path(asset_dir) / "template.html").string());
   const std::string template_path = (fs::path(asset_dir) / "template.html").string();
   auto script = [](const std::string& text, const std::string& origin) {
-    return "<script data-origin=\"" + HtmlEscape(origin) + "\">\n" + EscapeForScript(text) + "\n</script>\n";
+    return "<script data-origin=\"" + HtmlEscape(origin) + "\">\n" + EscapeScriptText(text) + "\n</script>\n";
   };
   std::string scripts = script(ReadText(three), three) + script(ReadText(orbit), orbit) + script(ReadText(chart), chart);
   const std::string viewer_js = (fs::path(asset_dir) / "viewer.js").string();
   const std::string viewer_css = (fs::path(asset_dir) / "viewer.css").string();
-  ReplaceOnce(&html, "@VERTEBRA_TITLE@", HtmlEscape("Vertebra plan: " + model->id() + ", " +
-                                                     plan->problem.value("gait", std::string("?")) + ", " +
-                                                     terrain->name()), template_path);
+  std::string gait = "?";
+  if (plan->problem.is_object() && plan->problem.contains("gait") && plan->problem["gait"].is_string())
+    gait = plan->problem["gait"];
+  ReplaceOnce(&html, "@VERTEBRA_TITLE@",
+              HtmlEscape("Vertebra plan: " + model->id() + ", " + gait + ", " + terrain->name()), template_path);
   ReplaceOnce(&html, "/*@VERTEBRA_CSS@*/", ReadText(viewer_css), template_path);
   // Data first (the viewer reads it on load), then libraries, then the viewer.
   ReplaceOnce(&html, "<!--@VERTEBRA_SCRIPTS@-->",
-              "<script type=\"application/json\" id=\"vertebra-data\">" + EscapeForScript(data_json.dump()) +
+              "<script type=\"application/json\" id=\"vertebra-data\">" + EscapeJsonText(data_json.dump()) +
                   "</script>\n" + scripts + script(ReadText(viewer_js), viewer_js),
               template_path);
 
@@ -833,7 +853,7 @@ ViewOutcome Generate(const std::string& dir, const ViewOptions& options) {
   outcome.html_path = out;
   outcome.html_bytes = html.size();
   outcome.inlined_files = {three, orbit, chart, viewer_js, viewer_css, template_path};
-  outcome.counts = {{"links", visuals.links_drawn}, {"frames", nframes}, {"plots", plots.size()}, {"series", nseries}};
+  outcome.counts = {{"links", visuals.links_drawn}, {"frames", nframes}, {"plots", ncharts}, {"series", nseries}};
   outcome.generation_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return outcome;
 }

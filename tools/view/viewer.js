@@ -6,8 +6,9 @@
  * [x, y, z, qx, qy, qz, qw] per frame, frames uniformly spaced over [0, T].
  * The page reports what it drew through data attributes on <body>, read by
  * the browser tests: data-ready, data-links, data-frames, data-plots,
- * data-series, data-series-names, data-load-ms, data-fps, data-time,
- * data-cursor-x, data-dense, data-errors, data-error-list.
+ * data-series, data-series-names, data-limit-lines, data-load-ms, data-plots-ready,
+ * data-plots-ready-ms, data-fps, data-frame-work-ms, data-render-scale,
+ * data-time, data-cursor-x, data-dense, data-errors, data-error-list.
  * URL hash parameters: #t=1.5 (start time), &play=1, &speed=0.5, &follow=0.
  */
 /* global THREE, Chart */
@@ -42,7 +43,7 @@
   var SERIES_COLORS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b',
     '#17becf', '#e377c2'];
 
-  var state = { t: 0, playing: false, speed: 1, follow: true, dirty: true };
+  var state = { t: 0, playing: false, speed: 1, follow: true, dirty: true, cursorsDirty: false };
 
   function fmt(v, digits) {
     if (typeof v !== 'number' || !isFinite(v)) {
@@ -87,8 +88,7 @@
   var canvas = document.getElementById('scene-canvas');
   // No MSAA and at most 1.5 device pixels per CSS pixel: playback at 60 frames/s
   // must hold on software WebGL too.
-  var renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: false,
-    preserveDrawingBuffer: true });
+  var renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: false });
   var baseRatio = Math.min(window.devicePixelRatio || 1, 1.5);
   renderer.setPixelRatio(baseRatio);
   var scene = new THREE.Scene();
@@ -344,6 +344,7 @@
   var charts = [];
   var pendingCharts = [];
   var seriesNames = {};
+  var limitLines = {};
   var nSeries = 0;
   var plotsEl = document.getElementById('plots');
   var groupTitles = { base: 'Base', torso: 'Torso', forces: 'Contacts', legs: 'Legs (joint space)',
@@ -355,7 +356,7 @@
       id: 'vertebraCursor',
       afterLayout: function (chart) {
         chart.$cursorDirty = true;
-        state.dirty = true;
+        state.cursorsDirty = true;
       }
     };
   }
@@ -374,6 +375,7 @@
     seriesNames[plot.id] = plot.series.map(function (s) {
       return s.name;
     });
+    limitLines[plot.id] = plot.series.length ? plot.limits.length : 0;
     if (plot.series.length === 0) {
       box.appendChild(el('div', { 'class': 'chart-box empty' }, plot.note || 'no data'));
       return;
@@ -446,6 +448,7 @@
   });
 
   function updateCursors(t) {
+    state.cursorsDirty = false;
     charts.forEach(function (c, i) {
       var area = c.chartArea;
       if (!area) {
@@ -510,7 +513,8 @@
     var tb = document.getElementById('report-table');
     row(tb, 'status', r.status + (r.message ? ': ' + r.message : ''));
     row(tb, 'robot', m.robot + ' (' + fmt(m.mass) + ' kg)');
-    row(tb, 'gait / terrain', (pr.gait || '?') + ' / ' + terrainName + ' (μ = ' + fmt(data.terrain.mu, 3) + ')');
+    row(tb, 'gait / terrain', (pr.gait || '?') + ' / ' + terrainName + ' (μ = ' +
+      fmt(data.terrain.mu, 3) + ')');
     if (typeof r.solve_time_s === 'number') {
       row(tb, 'solve time', fmt(r.solve_time_s, 3) + ' s');
     }
@@ -561,7 +565,8 @@
       }
       var c = [String(lim.violations) + ' joint-samples'];
       if (lim.worst) {
-        c.push('; worst ' + lim.worst.joint + ' by ' + fmt(lim.worst.excess, 3) + ' at ', timeLink(lim.worst.t));
+        c.push('; worst ' + lim.worst.joint + ' by ' + fmt(lim.worst.excess, 3) + ' at ',
+          timeLink(lim.worst.t));
       }
       row(ft, name, c);
     }
@@ -604,13 +609,12 @@
     var legend = document.getElementById('legend');
     var parts2 = ['Robot: ' + data.visuals.linksDrawn + ' links (' + lg.box + ' boxes, ' + lg.cylinder +
       ' cylinders, ' + lg.sphere + ' spheres from the URDF visuals'];
-    if (lg.mesh_as_collision) {
-      parts2.push(lg.mesh_as_collision + ' meshes drawn as their collision shape');
+    if (lg.mesh_as_collision + lg.mesh_as_bone > 0) {
+      parts2.push('meshes, whose files are not shipped: ' + lg.mesh_as_collision +
+        ' drawn as their collision shape, ' + lg.mesh_as_bone + ' as bone lines');
     }
-    if (lg.mesh_as_bone) {
-      parts2.push(lg.mesh_as_bone + ' meshes drawn as bone lines (mesh files not shipped)');
-    }
-    legend.appendChild(document.createTextNode(parts2.join('; ') + '). Arrows: contact force on the robot, 0.1 m per ' +
+    legend.appendChild(document.createTextNode(parts2.join('; ') +
+      '). Arrows: contact force on the robot, 0.1 m per ' +
       fmt(nPerDm) + ' N. Discs: footholds. Purple: CoM path. Terrain: ' + data.terrain.name +
       (data.terrain.note ? ' (' + data.terrain.note + ')' : '') + '.'));
     ['LF', 'RF', 'LH', 'RH'].forEach(function (f, i) {
@@ -620,7 +624,8 @@
       legend.appendChild(document.createTextNode(f));
     });
     document.getElementById('footer').textContent = 'Results: ' + m.results_dir +
-      '. Plot series keep exact samples (min and max per time bucket when thinned). Generated by vertebra-view.';
+      '. Plot series keep exact samples (min and max per time bucket when thinned). ' +
+      'Generated by vertebra-view.';
   }());
 
   document.body.addEventListener('click', function (e) {
@@ -754,6 +759,8 @@
     lastNow = now;
     if (state.dirty) {
       render();
+    } else if (state.cursorsDirty) {
+      updateCursors(state.t);
     }
     window.requestAnimationFrame(tick);
   }
@@ -802,6 +809,7 @@
   body.dataset.plots = String(pendingCharts.length);
   body.dataset.series = String(nSeries);
   body.dataset.seriesNames = JSON.stringify(seriesNames);
+  body.dataset.limitLines = JSON.stringify(limitLines);
   body.dataset.dense = data.dense ? 'available' : 'absent';
   body.dataset.duration = String(T);
   phases.ready = performance.now();
@@ -817,19 +825,20 @@
   }
   window.requestAnimationFrame(tick);
 
+  // In slices of about 40 ms between frames, so the page stays responsive.
   function buildCharts() {
     var t0 = performance.now();
-    while (pendingCharts.length && performance.now() - t0 < 12) {
+    while (pendingCharts.length && performance.now() - t0 < 40) {
       pendingCharts.shift()();
     }
-    state.dirty = true;
+    state.cursorsDirty = true;
     body.dataset.plotsBuilt = String(charts.length);
     if (pendingCharts.length) {
-      window.requestAnimationFrame(buildCharts);
+      window.setTimeout(buildCharts, 0);
     } else {
       body.dataset.plotsReadyMs = performance.now().toFixed(1);
       body.dataset.plotsReady = '1';
     }
   }
-  window.requestAnimationFrame(buildCharts);
+  window.setTimeout(buildCharts, 0);
 }());
