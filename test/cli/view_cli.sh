@@ -159,6 +159,26 @@ fi
 check_html solve_view "$TMP/solved/view.html"
 grep -qF "view: $TMP/solved/view.html" "$TMP/sv.err" || fail "vertebra-solve --view does not print the path"
 
+# vertebra-client plan --view, against a real vertebra-server on a private DDS
+# domain (loopback; skipped when the service layer is not built).
+if [[ -x "$BIN_DIR/vertebra-server" && -x "$BIN_DIR/vertebra-client" ]]; then
+  checks=$((checks + 1))
+  domain=$((50 + $$ % 150))
+  "$BIN_DIR/vertebra-server" --config "$SRC_DIR/config/server.yaml" --domain "$domain" --workers 1 \
+    >"$TMP/server.log" 2>&1 &
+  server_pid=$!
+  timeout 120 "$BIN_DIR/vertebra-client" --domain "$domain" plan --gait trot --distance 0.3 --duration 0.8 \
+    --out "$TMP/client" --view >"$TMP/client.out" 2>&1
+  rc=$?
+  kill "$server_pid" 2>/dev/null
+  wait "$server_pid" 2>/dev/null
+  if [[ $rc -ne 0 && $rc -ne 3 && $rc -ne 4 ]]; then
+    fail "vertebra-client plan --view: exit $rc: $(cat "$TMP/client.out")"
+  fi
+  check_html client_view "$TMP/client/view.html"
+  grep -qF "view: $TMP/client/view.html" "$TMP/client.out" || fail "vertebra-client --view does not print the path"
+fi
+
 # Installed: cmake --install puts the viewer's files in share/vertebra/view, and
 # the installed vertebra-view finds them next to its bin/ (source tree hidden by
 # pointing VERTEBRA_VIEW_DIR at the installed folder, as a relocated install would).
