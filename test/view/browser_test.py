@@ -8,6 +8,7 @@ What the page reports through <body data-*> is checked against the plan's own
 files (plan.json, joints.csv, dense.csv, the robot's URDF); screenshots are
 decoded and compared pixel by pixel. Exit 0 when every check passes.
 """
+import concurrent.futures
 import csv
 import json
 import math
@@ -141,16 +142,16 @@ def test_default(bin_dir, src):
 
         # Screenshots of the 3-D view at t = 0 and t = 1.5 s (camera fixed: follow off).
         b.set_time(0.0)
-        s0 = b.screenshot(os.path.join(work, 't0.png'), '#scene')
+        s0 = b.screenshot(os.path.join(work, 't0.png'), '#scene', 0.5)
         colours, coverage = vvb.png_stats(s0)
         c.check(colours > 50 and coverage > 0.2, 'screenshot at t=0 looks blank (%d colours, %.2f differ)' % (
             colours, coverage))
         b.set_time(1.5)
-        s1 = b.screenshot(os.path.join(work, 't15.png'), '#scene')
+        s1 = b.screenshot(os.path.join(work, 't15.png'), '#scene', 0.5)
         diff = vvb.png_difference(s0, s1)
         c.check(diff > 0.005, 'screenshots at t=0 and 1.5 s differ in only %.4f of pixels' % diff)
         b.set_time(0.0)
-        again = b.screenshot(None, '#scene')
+        again = b.screenshot(None, '#scene', 0.5)
         c.check(vvb.png_difference(s0, again) < 0.002, 'the view at t=0 is not reproducible')
         c.check(b.attributes().get('time') == '0.0000', 'data-time after setTime(0)')
 
@@ -239,22 +240,29 @@ def test_terrains(bin_dir, src):
     # A robot whose URDF has meshes (not shipped): collision shapes and bone lines instead.
     cases.append(('anymal_c_meshes', ['--robot', 'anymal_c', '--gait', 'trot', '--duration', '1.0',
                                       '--distance', '0.3']))
+    # Solve (and write view.html) two at a time, then check every page in one browser.
+    def solve(case):
+        name, flags = case
+        run([os.path.join(bin_dir, 'vertebra-solve'), '--max-time', '60',
+             '--out', os.path.join(work, name), '--view'] + flags, ok_codes=(0, 3, 4))
+    t_solve = time.time()
+    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+        list(pool.map(solve, cases))
+    print('%d solves with --view: %.1f s' % (len(cases), time.time() - t_solve))
     with vvb.Browser(width=1200, height=900) as b:
         for name, flags in cases:
             out = os.path.join(work, name)
             t0 = time.time()
-            run([os.path.join(bin_dir, 'vertebra-solve'), '--max-time', '60', '--out', out, '--view'] + flags,
-                ok_codes=(0, 3, 4))
             a, plan, names = check_page(b, c, name, out, src, os.path.join(out, 'view.html'))
             terrain = b.evaluate('JSON.parse(document.getElementById("vertebra-data").textContent).terrain.name')
             want = plan['problem']['terrain']['name']
             c.check(terrain == want, '%s: page terrain %s, plan %s' % (name, terrain, want))
             if name.startswith('rigid'):
                 c.check(plan['robot']['rigid'] and names['torso'] == [], '%s: rigid torso plot' % name)
-            s = b.screenshot(None, '#scene')
+            s = b.screenshot(None, '#scene', 0.5)
             colours, coverage = vvb.png_stats(s)
             c.check(colours > 50, '%s: 3-D view looks blank (%d colours)' % (name, colours))
-            print('%-22s %5.1f s  links %s frames %s plots %s series %s' % (
+            print('%-22s page %4.1f s  links %s frames %s plots %s series %s' % (
                 name, time.time() - t0, a['links'], a['frames'], a['plots'], a['series']))
     if not c.failures:
         shutil.rmtree(work, ignore_errors=True)

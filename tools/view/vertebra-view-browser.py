@@ -170,13 +170,13 @@ class Browser:
                              'return {x:r.left+window.scrollX,y:r.top+window.scrollY,'
                              'width:r.width,height:r.height};})()' % json.dumps(selector))
 
-    def screenshot(self, path=None, selector=None):
-        """PNG bytes of the page (or of one element); also written to path if given."""
+    def screenshot(self, path=None, selector=None, scale=1.0):
+        """PNG bytes of the page (or of one element, at `scale`); also written to path if given."""
         params = {'format': 'png', 'captureBeyondViewport': True}
         if selector:
             r = self.rect(selector)
             params['clip'] = {'x': r['x'], 'y': r['y'], 'width': max(1, r['width']),
-                              'height': max(1, r['height']), 'scale': 1}
+                              'height': max(1, r['height']), 'scale': scale}
         png = base64.b64decode(self.call('Page.captureScreenshot', params, session=True)['data'])
         if path:
             with open(path, 'wb') as f:
