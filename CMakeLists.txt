@@ -114,7 +114,8 @@ endif()
 # generation time from the source tree or the installed share/vertebra/view.
 set(VERTEBRA_SOURCE_VIEW_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tools/view")
 set(VERTEBRA_INSTALL_VIEW_DIR "${CMAKE_INSTALL_FULL_DATADIR}/vertebra/view")
-add_library(vertebra_view STATIC tools/view/view_html.cpp)
+add_library(vertebra_view STATIC tools/view/view_html.cpp tools/view/view_data.cpp
+  tools/view/view_robot.cpp tools/view/view_plots.cpp)
 target_include_directories(vertebra_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools
   PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(vertebra_view PUBLIC vertebra nlohmann_json::nlohmann_json
