@@ -468,8 +468,7 @@ TEST(CsvSerialization, RowsEqualTheTrajectorySamplesAndEndAtT) {
 TEST(CsvSerialization, AngularAccelerationIsTheDerivativeOfAngularVelocity) {
   auto traj = RandomTrajectory(0, 9);
   const std::string path = TempPath("omega.csv");
-  // 20 Hz puts every sample at a piece midpoint or node; probe midpoints only.
-  ASSERT_TRUE(WriteTrajectoryCsv(path, *traj, {}, 20.0).ok());
+  ASSERT_TRUE(WriteTrajectoryCsv(path, *traj, {}, 40.0).ok());
   auto table = ReadCsv(path);
   ASSERT_TRUE(table.ok()) << table.status().message();
   const char* w[] = {"wx_I", "wy_I", "wz_I"};
@@ -481,7 +480,7 @@ TEST(CsvSerialization, AngularAccelerationIsTheDerivativeOfAngularVelocity) {
   };
   int checked = 0;
   const std::vector<double>& knots = traj->base_position().node_times();
-  for (int k = 1; k + 1 < table->num_rows(); k += 2) {  // t = 0.05, 0.15, ...
+  for (int k = 1; k + 1 < table->num_rows(); ++k) {
     const auto& row = table->rows[k];
     const double t = row[0], h = 1e-6;
     // Angular accelerations jump at knots: probe inside pieces only.
