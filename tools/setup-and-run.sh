@@ -15,5 +15,5 @@ cmake --build build -j "$(nproc)" --target vertebra-solve vertebra-model vertebr
 ./build/vertebra-ik --plan "$OUT_DIR/plan.json" --rate 1000 --out "$OUT_DIR/joints.csv" --quiet
 # One HTML file (3-D playback, plots, report; opens offline from disk).
 ./build/vertebra-view "$OUT_DIR" --quiet
-echo "wrote $OUT_DIR/trajectory.csv, $OUT_DIR/plan.json, $OUT_DIR/report.json, $OUT_DIR/joints.csv, $OUT_DIR/joints.summary.json"
+echo "wrote $OUT_DIR/trajectory.csv, $OUT_DIR/plan.json, $OUT_DIR/report.json, $OUT_DIR/dense.csv, $OUT_DIR/joints.csv, $OUT_DIR/joints.summary.json"
 echo "view: $(cd "$OUT_DIR" && pwd)/view.html"
