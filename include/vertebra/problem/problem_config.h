@@ -82,8 +82,8 @@ struct ProblemConfig {
 
   // Solver.
   double tolerance = 1e-4;         // every family, natural units
-  int max_outer_iterations = 25;
-  int max_inner_iterations = 100;
+  int max_outer_iterations = 40;
+  int max_inner_iterations = 30;   // measured: 30 halves the total inner iterations of 100 (default bound 375 vs 787)
   double max_time = 60.0;          // [s] wall-clock budget
   int threads = 0;                 // 0: number of cores
   // Eigen's sparse Cholesky measured ~1.7x faster per solve than CHOLMOD here.
