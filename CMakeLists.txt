@@ -12,6 +12,7 @@ endif()
 option(VERTEBRA_BUILD_TESTS "Build the unit and integration tests" ON)
 option(VERTEBRA_BUILD_BENCH "Build vertebra-bench (Google Benchmark)" ON)
 option(VERTEBRA_BUILD_SERVICE "Build the Fast DDS service layer (needs fastddsgen and fastrtps)" ON)
+option(VERTEBRA_BUILD_FUZZERS "Build the libFuzzer harnesses in test/fuzz (needs clang)" OFF)
 
 include(GNUInstallDirs)
 
@@ -144,6 +145,14 @@ endif()
 if(VERTEBRA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
+endif()
+
+if(VERTEBRA_BUILD_FUZZERS)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_subdirectory(test/fuzz)
+  else()
+    message(WARNING "VERTEBRA_BUILD_FUZZERS needs clang (CMAKE_CXX_COMPILER=clang++); fuzzers not built")
+  endif()
 endif()
 
 # -------------------------------------------------------------------- install

@@ -11,4 +11,5 @@ $SUDO apt-get install -y --no-install-recommends \
   liburdfdom-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
   libgtest-dev libbenchmark-dev \
   liborocos-kdl-dev libkdl-parser-dev \
-  libfastrtps-dev fastddsgen openssl
+  libfastrtps-dev fastddsgen openssl \
+  clang libclang-rt-14-dev

@@ -16,11 +16,15 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cli_checks.h"
 #include "vertebra/common/euler.h"
+#include "vertebra/common/finite_json.h"
+#include "vertebra/common/limits.h"
 #include "vertebra/ik/plan_to_joints.h"
 #include "vertebra/ik/robot_ik.h"
 #include "vertebra/solver/plan_io.h"
@@ -36,8 +40,8 @@ struct BadInput {
   std::string message;
 };
 
-// "a,b,c" -> numbers; every field must be a finite number.
-std::vector<double> ParseList(const std::string& flag, const std::string& text, int expected) {
+// "a,b,c" -> numbers; every field must be a finite number with |v| <= bound.
+std::vector<double> ParseList(const std::string& flag, const std::string& text, int expected, double bound) {
   std::vector<double> out;
   std::stringstream ss(text);
   std::string item;
@@ -47,8 +51,11 @@ std::vector<double> ParseList(const std::string& flag, const std::string& text, 
     const double v = std::strtod(b, &end);
     while (end && *end == ' ') ++end;
     if (item.empty() || end == b || *end != '\0')
-      throw BadInput{flag + ": '" + item + "' is not a number"};
-    if (!std::isfinite(v)) throw BadInput{flag + ": '" + item + "' is not finite"};
+      throw BadInput{flag + ": '" + item.substr(0, 40) + "' is not a number"};
+    if (!std::isfinite(v)) throw BadInput{flag + ": '" + item.substr(0, 40) + "' is not finite"};
+    if (std::abs(v) > bound)
+      throw BadInput{flag + ": " + item.substr(0, 40) + " is outside [-" + ShortestDecimal(bound) + ", " +
+                     ShortestDecimal(bound) + "]"};
     out.push_back(v);
   }
   if (!text.empty() && text.back() == ',') throw BadInput{flag + ": trailing comma"};
@@ -70,11 +77,14 @@ int SingleQuery(const std::string& robot, const std::string& base_pose, const st
   if (robot.empty()) throw BadInput{"--robot: required for single queries"};
   if (feet.empty()) throw BadInput{"--foot: at least one foot (e.g. --foot LF=0.4,0.2,0)"};
   const RobotModelPtr model = Load(robot);
-  const std::vector<double> pose = ParseList("--base-pose", base_pose, 6);
+  std::vector<double> pose = ParseList("--base-pose", base_pose, 6, limits::kMaxCoordinate);
+  for (int a = 3; a < 6; ++a)
+    if (std::abs(pose[a]) > limits::kMaxAngle)
+      throw BadInput{"--base-pose: angle " + ShortestDecimal(pose[a]) + " is outside [-100, 100] rad"};
   const int nt = model->num_torso_joints();
   Eigen::VectorXd q_torso = model->nominal_torso_positions();
   if (!torso.empty()) {
-    const std::vector<double> t = ParseList("--torso", torso, nt);
+    const std::vector<double> t = ParseList("--torso", torso, nt, limits::kMaxAngle);
     for (int j = 0; j < nt; ++j) q_torso[j] = t[j];
   }
   std::map<int, Vec3> targets;
@@ -87,7 +97,7 @@ int SingleQuery(const std::string& robot, const std::string& base_pose, const st
       if (name == FootName(i)) foot = i;
     if (foot < 0) throw BadInput{"--foot: unknown foot '" + name + "' (LF, RF, LH or RH)"};
     if (targets.count(foot)) throw BadInput{"--foot: foot '" + name + "' given twice"};
-    const std::vector<double> p = ParseList("--foot " + name, f.substr(eq + 1), 3);
+    const std::vector<double> p = ParseList("--foot " + name, f.substr(eq + 1), 3, limits::kMaxCoordinate);
     targets[foot] = Vec3(p[0], p[1], p[2]);
   }
   auto ik = RobotIk::FromModel(*model);
@@ -133,6 +143,8 @@ int SingleQuery(const std::string& robot, const std::string& base_pose, const st
     jf[FootName(f)] = leg;
   }
   out["feet"] = jf;
+  const Status finite = CheckFiniteJson(out, "single-query result");
+  if (!finite.ok()) throw std::runtime_error(finite.message());
   std::cout << out.dump(2) << "\n";
   return 0;
 }
@@ -190,8 +202,13 @@ int WholePlan(std::string robot, const std::string& plan_path, const std::string
   nlohmann::json& summary = jt->summary;
   summary["source"] = source;
   summary["joints_csv"] = out;
+  const Status finite = CheckFiniteJson(summary, summary_path);
+  if (!finite.ok()) throw std::runtime_error(finite.message());
   Status s = WriteJointsCsv(out, *jt);
-  if (!s.ok()) throw BadInput{"--out: " + s.message()};
+  if (!s.ok()) {
+    if (s.code() == StatusCode::kInvalidArgument) throw std::runtime_error(s.message());  // a non-finite value
+    throw BadInput{"--out: " + s.message()};
+  }
   {
     std::ofstream os(summary_path);
     if (!os) throw BadInput{"--summary: " + summary_path + ": cannot open for writing"};
@@ -245,12 +262,21 @@ int main(int argc, char** argv) {
   }
   try {
     opt.model_accuracy = !no_accuracy;
-    for (auto [name, v] : {std::pair<const char*, double>{"--rate", rate},
-                           {"--collocation-dt", opt.collocation_dt},
-                           {"--sigma-min", opt.singular_sigma_min},
-                           {"--condition-max", opt.singular_condition}}) {
+    // A flag given with an empty value is an error, not "use the default".
+    if (const std::string flag = cli::FirstEmptyValue(app); !flag.empty())
+      throw BadInput{flag + ": must not be empty"};
+    // Ranges: include/vertebra/common/limits.h (the service applies the same).
+    using namespace limits;
+    for (auto [name, v, lo, hi] :
+         {std::tuple<const char*, double, double, double>{"--rate", rate, 0.0, kMaxIkRate},
+          {"--collocation-dt", opt.collocation_dt, kMinCollocationDt, kMaxDuration},
+          {"--sigma-min", opt.singular_sigma_min, 0.0, kMaxIkThreshold},
+          {"--condition-max", opt.singular_condition, 0.0, kMaxIkThreshold}}) {
       if (app.count(name) && !(std::isfinite(v) && v > 0.0))
         throw BadInput{std::string(name) + ": must be a finite number > 0"};
+      if (app.count(name) && (v < lo || v > hi))
+        throw BadInput{std::string(name) + ": must be in " + (lo > 0.0 ? "[" : "(") + ShortestDecimal(lo) + ", " +
+                       ShortestDecimal(hi) + "], got " + ShortestDecimal(v)};
     }
     const bool single = !base_pose.empty() || !torso.empty() || !feet.empty();
     const int modes = (!plan.empty()) + (!trajectory.empty()) + (single ? 1 : 0);

@@ -7,6 +7,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cli_checks.h"
+#include "vertebra/common/finite_json.h"
+#include "vertebra/common/limits.h"
+#include "vertebra/common/read_file.h"
 #include "vertebra/common/euler.h"
 #include "vertebra/model/centroidal_momentum.h"
 #include "vertebra/model/robot_model.h"
@@ -65,6 +69,12 @@ bool ReadVector(const nlohmann::json& j, const char* key, int size, Eigen::Vecto
       *err = std::string("state: field '") + key + "[" + std::to_string(i) + "]': must be finite";
       return false;
     }
+    // Positions [m], angles [rad] and their rates: |v| <= limits::kMaxPlanValue.
+    if (std::abs((*out)[i]) > vertebra::limits::kMaxPlanValue) {
+      *err = std::string("state: field '") + key + "[" + std::to_string(i) + "]': " + vertebra::ShortestDecimal((*out)[i]) +
+             " is outside [-1e9, 1e9]";
+      return false;
+    }
   }
   return true;
 }
@@ -104,6 +114,10 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  if (const std::string flag = vertebra::cli::FirstEmptyValue(app); !flag.empty()) {
+    std::cerr << "vertebra-model: " << flag << ": must not be empty\n";
+    return 2;
+  }
   try {
     auto model = LoadRobot(robot);
     if (!model.ok()) {
@@ -115,20 +129,24 @@ int main(int argc, char** argv) {
     Eigen::VectorXd q(6 + nj), qd = Eigen::VectorXd::Zero(6 + nj), qdd = Eigen::VectorXd::Zero(6 + nj);
     q << 0, 0, 0, 0, 0, m.nominal_base_height(), m.nominal_joint_positions();
     if (!state_path.empty()) {
-      std::ifstream in(state_path);
-      if (!in) {
-        std::cerr << "vertebra-model: --state: cannot open '" << state_path << "'\n";
+      std::string text;
+      Status read = ReadRegularFile(state_path, limits::kMaxStateJsonBytes, "state file", &text);
+      if (!read.ok()) {
+        std::cerr << "vertebra-model: --state: " << read.message() << "\n";
         return 2;
       }
       nlohmann::json j;
       try {
-        in >> j;
+        j = nlohmann::json::parse(text);
       } catch (const std::exception& e) {
         std::cerr << "vertebra-model: --state: '" << state_path << "' is not valid JSON: " << e.what() << "\n";
         return 2;
       }
       std::string err;
       if (!j.is_object()) err = "state: expected a JSON object with q, qd, qdd";
+      for (auto it = j.begin(); err.empty() && it != j.end(); ++it)
+        if (it.key() != "q" && it.key() != "qd" && it.key() != "qdd")
+          err = "state: field '" + it.key().substr(0, 40) + "': unknown key (expected q, qd, qdd)";
       if (err.empty() && (!ReadVector(j, "q", 6 + nj, &q, &err) || !ReadVector(j, "qd", 6 + nj, &qd, &err) ||
                           !ReadVector(j, "qdd", 6 + nj, &qdd, &err))) {
       }
@@ -155,6 +173,11 @@ int main(int argc, char** argv) {
     out["trbd"] = Centroidal(m.trbd_tree(), R, q.segment(6, m.num_torso_joints()), qd, qdd);
     const std::vector<std::string> names = m.joint_names();
     out["trbd"]["joint_names"] = std::vector<std::string>(names.begin(), names.begin() + m.num_torso_joints());
+    const Status finite = CheckFiniteJson(out, "vertebra-model output");
+    if (!finite.ok()) {
+      std::cerr << "vertebra-model: " << finite.message() << "\n";
+      return 2;
+    }
     std::cout << out.dump(2) << "\n";
   } catch (const std::exception& e) {
     std::cerr << "vertebra-model: error: " << e.what() << "\n";

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli_checks.h"
 #include "vertebra/solver/solver.h"
 #include "vertebra/solver/plan_job.h"
 
@@ -34,6 +35,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  }
+  // A flag given with an empty value is an error, not "use the default".
+  if (const std::string flag = cli::FirstEmptyValue(app); !flag.empty()) {
+    std::cerr << "vertebra-solve: " << flag << ": must not be empty\n";
+    return 2;
   }
   try {
     ProblemConfig config;

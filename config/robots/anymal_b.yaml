@@ -46,3 +46,7 @@ legs:
       half_extents: [0.15, 0.1, 0.1]
 friction_coefficient: 0.8
 max_normal_force: 747.0   # [N] per foot, about 2.5 x m g (m = 30.4754 kg, m g = 299.0 N)
+# URDF inertias accepted although their principal moments violate the triangle
+# inequality I1 + I2 >= I3 (checked before urdfdom reads the URDF):
+# the 1e-6 kg dummy inertia of the root link.
+inertia_exceptions: [base]

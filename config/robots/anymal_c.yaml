@@ -47,3 +47,7 @@ legs:
       half_extents: [0.15, 0.1, 0.1]
 friction_coefficient: 0.8
 max_normal_force: 1279.0   # [N] per foot, about 2.5 x m g (m = 52.1348 kg, m g = 511.4 N)
+# URDF inertias accepted although their principal moments violate the triangle
+# inequality I1 + I2 >= I3 (checked before urdfdom reads the URDF):
+# the published depth cameras and the hatch (0.14-0.16 kg each).
+inertia_exceptions: [depth_camera_front_camera, depth_camera_rear_camera, depth_camera_left_camera, depth_camera_right_camera, hatch]

@@ -46,3 +46,7 @@ legs:
       half_extents: [0.08, 0.05, 0.06]
 friction_coefficient: 0.8
 max_normal_force: 321.0   # [N] per foot, about 2.5 x m g (m = 13.1005 kg, m g = 128.5 N)
+# URDF inertias accepted although their principal moments violate the triangle
+# inequality I1 + I2 >= I3 (checked before urdfdom reads the URDF):
+# the 1e-6 kg dummy inertia of the root link.
+inertia_exceptions: [base]

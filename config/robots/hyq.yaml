@@ -47,3 +47,7 @@ legs:
       half_extents: [0.15, 0.1, 0.1]
 friction_coefficient: 0.8
 max_normal_force: 2128.0   # [N] per foot, about 2.5 x m g (m = 86.774 kg, m g = 851.3 N)
+# URDF inertias accepted although their principal moments violate the triangle
+# inequality I1 + I2 >= I3 (checked before urdfdom reads the URDF):
+# the 1e-6 kg dummy inertias of the root link and the feet.
+inertia_exceptions: [base_link, lf_foot, rf_foot, lh_foot, rh_foot]

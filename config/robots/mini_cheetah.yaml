@@ -62,3 +62,7 @@ joint_limits:
   torso_to_abduct_hr_j: {velocity: 40.0, effort: 17.0}
   abduct_hr_to_thigh_hr_j: {velocity: 40.0, effort: 17.0}
   thigh_hr_to_knee_hr_j: {velocity: 26.0, effort: 26.0}
+# URDF inertias accepted although their principal moments violate the triangle
+# inequality I1 + I2 >= I3 (checked before urdfdom reads the URDF):
+# the published thighs (0.634 kg; I1 + I2 is 4 % short of I3).
+inertia_exceptions: [thigh_fr, thigh_fl, thigh_hr, thigh_hl]

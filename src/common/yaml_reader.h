@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,9 @@
 #include "vertebra/common/status.h"
 
 namespace vertebra::internal {
+
+// A value from the input, shortened for messages (no 309-digit numbers).
+inline std::string Clip(const std::string& s) { return s.size() > 40 ? s.substr(0, 37) + "..." : s; }
 
 class YamlReader {
  public:
@@ -26,9 +30,9 @@ class YamlReader {
     try {
       *out = n.as<double>();
     } catch (const YAML::Exception&) {
-      return Error(field, "expected a number, got '" + n.Scalar() + "'");
+      return Error(field, "expected a number, got '" + Clip(n.Scalar()) + "'");
     }
-    if (!std::isfinite(*out)) return Error(field, "must be finite, got '" + n.Scalar() + "'");
+    if (!std::isfinite(*out)) return Error(field, "must be finite, got '" + Clip(n.Scalar()) + "'");
     return Status::Ok();
   }
 
@@ -89,6 +93,60 @@ inline Status CheckKeys(const YamlReader& r, const YAML::Node& map, const std::s
     }
   }
   return Status::Ok();
+}
+
+namespace yaml_detail {
+
+// Walks every mapping below `n`; a key given twice in one mapping is an error
+// (yaml-cpp keeps both and operator[] silently returns the first). `budget`
+// bounds the walk: aliases can make a small file a huge tree.
+inline Status CheckDuplicates(const YamlReader& r, const YAML::Node& n, const std::string& where,
+                              long* budget) {
+  auto spend = [&]() -> Status {
+    if (--*budget < 0)
+      return r.Error(where.empty() ? "<top level>" : where, "too many nodes (aliases expand too far)");
+    return Status::Ok();
+  };
+  VERTEBRA_RETURN_IF_ERROR(spend());
+  if (n.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<non-scalar key>");
+      const std::string field = where.empty() ? key : where + "." + key;
+      if (kv.first.IsScalar() && !seen.insert(key).second) return r.Error(field, "key given twice");
+      if (kv.second.IsMap() || kv.second.IsSequence()) {
+        VERTEBRA_RETURN_IF_ERROR(CheckDuplicates(r, kv.second, field, budget));
+      } else {
+        VERTEBRA_RETURN_IF_ERROR(spend());
+      }
+    }
+  } else if (n.IsSequence()) {
+    std::size_t i = 0;
+    for (const auto& c : n) {
+      // Scalars (most of a height map) cost no path string.
+      if (c.IsMap() || c.IsSequence()) {
+        VERTEBRA_RETURN_IF_ERROR(CheckDuplicates(r, c, where + "[" + std::to_string(i) + "]", budget));
+      } else {
+        VERTEBRA_RETURN_IF_ERROR(spend());
+      }
+      ++i;
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace yaml_detail
+
+// Parses `text` (read from `source`) into `root`. Syntax errors, keys given
+// twice in one mapping and alias bombs are errors that name `source`.
+inline Status LoadYaml(const std::string& text, const std::string& source, YAML::Node* root) {
+  try {
+    *root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    return InvalidArgument(source + ": not valid YAML: " + e.what());
+  }
+  long budget = 4000000;  // nodes visited (a height map of 2^20 samples has ~1.05e6)
+  return yaml_detail::CheckDuplicates(YamlReader(source), *root, "", &budget);
 }
 
 }  // namespace vertebra::internal

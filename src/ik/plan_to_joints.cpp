@@ -10,6 +10,8 @@
 #include <thread>
 
 #include "vertebra/common/euler.h"
+#include "vertebra/common/finite_json.h"
+#include "vertebra/common/limits.h"
 
 namespace vertebra {
 namespace {
@@ -344,6 +346,9 @@ Result<JointTrajectoryConverter> JointTrajectoryConverter::Create(RobotModelPtr 
   if (model == nullptr) return InvalidArgument("JointTrajectoryConverter: model is null");
   if (!(o.collocation_dt > 0.0) || !std::isfinite(o.collocation_dt))
     return InvalidArgument("collocation_dt: must be a finite number > 0");
+  if (o.collocation_dt < limits::kMinCollocationDt || o.collocation_dt > limits::kMaxDuration)
+    return InvalidArgument("collocation_dt: must be in [" + ShortestDecimal(limits::kMinCollocationDt) + ", " +
+                           ShortestDecimal(limits::kMaxDuration) + "] s, got " + ShortestDecimal(o.collocation_dt));
   if (!(o.singular_sigma_min >= 0.0) || !(o.singular_condition > 0.0))
     return InvalidArgument("singular thresholds: must be >= 0 and > 0");
   if (model->trbd_tree().num_joints() != model->num_torso_joints())
@@ -576,11 +581,26 @@ Status ConvertSamples(const RobotModelPtr& model, const PlanToJointsOptions& opt
 
 }  // namespace
 
+namespace {
+
+// Output rate [Hz] over `span` [s]: limits::kMaxIkRate and limits::kMaxSamples.
+Status CheckRate(double rate_hz, double span) {
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz) || rate_hz > limits::kMaxIkRate)
+    return InvalidArgument("rate: must be a finite number in (0, " + ShortestDecimal(limits::kMaxIkRate) +
+                           "] Hz, got " + ShortestDecimal(rate_hz));
+  const double samples = std::floor(span * rate_hz) + 2.0;
+  if (!(samples <= limits::kMaxSamples))
+    return InvalidArgument("rate: " + ShortestDecimal(rate_hz) + " Hz over " + ShortestDecimal(span) + " s gives " +
+                           ShortestDecimal(samples) + " samples, at most " + ShortestDecimal(limits::kMaxSamples) +
+                           " allowed");
+  return Status::Ok();
+}
+
+}  // namespace
+
 Result<JointTrajectory> PlanToJoints(const RobotModelPtr& model, const Trajectory& trajectory,
                                      const PlanToJointsOptions& options) {
-  if (!(options.rate_hz > 0.0) || !std::isfinite(options.rate_hz) ||
-      trajectory.duration() * options.rate_hz > 1e7)
-    return InvalidArgument("rate: must be finite, > 0 and give at most 10^7 samples");
+  VERTEBRA_RETURN_IF_ERROR(CheckRate(options.rate_hz, trajectory.duration()));
   Result<JointTrajectoryConverter> conv = JointTrajectoryConverter::Create(model, options);
   if (!conv.ok()) return conv.status();
   const int nt = trajectory.num_torso_joints();
@@ -663,8 +683,7 @@ Result<std::vector<TrajectorySample>> ResampleSamples(const std::vector<Trajecto
                                                       double rate_hz) {
   if (in.empty()) return InvalidArgument("samples: empty");
   const double t0 = in.front().t, t_end = in.back().t;
-  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz) || (t_end - t0) * rate_hz > 1e7)
-    return InvalidArgument("rate: must be finite, > 0 and give at most 10^7 samples");
+  VERTEBRA_RETURN_IF_ERROR(CheckRate(rate_hz, t_end - t0));
   const std::vector<double> offsets = OutputSampleTimes(t_end - t0, rate_hz);
   std::vector<TrajectorySample> out(offsets.size());
   size_t row = 0;  // in[row].t <= t < in[row + 1].t
@@ -779,14 +798,43 @@ Result<std::vector<TrajectorySample>> SamplesFromCsv(const CsvTable& table,
     }
     for (int f = 0; f < kNumFeet; ++f) {
       s.p[f] = v3(p[f]), s.p_d[f] = v3(pd[f]), s.p_dd[f] = v3(pdd[f]), s.f[f] = v3(fc[f]);
-      s.contact[f] = row[contact[f]] > 0.5;
+      const double c = row[contact[f]];
+      if (c != 0.0 && c != 1.0)
+        return InvalidArgument(table.source + ":" + std::to_string(k + 2) + ": column '" + FootName(f) +
+                               "_contact': expected 0 or 1, got " + ShortestDecimal(c));
+      s.contact[f] = c == 1.0;
     }
   }
   if (out.empty()) return InvalidArgument(table.source + ": no rows");
   return out;
 }
 
+namespace {
+
+// The first non-finite number of `jt`, named by column and time; Ok if none.
+Status CheckJointsFinite(const std::string& path, const JointTrajectory& jt) {
+  const int nj = static_cast<int>(jt.joint_names.size());
+  for (int k = 0; k < jt.num_samples(); ++k) {
+    if (!std::isfinite(jt.t[k]))
+      return InvalidArgument(path + ": refusing to write row " + std::to_string(k) + ": t = " + ShortestDecimal(jt.t[k]));
+    for (const auto& [prefix, m] : {std::pair<const char*, const Eigen::MatrixXd*>{"", &jt.q},
+                                    {"d_", &jt.qd}, {"dd_", &jt.qdd}, {"tau_", &jt.tau}}) {
+      for (int j = 0; j < nj && j < m->rows(); ++j) {
+        if (std::string(prefix) == "tau_" && jt.leg_joint_feet[j] < 0) continue;
+        if (!std::isfinite((*m)(j, k)))
+          return InvalidArgument(path + ": refusing to write column '" + prefix + jt.joint_names[j] + "' at t = " +
+                                 ShortestDecimal(jt.t[k]) + " s: " + ShortestDecimal((*m)(j, k)) +
+                                 " is not a finite number");
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Status WriteJointsCsv(const std::string& path, const JointTrajectory& jt) {
+  VERTEBRA_RETURN_IF_ERROR(CheckJointsFinite(path, jt));
   std::ofstream os(path, std::ios::binary | std::ios::trunc);
   if (!os) return NotFound(path + ": cannot open for writing");
   const int nj = static_cast<int>(jt.joint_names.size());

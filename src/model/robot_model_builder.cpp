@@ -254,6 +254,15 @@ Status RobotModelBuilder::MakeJointInfos() {
     if (ov.acceleration) info.limits.acceleration = *ov.acceleration;
     infos_.push_back(info);
   }
+  // Torso nominal posture inside the joint limits (legs: MakeLegs).
+  for (std::size_t t = 0; t < spec_.torso_nominal.size() && t < infos_.size(); ++t) {
+    const JointLimits& lim = infos_[t].limits;
+    const double v = spec_.torso_nominal[t];
+    if (!infos_[t].continuous && (v < lim.lower - 1e-12 || v > lim.upper + 1e-12))
+      return Error("torso_nominal[" + std::to_string(t) + "]",
+                   "value " + std::to_string(v) + " is outside the limits of joint '" + infos_[t].name + "' [" +
+                       std::to_string(lim.lower) + ", " + std::to_string(lim.upper) + "]");
+  }
   return Status::Ok();
 }
 
@@ -397,7 +406,7 @@ Result<RobotModelPtr> RobotModelBuilder::Build(const std::string& id) {
 Result<RobotModelPtr> RobotModelBuilder::FromRoleFile(const std::string& role_path) {
   Result<RoleSpec> spec = internal::ParseRoleFile(role_path);
   if (!spec.ok()) return spec.status();
-  Result<UrdfGraph> graph = internal::LoadUrdfGraph(spec->urdf_path);
+  Result<UrdfGraph> graph = internal::LoadUrdfGraph(spec->urdf_path, spec->inertia_exceptions);
   if (!graph.ok()) return graph.status().WithContext(role_path);
   const std::string id = std::filesystem::path(role_path).stem().string();
   RobotModelBuilder b(std::move(spec).value(), std::move(graph).value());

@@ -7,7 +7,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "vertebra/common/read_file.h"
 #include "../common/yaml_reader.h"
+#include "vertebra/common/limits.h"
 
 namespace vertebra::internal {
 namespace {
@@ -21,31 +23,38 @@ Status CheckScalarKeys(const Reader& r, const YAML::Node& map, const std::string
   return Status::Ok();
 }
 
+// Each |v[i]| <= bound.
+Status CheckBound(const Reader& r, const std::string& field, const Vec3& v, double bound, const char* unit) {
+  for (int i = 0; i < 3; ++i)
+    if (!(std::abs(v[i]) <= bound))
+      return r.Error(field, "must be within [-" + std::to_string(static_cast<long>(bound)) + ", " +
+                                std::to_string(static_cast<long>(bound)) + "] " + unit);
+  return Status::Ok();
+}
+
+Status CheckBound(const Reader& r, const std::string& field, const std::vector<double>& v, double bound,
+                  const char* unit) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!(std::abs(v[i]) <= bound))
+      return r.Error(field + "[" + std::to_string(i) + "]", "must be within [-" + std::to_string(static_cast<long>(bound)) +
+                                                            ", " + std::to_string(static_cast<long>(bound)) + "] " + unit);
+  return Status::Ok();
+}
+
 }  // namespace
 
 Result<RoleSpec> ParseRoleFile(const std::string& path) {
   RoleSpec spec;
   spec.path = path;
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    return InvalidArgument("role file '" + path + "': is a directory, not a file");
-  std::ifstream in(path);
-  if (!in) return NotFound("role file '" + path + "': cannot be opened");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  spec.text = ss.str();
+  VERTEBRA_RETURN_IF_ERROR(ReadRegularFile(path, limits::kMaxRoleFileBytes, "role file", &spec.text));
   YAML::Node root;
-  try {
-    root = YAML::Load(spec.text);
-  } catch (const YAML::Exception& e) {
-    return InvalidArgument(path + ": not valid YAML: " + e.what());
-  }
+  VERTEBRA_RETURN_IF_ERROR(LoadYaml(spec.text, path, &root));
   Reader r(path);
   if (!root.IsMap()) return InvalidArgument(path + ": expected a YAML mapping at the top level");
   VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, root, "",
       {"schema_version", "urdf", "base_link", "torso_joints", "torso_nominal", "legs",
        "friction_coefficient", "max_normal_force", "joint_limits", "lumped_joint_positions",
-       "description"}));
+       "inertia_exceptions", "description"}));
   try {
     if (root["schema_version"]) {
       double version;
@@ -63,6 +72,7 @@ Result<RoleSpec> ParseRoleFile(const std::string& path) {
     }
     if (root["torso_nominal"]) {
       VERTEBRA_RETURN_IF_ERROR(r.Doubles(root["torso_nominal"], "torso_nominal", &spec.torso_nominal));
+      VERTEBRA_RETURN_IF_ERROR(CheckBound(r, "torso_nominal", spec.torso_nominal, limits::kMaxAngle, "rad"));
       if (spec.torso_nominal.size() != spec.torso_joints.size())
         return r.Error("torso_nominal", "expected " + std::to_string(spec.torso_joints.size()) +
                                             " values (one per torso joint), got " +
@@ -83,6 +93,7 @@ Result<RoleSpec> ParseRoleFile(const std::string& path) {
       if (ls.joints.size() < 2)
         return r.Error(f + ".joints", "a leg needs at least 2 joints, got " + std::to_string(ls.joints.size()));
       VERTEBRA_RETURN_IF_ERROR(r.Doubles(leg["nominal"], f + ".nominal", &ls.nominal));
+      VERTEBRA_RETURN_IF_ERROR(CheckBound(r, f + ".nominal", ls.nominal, limits::kMaxAngle, "rad"));
       if (ls.nominal.size() != ls.joints.size())
         return r.Error(f + ".nominal", "expected " + std::to_string(ls.joints.size()) +
                                            " values (one per leg joint), got " +
@@ -93,6 +104,7 @@ Result<RoleSpec> ParseRoleFile(const std::string& path) {
       VERTEBRA_RETURN_IF_ERROR(r.String(foot_node["link"], f + ".foot.link", &ls.foot_link));
       if (foot_node["offset"])
         VERTEBRA_RETURN_IF_ERROR(r.Vector3(foot_node["offset"], f + ".foot.offset", &ls.foot_offset));
+      VERTEBRA_RETURN_IF_ERROR(CheckBound(r, f + ".foot.offset", ls.foot_offset, limits::kMaxRobotLength, "m"));
       const YAML::Node rom = leg["range_of_motion"];
       if (!rom || !rom.IsMap())
         return r.Error(f + ".range_of_motion", "expected a mapping with 'center' and 'half_extents'");
@@ -100,15 +112,21 @@ Result<RoleSpec> ParseRoleFile(const std::string& path) {
       VERTEBRA_RETURN_IF_ERROR(r.Vector3(rom["center"], f + ".range_of_motion.center", &ls.rom.center));
       VERTEBRA_RETURN_IF_ERROR(
           r.Vector3(rom["half_extents"], f + ".range_of_motion.half_extents", &ls.rom.half_extents));
+      VERTEBRA_RETURN_IF_ERROR(
+          CheckBound(r, f + ".range_of_motion.center", ls.rom.center, limits::kMaxRobotLength, "m"));
+      VERTEBRA_RETURN_IF_ERROR(
+          CheckBound(r, f + ".range_of_motion.half_extents", ls.rom.half_extents, limits::kMaxRobotLength, "m"));
       if ((ls.rom.half_extents.array() <= 0.0).any())
         return r.Error(f + ".range_of_motion.half_extents", "every half extent must be > 0");
     }
     if (root["friction_coefficient"]) {
       VERTEBRA_RETURN_IF_ERROR(r.Double(root["friction_coefficient"], "friction_coefficient", &spec.friction));
     }
-    if (!(spec.friction > 0.0)) return r.Error("friction_coefficient", "must be > 0");
+    if (!(spec.friction > 0.0) || spec.friction > limits::kMaxFriction)
+      return r.Error("friction_coefficient", "must be > 0 and at most " + std::to_string(static_cast<int>(limits::kMaxFriction)));
     VERTEBRA_RETURN_IF_ERROR(r.Double(root["max_normal_force"], "max_normal_force", &spec.max_normal_force));
-    if (!(spec.max_normal_force > 0.0)) return r.Error("max_normal_force", "must be > 0 [N]");
+    if (!(spec.max_normal_force > 0.0) || spec.max_normal_force > limits::kMaxPlanValue)
+      return r.Error("max_normal_force", "must be > 0 and at most 1e9 [N]");
     if (const YAML::Node lim = root["joint_limits"]) {
       if (!lim.IsMap()) return r.Error("joint_limits", "expected a mapping from joint name to limits");
       VERTEBRA_RETURN_IF_ERROR(CheckScalarKeys(r, lim, "joint_limits"));
@@ -130,11 +148,18 @@ Result<RoleSpec> ParseRoleFile(const std::string& path) {
         VERTEBRA_RETURN_IF_ERROR(read("velocity", &o.velocity));
         VERTEBRA_RETURN_IF_ERROR(read("acceleration", &o.acceleration));
         VERTEBRA_RETURN_IF_ERROR(read("effort", &o.effort));
+        for (auto* v : {&o.lower, &o.upper, &o.velocity, &o.acceleration, &o.effort})
+          if (*v && std::abs(**v) > limits::kMaxPlanValue) return r.Error(f, "limits must be within [-1e9, 1e9]");
         if (o.lower && o.upper && *o.lower > *o.upper) return r.Error(f, "lower must be <= upper");
         for (auto* pos : {&o.velocity, &o.acceleration, &o.effort})
           if (*pos && !(**pos > 0.0)) return r.Error(f, "velocity, acceleration and effort limits must be > 0");
         spec.limits[name] = o;
       }
+    }
+    if (root["inertia_exceptions"]) {
+      std::vector<std::string> links;
+      VERTEBRA_RETURN_IF_ERROR(r.Strings(root["inertia_exceptions"], "inertia_exceptions", &links));
+      spec.inertia_exceptions.insert(links.begin(), links.end());
     }
     if (const YAML::Node lumped = root["lumped_joint_positions"]) {
       if (!lumped.IsMap()) return r.Error("lumped_joint_positions", "expected a mapping from joint name to position");
@@ -143,6 +168,8 @@ Result<RoleSpec> ParseRoleFile(const std::string& path) {
         const std::string name = kv.first.as<std::string>();
         double v;
         VERTEBRA_RETURN_IF_ERROR(r.Double(kv.second, "lumped_joint_positions." + name, &v));
+        if (std::abs(v) > limits::kMaxAngle)
+          return r.Error("lumped_joint_positions." + name, "must be within [-100, 100] rad or m");
         spec.lumped_positions[name] = v;
       }
     }

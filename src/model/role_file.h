@@ -4,6 +4,7 @@
 
 #include <array>
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,10 @@ struct RoleSpec {
   double max_normal_force = 0.0;
   std::map<std::string, LimitOverride> limits;
   std::map<std::string, double> lumped_positions;
+  // Links whose URDF inertia is accepted although its principal moments
+  // violate the triangle inequality (published URDFs with dummy or rounded
+  // inertias); still positive semi-definite and bounded.
+  std::set<std::string> inertia_exceptions;
 };
 
 Result<RoleSpec> ParseRoleFile(const std::string& path);

@@ -1,5 +1,6 @@
 #include "urdf_graph.h"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,61 +12,132 @@
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "vertebra/common/read_file.h"
+#include "vertebra/common/limits.h"
+
 namespace vertebra::internal {
 namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
 
 Status XmlError(const std::string& path, const std::string& element, const std::string& what) {
   return InvalidArgument("URDF '" + path + "': " + element + ": " + what);
 }
 
-// Checks that every listed numeric attribute holds finite numbers.
+std::string Clip(const std::string& s) { return s.size() > 40 ? s.substr(0, 37) + "..." : s; }
+
+// Checks that every listed numeric attribute holds `count` finite numbers
+// (count 3 for xyz/rpy, 1 otherwise) of magnitude at most `bound`.
+// `required`: a missing attribute is an error (else the URDF default applies).
 Status CheckNumbers(const std::string& path, const std::string& where, const tinyxml2::XMLElement* e,
-                    std::initializer_list<const char*> attributes) {
+                    std::initializer_list<const char*> attributes, double bound = 1e300,
+                    bool required = false) {
   if (e == nullptr) return Status::Ok();
   for (const char* a : attributes) {
+    const std::string field = where + " <" + e->Name() + " " + a + ">";
     const char* text = e->Attribute(a);
-    if (text == nullptr) continue;
+    if (text == nullptr) {
+      if (required) return XmlError(path, field, "attribute missing");
+      continue;
+    }
+    const std::string name(a);
+    const int count = (name == "xyz" || name == "rpy") ? 3 : 1;
     std::istringstream ss(text);
     std::string token;
+    int n = 0;
     while (ss >> token) {
       char* end = nullptr;
       const double v = std::strtod(token.c_str(), &end);
       if (end == token.c_str() || *end != '\0')
-        return XmlError(path, where + " <" + e->Name() + " " + a + ">", "'" + token + "' is not a number");
-      if (!std::isfinite(v))
-        return XmlError(path, where + " <" + e->Name() + " " + a + ">", "value '" + token + "' is not finite");
+        return XmlError(path, field, "'" + Clip(token) + "' is not a number");
+      if (!std::isfinite(v)) return XmlError(path, field, "value '" + Clip(token) + "' is not finite");
+      if (std::abs(v) > bound)
+        return XmlError(path, field, "value " + Clip(token) + " is outside [-" + Num(bound) + ", " + Num(bound) + "]");
+      ++n;
     }
+    if (n != count)
+      return XmlError(path, field, "expected " + std::to_string(count) + (count == 1 ? " number" : " numbers") +
+                                       ", got " + std::to_string(n));
   }
+  return Status::Ok();
+}
+
+// <inertial>: a mass, and for a positive mass an inertia that is positive
+// definite and satisfies the triangle inequality of principal moments
+// (I1 + I2 >= I3). Mass 0 with an all-zero inertia marks a massless link.
+Status CheckInertial(const std::string& path, const std::string& where, const tinyxml2::XMLElement* in,
+                     bool triangle_exempt) {
+  using limits::kMaxLinkInertia;
+  using limits::kMaxLinkMass;
+  VERTEBRA_RETURN_IF_ERROR(CheckNumbers(path, where, in->FirstChildElement("origin"), {"xyz"}, limits::kMaxRobotLength));
+  VERTEBRA_RETURN_IF_ERROR(CheckNumbers(path, where, in->FirstChildElement("origin"), {"rpy"}, limits::kMaxAngle));
+  const auto* mass = in->FirstChildElement("mass");
+  if (mass == nullptr) return XmlError(path, where, "<inertial> has no <mass>");
+  VERTEBRA_RETURN_IF_ERROR(CheckNumbers(path, where, mass, {"value"}, kMaxLinkMass, true));
+  const double m = mass->DoubleAttribute("value", 0.0);
+  if (m < 0.0) return XmlError(path, where + " <mass value>", "negative mass " + Num(m) + " kg");
+  const auto* inertia = in->FirstChildElement("inertia");
+  if (inertia == nullptr) {
+    if (m > 0.0) return XmlError(path, where, "has mass " + Num(m) + " kg but no <inertia>");
+    return Status::Ok();
+  }
+  VERTEBRA_RETURN_IF_ERROR(CheckNumbers(path, where, inertia, {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"},
+                                        kMaxLinkInertia, true));
+  Mat3 I;
+  const double ixx = inertia->DoubleAttribute("ixx"), ixy = inertia->DoubleAttribute("ixy"),
+               ixz = inertia->DoubleAttribute("ixz"), iyy = inertia->DoubleAttribute("iyy"),
+               iyz = inertia->DoubleAttribute("iyz"), izz = inertia->DoubleAttribute("izz");
+  I << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
+  if (m == 0.0) {
+    if (!I.isZero(0.0))
+      return XmlError(path, where + " <inertia>", "a massless link (mass 0) must have an all-zero inertia");
+    return Status::Ok();
+  }
+  Eigen::SelfAdjointEigenSolver<Mat3> es(I);
+  const Vec3 e = es.eigenvalues();  // ascending
+  const std::string moments = "principal moments " + Num(e(0)) + ", " + Num(e(1)) + ", " + Num(e(2)) + " kg m^2";
+  // Positive semi-definite up to rounding: a point mass (all moments 0, e.g.
+  // tsid_quadruped's contact links) or a thin rod is a physical limit case.
+  const double scale = std::max(1e-12, e.cwiseAbs().maxCoeff());
+  if (e(0) < -1e-9 * scale)
+    return XmlError(path, where + " <inertia>",
+                    "not positive semi-definite (" + moments + ") for mass " + Num(m) + " kg");
+  if (!triangle_exempt && e(0) + e(1) < e(2) * (1.0 - 1e-6))
+    return XmlError(path, where + " <inertia>",
+                    "violates the triangle inequality I1 + I2 >= I3 (" + moments +
+                        "); no rigid body has this inertia (list the link under inertia_exceptions in the role "
+                        "file to accept it anyway)");
   return Status::Ok();
 }
 
 // Structure and numbers, read directly from the XML so that errors name the
 // element (urdfdom only reports failure).
-Status PreCheck(const std::string& path, const std::string& text) {
+Status PreCheck(const std::string& path, const std::string& text, const std::set<std::string>& inertia_exceptions) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS)
     return InvalidArgument("URDF '" + path + "': not well-formed XML: " + std::string(doc.ErrorStr()));
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (robot == nullptr) return InvalidArgument("URDF '" + path + "': no <robot> element");
   std::set<std::string> links;
+  int elements = 0;
   for (auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
     const char* name = l->Attribute("name");
     if (name == nullptr) return XmlError(path, "<link>", "missing name attribute");
     if (!links.insert(name).second) return XmlError(path, std::string("link '") + name + "'", "defined twice");
     const std::string where = std::string("link '") + name + "'";
-    if (auto* in = l->FirstChildElement("inertial")) {
-      VERTEBRA_RETURN_IF_ERROR(CheckNumbers(path, where, in->FirstChildElement("origin"), {"xyz", "rpy"}));
-      VERTEBRA_RETURN_IF_ERROR(CheckNumbers(path, where, in->FirstChildElement("mass"), {"value"}));
-      VERTEBRA_RETURN_IF_ERROR(CheckNumbers(path, where, in->FirstChildElement("inertia"),
-                                            {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}));
-      const auto* mass = in->FirstChildElement("mass");
-      const double m = mass ? mass->DoubleAttribute("value", 0.0) : 0.0;
-      if (m > 0.0 && in->FirstChildElement("inertia") == nullptr)
-        return XmlError(path, where, "has mass " + std::to_string(m) + " kg but no <inertia>");
-    }
+    if (auto* in = l->FirstChildElement("inertial"))
+      VERTEBRA_RETURN_IF_ERROR(CheckInertial(path, where, in, inertia_exceptions.count(name) > 0));
+    if (++elements > limits::kMaxUrdfElements)
+      return InvalidArgument("URDF '" + path + "': more than " + std::to_string(limits::kMaxUrdfElements) +
+                             " links and joints");
   }
   std::set<std::string> joints, children;
   std::map<std::string, std::string> parent_of;
+  std::map<std::string, std::vector<std::string>> children_of;
   for (auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
     const char* name = j->Attribute("name");
     if (name == nullptr) return XmlError(path, "<joint>", "missing name attribute");
@@ -78,14 +150,29 @@ Status PreCheck(const std::string& path, const std::string& text) {
     if (pl == nullptr || cl == nullptr) return XmlError(path, where, "needs <parent link> and <child link>");
     if (!links.count(pl)) return XmlError(path, where, std::string("parent link '") + pl + "' does not exist");
     if (!links.count(cl)) return XmlError(path, where, std::string("child link '") + cl + "' does not exist");
+    if (std::string(pl) == cl)
+      return FailedPrecondition("URDF '" + path + "': not a tree: " + where + " has link '" + cl +
+                                "' as both parent and child (a self-loop)");
+    if (++elements > limits::kMaxUrdfElements)
+      return InvalidArgument("URDF '" + path + "': more than " + std::to_string(limits::kMaxUrdfElements) +
+                             " links and joints");
+    children_of[pl].push_back(cl);
     if (parent_of.count(cl))
       return FailedPrecondition("URDF '" + path + "': not a tree: link '" + cl + "' is the child of both joint '" +
                                 parent_of[cl] + "' and joint '" + name + "'");
     parent_of[cl] = name;
-    VERTEBRA_RETURN_IF_ERROR(CheckNumbers(path, where, j->FirstChildElement("origin"), {"xyz", "rpy"}));
+    VERTEBRA_RETURN_IF_ERROR(CheckNumbers(path, where, j->FirstChildElement("origin"), {"xyz"}, limits::kMaxRobotLength));
+    VERTEBRA_RETURN_IF_ERROR(CheckNumbers(path, where, j->FirstChildElement("origin"), {"rpy"}, limits::kMaxAngle));
     VERTEBRA_RETURN_IF_ERROR(CheckNumbers(path, where, j->FirstChildElement("axis"), {"xyz"}));
     VERTEBRA_RETURN_IF_ERROR(CheckNumbers(path, where, j->FirstChildElement("limit"),
                                           {"lower", "upper", "effort", "velocity"}));
+    if (const auto* lim = j->FirstChildElement("limit")) {
+      if (lim->DoubleAttribute("lower", 0.0) > lim->DoubleAttribute("upper", 0.0))
+        return XmlError(path, where + " <limit>", "lower " + Num(lim->DoubleAttribute("lower")) +
+                                                      " is above upper " + Num(lim->DoubleAttribute("upper")));
+      for (const char* a : {"effort", "velocity"})
+        if (lim->DoubleAttribute(a, 0.0) < 0.0) return XmlError(path, where + " <limit " + a + ">", "must be >= 0");
+    }
     const char* type = j->Attribute("type");
     const std::string t = type ? type : "";
     if (t == "floating" || t == "planar")
@@ -105,6 +192,20 @@ Status PreCheck(const std::string& path, const std::string& text) {
     return FailedPrecondition("URDF '" + path + "': not a tree: expected exactly one root link, found " +
                               std::to_string(roots.size()) + (roots.empty() ? " (a cycle)" : " (" + list + ")"));
   }
+  // Every link must hang below the root: a link on a cycle has a parent but
+  // is never reached from the root.
+  std::set<std::string> reached{roots[0]};
+  std::vector<std::string> stack{roots[0]};
+  while (!stack.empty()) {
+    const std::string l = stack.back();
+    stack.pop_back();
+    for (const std::string& c : children_of[l])
+      if (reached.insert(c).second) stack.push_back(c);
+  }
+  for (const auto& l : links)
+    if (!reached.count(l))
+      return FailedPrecondition("URDF '" + path + "': not a tree: link '" + l + "' is on a cycle of joints (joint '" +
+                                parent_of[l] + "'), not below the root link '" + roots[0] + "'");
   return Status::Ok();
 }
 
@@ -119,20 +220,13 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& p) {
 
 }  // namespace
 
-Result<UrdfGraph> LoadUrdfGraph(const std::string& path) {
+Result<UrdfGraph> LoadUrdfGraph(const std::string& path, const std::set<std::string>& inertia_exceptions) {
   UrdfGraph g;
   g.path = path;
   {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
-      return InvalidArgument("URDF '" + path + "': is a directory, not a file");
-    std::ifstream in(path);
-    if (!in) return NotFound("URDF '" + path + "': cannot be opened");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    g.text = ss.str();
+    VERTEBRA_RETURN_IF_ERROR(ReadRegularFile(path, limits::kMaxUrdfBytes, "URDF", &g.text));
   }
-  VERTEBRA_RETURN_IF_ERROR(PreCheck(path, g.text));
+  VERTEBRA_RETURN_IF_ERROR(PreCheck(path, g.text, inertia_exceptions));
 
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
   urdf::ModelInterfaceSharedPtr model;

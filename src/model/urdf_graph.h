@@ -3,6 +3,7 @@
 #pragma once
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,9 @@ struct UrdfGraph {
   std::vector<std::vector<std::pair<int, int>>> adjacency;
 };
 
-Result<UrdfGraph> LoadUrdfGraph(const std::string& path);
+// `inertia_exceptions`: links exempt from the triangle-inequality check
+// (RoleSpec::inertia_exceptions).
+Result<UrdfGraph> LoadUrdfGraph(const std::string& path,
+                                const std::set<std::string>& inertia_exceptions = {});
 
 }  // namespace vertebra::internal

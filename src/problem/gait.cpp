@@ -6,6 +6,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "vertebra/common/read_file.h"
+#include "../common/yaml_reader.h"
+#include "vertebra/common/limits.h"
+
 namespace vertebra {
 namespace {
 
@@ -163,7 +167,8 @@ Result<GaitLibrary> GaitLibrary::ParseYaml(const std::string& text, const std::s
   GaitLibrary lib;
   auto fail = [&source](const Status& s) { return s.WithContext(source); };
   try {
-    const YAML::Node root = YAML::Load(text);
+    YAML::Node root;
+    VERTEBRA_RETURN_IF_ERROR(internal::LoadYaml(text, source, &root));
     if (root.IsNull()) return lib;
     if (!root.IsMap()) return fail(InvalidArgument("expected a YAML map"));
     for (const auto& kv : root) {
@@ -212,11 +217,9 @@ Result<GaitLibrary> GaitLibrary::ParseYaml(const std::string& text, const std::s
 }
 
 Result<GaitLibrary> GaitLibrary::LoadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return NotFound(path + ": cannot open gait file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return ParseYaml(buffer.str(), path);
+  std::string text;
+  VERTEBRA_RETURN_IF_ERROR(ReadRegularFile(path, limits::kMaxGaitsFileBytes, "gaits file", &text));
+  return ParseYaml(text, path);
 }
 
 Result<GaitSchedule> GaitSchedule::Generate(GaitType gait, double total_duration,

@@ -1,5 +1,6 @@
 #include "vertebra/problem/problem_config.h"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -7,103 +8,154 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "vertebra/common/read_file.h"
 #include "../common/yaml_reader.h"
+#include "vertebra/common/limits.h"
 
 namespace vertebra {
 namespace {
+
+// Shortest decimal that reads back to v ("1e+308", not 309 digits).
+std::string Num(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+using internal::Clip;
 
 Status FieldError(const std::string& field, const std::string& what) {
   return InvalidArgument("field '" + field + "': " + what);
 }
 
 Status Positive(const std::string& field, double v) {
-  if (!std::isfinite(v) || !(v > 0.0)) return FieldError(field, "must be a finite number > 0, got " + std::to_string(v));
+  if (!std::isfinite(v) || !(v > 0.0)) return FieldError(field, "must be a finite number > 0, got " + Num(v));
   return Status::Ok();
 }
 
 Status Finite(const std::string& field, double v) {
-  if (!std::isfinite(v)) return FieldError(field, "must be finite, got " + std::to_string(v));
+  if (!std::isfinite(v)) return FieldError(field, "must be finite, got " + Num(v));
   return Status::Ok();
 }
 
 }  // namespace
 
 Status ProblemConfig::Validate() const {
-  if (robot.empty()) return FieldError("robot", "must name a robot id or role file");
+  using namespace limits;
+  auto name = [](const char* field, const std::string& v) -> Status {
+    if (v.empty()) return FieldError(field, "must not be empty");
+    if (v.size() > kMaxNameLength)
+      return FieldError(field, std::to_string(v.size()) + " characters, expected at most " +
+                                   std::to_string(kMaxNameLength));
+    return Status::Ok();
+  };
+  // |v| <= bound (and finite).
+  auto within = [](const std::string& field, double v, double bound, const char* unit) -> Status {
+    VERTEBRA_RETURN_IF_ERROR(Finite(field, v));
+    if (std::abs(v) > bound) return FieldError(field, "must be within [-" + Num(bound) + ", " + Num(bound) + "] " + unit + ", got " + Num(v));
+    return Status::Ok();
+  };
+  auto at_most = [](const std::string& field, double v, double bound, const char* unit) -> Status {
+    if (v > bound) return FieldError(field, "must be at most " + Num(bound) + " " + unit + ", got " + Num(v));
+    return Status::Ok();
+  };
+  VERTEBRA_RETURN_IF_ERROR(name("robot", robot));
+  VERTEBRA_RETURN_IF_ERROR(name("gait", gait));
+  VERTEBRA_RETURN_IF_ERROR(name("terrain", terrain));
   VERTEBRA_RETURN_IF_ERROR(Positive("duration", duration));
-  if (duration > 60.0) return FieldError("duration", "must be at most 60 s, got " + std::to_string(duration));
-  VERTEBRA_RETURN_IF_ERROR(Finite("distance", distance));
-  if (std::abs(distance) > 100.0) return FieldError("distance", "must be within [-100, 100] m");
+  VERTEBRA_RETURN_IF_ERROR(at_most("duration", duration, kMaxDuration, "s"));
+  VERTEBRA_RETURN_IF_ERROR(within("distance", distance, kMaxDistance, "m"));
   for (int i = 0; i < 3; ++i) {
-    VERTEBRA_RETURN_IF_ERROR(Finite("initial.position", initial_position[i]));
-    VERTEBRA_RETURN_IF_ERROR(Finite("initial.velocity", initial_velocity[i]));
+    VERTEBRA_RETURN_IF_ERROR(within("initial.position", initial_position[i], kMaxCoordinate, "m"));
+    VERTEBRA_RETURN_IF_ERROR(within("initial.velocity", initial_velocity[i], kMaxBaseSpeed, "m/s"));
   }
-  VERTEBRA_RETURN_IF_ERROR(Finite("initial.yaw", initial_yaw));
+  VERTEBRA_RETURN_IF_ERROR(within("initial.yaw", initial_yaw, kMaxAngle, "rad"));
   if (goal_xy) {
-    VERTEBRA_RETURN_IF_ERROR(Finite("goal.x", goal_xy->x()));
-    VERTEBRA_RETURN_IF_ERROR(Finite("goal.y", goal_xy->y()));
+    VERTEBRA_RETURN_IF_ERROR(within("goal.x", goal_xy->x(), kMaxCoordinate, "m"));
+    VERTEBRA_RETURN_IF_ERROR(within("goal.y", goal_xy->y(), kMaxCoordinate, "m"));
   }
-  if (goal_yaw) VERTEBRA_RETURN_IF_ERROR(Finite("goal.yaw", *goal_yaw));
-  if (friction_coefficient) VERTEBRA_RETURN_IF_ERROR(Positive("friction_coefficient", *friction_coefficient));
-  VERTEBRA_RETURN_IF_ERROR(Positive("discretization.base_node_dt", base_node_dt));
-  VERTEBRA_RETURN_IF_ERROR(Positive("discretization.dynamics_dt", dynamics_dt));
-  VERTEBRA_RETURN_IF_ERROR(Positive("discretization.rom_dt", rom_dt));
-  VERTEBRA_RETURN_IF_ERROR(Positive("discretization.contact_dt", contact_dt));
-  if (base_node_dt > duration) return FieldError("discretization.base_node_dt", "must not exceed the duration");
-  if (swing_pieces < 1 || swing_pieces > 10) return FieldError("discretization.swing_pieces", "must be in 1..10");
-  if (stance_force_pieces < 1 || stance_force_pieces > 10)
-    return FieldError("discretization.stance_force_pieces", "must be in 1..10");
+  if (goal_yaw) VERTEBRA_RETURN_IF_ERROR(within("goal.yaw", *goal_yaw, kMaxAngle, "rad"));
+  if (friction_coefficient) {
+    VERTEBRA_RETURN_IF_ERROR(Positive("friction_coefficient", *friction_coefficient));
+    VERTEBRA_RETURN_IF_ERROR(at_most("friction_coefficient", *friction_coefficient, kMaxFriction, ""));
+  }
+  // Each spacing: at least kMinDiscretizationDt, at most T, and at most
+  // kMaxPointsPerFamily points over T (each point costs constraint rows).
+  for (const auto& [field, dt] : {std::pair<const char*, double>{"discretization.base_node_dt", base_node_dt},
+                                  {"discretization.dynamics_dt", dynamics_dt},
+                                  {"discretization.rom_dt", rom_dt},
+                                  {"discretization.contact_dt", contact_dt}}) {
+    VERTEBRA_RETURN_IF_ERROR(Positive(field, dt));
+    if (dt < kMinDiscretizationDt)
+      return FieldError(field, "must be at least " + Num(kMinDiscretizationDt) + " s, got " + Num(dt));
+    if (dt > duration)
+      return FieldError(field, "must not exceed the duration (" + Num(duration) + " s), got " + Num(dt));
+    if (duration / dt > kMaxPointsPerFamily)
+      return FieldError(field, Num(dt) + " s gives " + Num(std::ceil(duration / dt)) + " points over " +
+                                   Num(duration) + " s, at most " + Num(kMaxPointsPerFamily) + " allowed");
+  }
+  if (swing_pieces < 1 || swing_pieces > kMaxPieces)
+    return FieldError("discretization.swing_pieces", "must be in 1.." + std::to_string(kMaxPieces));
+  if (stance_force_pieces < 1 || stance_force_pieces > kMaxPieces)
+    return FieldError("discretization.stance_force_pieces", "must be in 1.." + std::to_string(kMaxPieces));
   VERTEBRA_RETURN_IF_ERROR(Positive("bounds.base_height_min", base_height_min));
   VERTEBRA_RETURN_IF_ERROR(Positive("bounds.base_height_max", base_height_max));
+  VERTEBRA_RETURN_IF_ERROR(at_most("bounds.base_height_max", base_height_max, kMaxHeightFraction, "(fraction of nominal)"));
   if (base_height_min >= base_height_max)
     return FieldError("bounds.base_height_min", "must be below bounds.base_height_max");
   VERTEBRA_RETURN_IF_ERROR(Positive("bounds.roll_max", roll_max));
   VERTEBRA_RETURN_IF_ERROR(Positive("bounds.pitch_max", pitch_max));
-  if (roll_max > 1.5 || pitch_max > 1.5) return FieldError("bounds.roll_max", "roll and pitch bounds must be below 1.5 rad");
-  VERTEBRA_RETURN_IF_ERROR(Finite("bounds.foot_separation_min", foot_separation_min));
-  VERTEBRA_RETURN_IF_ERROR(Finite("bounds.swing_clearance", swing_clearance));
+  if (roll_max >= kMaxTiltBound) return FieldError("bounds.roll_max", "must be below " + Num(kMaxTiltBound) + " rad");
+  if (pitch_max >= kMaxTiltBound) return FieldError("bounds.pitch_max", "must be below " + Num(kMaxTiltBound) + " rad");
+  VERTEBRA_RETURN_IF_ERROR(within("bounds.foot_separation_min", foot_separation_min, kMaxBoundLength, "m"));
+  VERTEBRA_RETURN_IF_ERROR(within("bounds.swing_clearance", swing_clearance, kMaxBoundLength, "m"));
   VERTEBRA_RETURN_IF_ERROR(Positive("bounds.max_stance_slope", max_stance_slope));
-  if (max_stance_slope >= 1.5) return FieldError("bounds.max_stance_slope", "must be below 1.5 rad");
-  for (const char* f : {"costs.force_smoothness", "costs.base_smoothness", "costs.acceleration_jump",
-                        "costs.swing_smoothness"}) {
-    const std::string name(f);
-    const double v = name == "costs.force_smoothness"   ? force_smoothness
-                     : name == "costs.base_smoothness"  ? base_smoothness
-                     : name == "costs.swing_smoothness" ? swing_smoothness
-                                                        : acceleration_jump;
-    if (!std::isfinite(v) || v < 0.0) return FieldError(f, "must be a finite number >= 0");
+  if (max_stance_slope >= kMaxTiltBound)
+    return FieldError("bounds.max_stance_slope", "must be below " + Num(kMaxTiltBound) + " rad");
+  for (const auto& [f, v] : {std::pair<const char*, double>{"costs.force_smoothness", force_smoothness},
+                             {"costs.base_smoothness", base_smoothness},
+                             {"costs.acceleration_jump", acceleration_jump},
+                             {"costs.swing_smoothness", swing_smoothness},
+                             {"reference.position_weight", reference_position_weight},
+                             {"reference.orientation_weight", reference_orientation_weight}}) {
+    if (!std::isfinite(v) || v < 0.0 || v > kMaxWeight)
+      return FieldError(f, "must be a finite number in [0, " + Num(kMaxWeight) + "], got " + Num(v));
   }
+  if (reference.size() > kMaxReferencePoints)
+    return FieldError("reference.points", std::to_string(reference.size()) + " points, expected at most " +
+                                              std::to_string(kMaxReferencePoints));
   for (std::size_t i = 0; i < reference.size(); ++i) {
     const std::string f = "reference.points[" + std::to_string(i) + "]";
     if (!std::isfinite(reference[i].t) || reference[i].t < 0 || reference[i].t > duration)
       return FieldError(f + ".t", "must lie within [0, duration]");
-    if (!reference[i].position.allFinite()) return FieldError(f + ".position", "must be finite");
-    if (reference[i].euler && !reference[i].euler->allFinite()) return FieldError(f + ".euler", "must be finite");
+    for (int a = 0; a < 3; ++a) {
+      VERTEBRA_RETURN_IF_ERROR(within(f + ".position", reference[i].position[a], kMaxCoordinate, "m"));
+      if (reference[i].euler) VERTEBRA_RETURN_IF_ERROR(within(f + ".euler", (*reference[i].euler)[a], kMaxAngle, "rad"));
+    }
     if (i > 0 && !(reference[i].t > reference[i - 1].t)) return FieldError(f + ".t", "times must increase");
   }
   VERTEBRA_RETURN_IF_ERROR(Positive("solver.tolerance", tolerance));
-  if (max_outer_iterations < 1) return FieldError("solver.max_outer_iterations", "must be >= 1");
-  if (max_inner_iterations < 1) return FieldError("solver.max_inner_iterations", "must be >= 1");
+  VERTEBRA_RETURN_IF_ERROR(at_most("solver.tolerance", tolerance, kMaxTolerance, ""));
+  if (max_outer_iterations < 1 || max_outer_iterations > kMaxOuterIterations)
+    return FieldError("solver.max_outer_iterations", "must be in 1.." + std::to_string(kMaxOuterIterations));
+  if (max_inner_iterations < 1 || max_inner_iterations > kMaxInnerIterations)
+    return FieldError("solver.max_inner_iterations", "must be in 1.." + std::to_string(kMaxInnerIterations));
   VERTEBRA_RETURN_IF_ERROR(Positive("solver.max_time", max_time));
-  if (threads < 0 || threads > 256) return FieldError("solver.threads", "must be in 0..256");
+  VERTEBRA_RETURN_IF_ERROR(at_most("solver.max_time", max_time, kMaxSolverTime, "s"));
+  if (threads < 0 || threads > kMaxThreads) return FieldError("solver.threads", "must be in 0.." + std::to_string(kMaxThreads));
   if (sparse_library != "suite_sparse" && sparse_library != "eigen")
-    return FieldError("solver.sparse_library", "must be 'suite_sparse' or 'eigen', got '" + sparse_library + "'");
+    return FieldError("solver.sparse_library", "must be 'suite_sparse' or 'eigen', got '" + Clip(sparse_library) + "'");
   VERTEBRA_RETURN_IF_ERROR(Positive("output.rate", output_rate));
-  if (output_rate > 10000.0) return FieldError("output.rate", "must be at most 10000 Hz");
+  VERTEBRA_RETURN_IF_ERROR(at_most("output.rate", output_rate, kMaxOutputRate, "Hz"));
   return Status::Ok();
 }
 
 Status LoadProblemFile(const std::string& path, ProblemConfig* c) {
-  std::ifstream in(path);
-  if (!in) return NotFound("problem file '" + path + "': cannot be opened");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  VERTEBRA_RETURN_IF_ERROR(
+      ReadRegularFile(path, limits::kMaxProblemFileBytes, "problem file", &text));
   YAML::Node root;
-  try {
-    root = YAML::Load(ss.str());
-  } catch (const YAML::Exception& e) {
-    return InvalidArgument(path + ": not valid YAML: " + e.what());
-  }
+  VERTEBRA_RETURN_IF_ERROR(internal::LoadYaml(text, path, &root));
   if (!root.IsMap()) return InvalidArgument(path + ": expected a YAML mapping at the top level");
   internal::YamlReader r(path);
   using internal::CheckKeys;
@@ -120,7 +172,7 @@ Status LoadProblemFile(const std::string& path, ProblemConfig* c) {
       if (!n) return Status::Ok();
       double d;
       VERTEBRA_RETURN_IF_ERROR(r.Double(n, f, &d));
-      if (d != std::floor(d)) return r.Error(f, "expected an integer");
+      if (d != std::floor(d) || std::abs(d) > 1e9) return r.Error(f, "expected an integer, got '" + n.Scalar().substr(0, 40) + "'");
       *v = static_cast<int>(d);
       return Status::Ok();
     };

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <charconv>
+#include <initializer_list>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -112,6 +113,30 @@ class JsonReader {
       return Error(path, "expected " + want + ", got " + std::to_string(v.size()));
     out->resize(v.size());
     for (size_t i = 0; i < v.size(); ++i) VERTEBRA_RETURN_IF_ERROR(Number(v[i], Index(path, i), &(*out)[i]));
+    return Status::Ok();
+  }
+
+  // Every |v[i]| <= bound.
+  Status Bounded(const std::vector<double>& v, const std::string& path, double bound) const {
+    for (size_t i = 0; i < v.size(); ++i)
+      if (!(std::abs(v[i]) <= bound))
+        return Error(Index(path, i), Num(v[i]) + " is outside [-" + Num(bound) + ", " + Num(bound) + "]");
+    return Status::Ok();
+  }
+
+  // Rejects keys of the object `obj` (at `path`) not in `allowed`.
+  Status Keys(const json& obj, const std::string& path, std::initializer_list<const char*> allowed) const {
+    if (!obj.is_object()) return Error(path.empty() ? "<root>" : path, "expected an object, got " + Describe(obj));
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || it.key() == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        const std::string k = it.key().size() > 40 ? it.key().substr(0, 37) + "..." : it.key();
+        return Error(Join(path, k), "unknown key (expected one of: " + list + ")");
+      }
+    }
     return Status::Ok();
   }
 

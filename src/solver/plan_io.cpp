@@ -9,7 +9,10 @@
 #include <sstream>
 #include <utility>
 
+#include "vertebra/common/read_file.h"
 #include "json_reader.h"
+#include "vertebra/common/finite_json.h"
+#include "vertebra/common/limits.h"
 
 namespace vertebra {
 namespace {
@@ -66,6 +69,7 @@ Status ReadNodeSpline(const Reader& rd, const json& root, const char* key, NodeS
   std::vector<double> b;
   for (int k = 0; k < spline->num_nodes(); ++k) {
     VERTEBRA_RETURN_IF_ERROR(rd.Numbers((*nodes)[k], Index(path + ".nodes", k), spline->block_size(), &b));
+    VERTEBRA_RETURN_IF_ERROR(rd.Bounded(b, Index(path + ".nodes", k), limits::kMaxPlanValue));
     std::copy(b.begin(), b.end(), spline->node_block(k));
   }
   return Status::Ok();
@@ -78,6 +82,7 @@ Status ReadBlocks(const Reader& rd, const json& v, const std::string& path, cons
   std::vector<double> b;
   for (int i = 0; i < spline->num_blocks(); ++i) {
     VERTEBRA_RETURN_IF_ERROR(rd.Numbers(v[i], Index(path, i), spline->block_info(i).size, &b));
+    VERTEBRA_RETURN_IF_ERROR(rd.Bounded(b, Index(path, i), limits::kMaxPlanValue));
     std::copy(b.begin(), b.end(), spline->block(i));
   }
   return Status::Ok();
@@ -88,6 +93,7 @@ Status ReadPhases(const Reader& rd, const json& foot, const std::string& path, d
   const json* obj = nullptr;
   VERTEBRA_RETURN_IF_ERROR(rd.Get(foot, path, "phases", &obj));
   const std::string p = path + ".phases";
+  VERTEBRA_RETURN_IF_ERROR(rd.Keys(*obj, p, {"first_in_contact", "durations"}));
   VERTEBRA_RETURN_IF_ERROR(rd.Bool(*obj, p, "first_in_contact", &phases->first_in_contact));
   const json* d = nullptr;
   VERTEBRA_RETURN_IF_ERROR(rd.Get(*obj, p, "durations", &d));
@@ -109,6 +115,8 @@ Result<LoadedPlan> Parse(const json& root, const RobotModel* model, const std::s
   const Reader rd(source);
   if (!root.is_object()) return InvalidArgument(source + ": expected a JSON object, got " + Describe(root));
   LoadedPlan plan;
+  VERTEBRA_RETURN_IF_ERROR(rd.Keys(root, "", {"schema_version", "status", "robot", "problem", "layout",
+                                              "base_position", "base_euler", "torso", "feet"}));
 
   const json* version = nullptr;
   VERTEBRA_RETURN_IF_ERROR(rd.Get(root, "", "schema_version", &version));
@@ -123,6 +131,7 @@ Result<LoadedPlan> Parse(const json& root, const RobotModel* model, const std::s
   // Robot, checked against the caller's model before anything else.
   const json* robot = nullptr;
   VERTEBRA_RETURN_IF_ERROR(rd.Get(root, "", "robot", &robot));
+  VERTEBRA_RETURN_IF_ERROR(rd.Keys(*robot, "robot", {"id", "model_hash", "rigid", "torso_joint_names"}));
   VERTEBRA_RETURN_IF_ERROR(rd.String(*robot, "robot", "id", &plan.robot_id));
   VERTEBRA_RETURN_IF_ERROR(rd.String(*robot, "robot", "model_hash", &plan.model_hash));
   VERTEBRA_RETURN_IF_ERROR(rd.Bool(*robot, "robot", "rigid", &plan.rigid));
@@ -152,6 +161,8 @@ Result<LoadedPlan> Parse(const json& root, const RobotModel* model, const std::s
   VERTEBRA_RETURN_IF_ERROR(rd.Get(root, "", "layout", &lj));
   TrajectoryLayout layout;
   VERTEBRA_RETURN_IF_ERROR(rd.Positive(*lj, "layout", "duration", &layout.duration));
+  if (layout.duration > limits::kMaxDuration)
+    return rd.Error("layout.duration", "must be at most " + Num(limits::kMaxDuration) + " s, got " + Num(layout.duration));
   VERTEBRA_RETURN_IF_ERROR(rd.Positive(*lj, "layout", "base_node_dt", &layout.base_node_dt));
   VERTEBRA_RETURN_IF_ERROR(rd.Integer(*lj, "layout", "num_torso_joints", 0, 1000, &layout.num_torso_joints));
   VERTEBRA_RETURN_IF_ERROR(rd.Integer(*lj, "layout", "swing_pieces", 1, 1000, &layout.swing_pieces));
@@ -199,6 +210,7 @@ Result<LoadedPlan> Parse(const json& root, const RobotModel* model, const std::s
   for (int i = 0; i < kNumFeet; ++i) {
     const std::string path = Index("feet", i);
     std::string name;
+    VERTEBRA_RETURN_IF_ERROR(rd.Keys((*feet)[i], path, {"name", "phases", "position_blocks", "force_blocks"}));
     VERTEBRA_RETURN_IF_ERROR(rd.String((*feet)[i], path, "name", &name));
     if (name != FootName(i))
       return rd.Error(path + ".name", "expected '" + std::string(FootName(i)) + "' (feet are LF RF LH RH), got '" +
@@ -284,6 +296,7 @@ Result<std::string> PlanJsonText(const Trajectory& trajectory, const RobotModel&
     // What we emit must be readable: run the reader's checks (NaN, sizes, ...).
     auto check = ParseNoThrow(j, &model, "plan.json");
     if (!check.ok()) return check.status();
+    VERTEBRA_RETURN_IF_ERROR(CheckFiniteJson(j, "plan.json"));  // also the copied problem
     std::string text;
     try {
       text = j.dump(2);
@@ -315,14 +328,11 @@ Result<LoadedPlan> PlanFromJson(const json& plan, const RobotModel* model) {
 
 Result<LoadedPlan> ReadPlanJson(const std::string& path, const RobotModel* model) {
   try {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return NotFound(path + ": cannot open the plan file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) return Internal(path + ": read failed");
+    std::string text;
+    VERTEBRA_RETURN_IF_ERROR(ReadRegularFile(path, limits::kMaxPlanJsonBytes, "plan file", &text));
     json root;
     try {
-      root = json::parse(text.str());
+      root = json::parse(text);
     } catch (const json::parse_error& e) {
       return InvalidArgument(path + ": not valid JSON: " + e.what());
     }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "../common/atomic_file.h"
+#include "vertebra/common/finite_json.h"
 #include "vertebra/solver/plan_io.h"
 #include "vertebra/solver/trajectory_csv.h"
 
@@ -183,6 +184,7 @@ Status WritePlanOutputs(const PlanJobResult& job, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return InvalidArgument("--out: cannot create directory '" + dir + "': " + ec.message());
+  VERTEBRA_RETURN_IF_ERROR(CheckFiniteJson(job.report, dir + "/report.json"));
   VERTEBRA_RETURN_IF_ERROR(internal::WriteFileAtomically(dir + "/report.json", ReportText(job)));
   if (!job.problem) return Status::Ok();
   const PlanningProblem& p = *job.problem;
@@ -194,6 +196,7 @@ Status WritePlanOutputs(const PlanJobResult& job, const std::string& dir) {
 
 Result<PlanOutputs> SerializePlanOutputs(const PlanJobResult& job) {
   PlanOutputs out;
+  VERTEBRA_RETURN_IF_ERROR(CheckFiniteJson(job.report, "report.json"));
   try {
     out.report_json = ReportText(job);
   } catch (const std::exception& e) {

@@ -9,7 +9,9 @@
 #include <set>
 #include <sstream>
 
+#include "vertebra/common/read_file.h"
 #include "vertebra/common/euler.h"
+#include "vertebra/common/limits.h"
 
 namespace vertebra {
 namespace {
@@ -133,6 +135,23 @@ Result<std::string> TrajectoryCsvText(const Trajectory& trajectory,
       const Vec3 omega_I = EulerRateToOmegaWorld(s.theta) * s.theta_d;
       const Vec3 omega_d_I = EulerRateToOmegaWorld(s.theta) * s.theta_dd +
                              EulerRateToOmegaWorldDot(s.theta, s.theta_d) * s.theta_d;
+      // Nothing non-finite is written: name the first bad quantity instead.
+      {
+        const std::pair<const char*, const Vec3*> vecs[] = {
+            {"position", &s.r},           {"euler", &s.theta},          {"velocity", &s.r_d},
+            {"euler rate", &s.theta_d},   {"acceleration", &s.r_dd},    {"euler acceleration", &s.theta_dd},
+            {"angular velocity", &omega_I}, {"angular acceleration", &omega_d_I}};
+        std::string bad;
+        for (const auto& [what, v] : vecs)
+          if (bad.empty() && !v->allFinite()) bad = std::string("base ") + what;
+        if (bad.empty() && (!s.q.allFinite() || !s.q_d.allFinite() || !s.q_dd.allFinite())) bad = "torso joints";
+        for (int i = 0; i < kNumFeet && bad.empty(); ++i)
+          if (!s.p[i].allFinite() || !s.p_d[i].allFinite() || !s.p_dd[i].allFinite() || !s.f[i].allFinite())
+            bad = std::string("foot ") + FootName(i) + " position or force";
+        if (!bad.empty())
+          return InvalidArgument("trajectory.csv: refusing to write: " + bad + " at t = " + std::to_string(t) +
+                                 " s is not finite");
+      }
       line.clear();
       AppendNumber(t, &line);
       auto put3 = [&line](const Vec3& v) {
@@ -185,8 +204,10 @@ Result<std::vector<double>> CsvTable::Column(const std::string& name) const {
 
 Result<CsvTable> ReadCsv(const std::string& path) {
   try {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return NotFound(path + ": cannot open the CSV file");
+    std::string text;
+    VERTEBRA_RETURN_IF_ERROR(
+        ReadRegularFile(path, limits::kMaxTrajectoryCsvBytes, "trajectory CSV", &text));
+    std::istringstream in(text);
     CsvTable table;
     table.source = path;
     std::string line;
@@ -220,8 +241,14 @@ Result<CsvTable> ReadCsv(const std::string& path) {
         const auto r = std::from_chars(f.data(), end, row[c]);
         if (f.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(row[c]))
           return InvalidArgument(where + "column '" + table.header[c] + "': expected a finite number, got '" +
-                                 f + "'");
+                                 (f.size() > 40 ? f.substr(0, 37) + "..." : f) + "'");
+        if (std::abs(row[c]) > limits::kMaxPlanValue)
+          return InvalidArgument(where + "column '" + table.header[c] + "': " + f.substr(0, 40) +
+                                 " is outside [-1e9, 1e9]");
       }
+      if (static_cast<double>(table.rows.size()) >= limits::kMaxTrajectoryRows)
+        return InvalidArgument(where + "more than " + std::to_string(static_cast<long>(limits::kMaxTrajectoryRows)) +
+                               " rows");
       table.rows.push_back(std::move(row));
     }
     if (in.bad()) return Internal(path + ": read failed");

@@ -7,6 +7,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "vertebra/common/read_file.h"
+#include "../common/yaml_reader.h"
+#include "vertebra/common/limits.h"
+
 #include "vertebra/splines/hermite.h"
 
 namespace vertebra {
@@ -114,7 +118,8 @@ Result<std::unique_ptr<HeightMapTerrain>> HeightMapTerrain::ParseYaml(const std:
                                                                       const std::string& source) {
   auto err = [&source](const std::string& m) { return InvalidArgument(source + ": " + m); };
   try {
-    const YAML::Node root = YAML::Load(text);
+    YAML::Node root;
+    VERTEBRA_RETURN_IF_ERROR(internal::LoadYaml(text, source, &root));
     if (!root.IsMap()) return err("expected a YAML map with origin, resolution, heights");
     for (const auto& kv : root) {
       const std::string key = kv.first.as<std::string>();
@@ -172,11 +177,9 @@ Result<std::unique_ptr<HeightMapTerrain>> HeightMapTerrain::ParseYaml(const std:
 }
 
 Result<std::unique_ptr<HeightMapTerrain>> HeightMapTerrain::LoadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return NotFound(path + ": cannot open height map file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return ParseYaml(buffer.str(), path);
+  std::string text;
+  VERTEBRA_RETURN_IF_ERROR(ReadRegularFile(path, limits::kMaxHeightMapBytes, "height map", &text));
+  return ParseYaml(text, path);
 }
 
 }  // namespace vertebra

@@ -60,6 +60,7 @@ INSTANTIATE_TEST_SUITE_P(
         // URDFs that are not trees, or not URDFs.
         BadCase{"two_parents.yaml", "two_parents.urdf", {"not a tree", "link 'rf_shank'", "joint 'rf_kfe'", "joint 'extra'"}},
         BadCase{"cycle.yaml", "cycle.urdf", {"not a tree", "found 0", "cycle"}},
+        BadCase{"detached_cycle.yaml", "detached_cycle.urdf", {"not a tree", "on a cycle", "not below the root link 'body'"}},
         BadCase{"not_xml.yaml", "not_xml.urdf", {"not well-formed XML"}},
         BadCase{"missing_urdf.yaml", "does_not_exist.urdf", {"cannot be opened"}},
         // Role-file numbers, types and sizes.
@@ -189,7 +190,7 @@ TEST(RobotId, BadIdsGiveClearErrors) {
       {"spot articulated", StatusCode::kInvalidArgument, {"'spot articulated'", "only letters, digits"}},
       {"", StatusCode::kInvalidArgument, {"empty robot id"}},
       {kBad + "no_such_file.yaml", StatusCode::kNotFound, {kBad + "no_such_file.yaml", "does not exist"}},
-      {kBad, StatusCode::kInvalidArgument, {kBad, "is a directory"}},
+      {kBad, StatusCode::kInvalidArgument, {kBad, "not a regular file (a directory)"}},
   };
   for (const Case& c : cases) {
     const auto r = LoadRobot(c.id);

@@ -207,7 +207,7 @@ TEST(Gait, BadYamlNamesTheField) {
   ExpectError("initial_stance: -1\n", "initial_stance = -1");
   ExpectError("final_stanse: 1\n", "final_stanse");
   ExpectError("schema_version: 2\n", "schema_version");
-  ExpectError("gaits: [1, 2\n", "invalid YAML");
+  ExpectError("gaits: [1, 2\n", "not valid YAML");
   auto missing = GaitLibrary::LoadFile("/nonexistent/gaits.yaml");
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.status().code(), StatusCode::kNotFound);

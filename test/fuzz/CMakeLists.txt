@@ -1,0 +1,11 @@
+# libFuzzer harnesses (issue 15): built only with clang and
+# -DVERTEBRA_BUILD_FUZZERS=ON; the library must then be compiled with
+# -fsanitize=fuzzer-no-link (and usually address,undefined) for coverage, which
+# tools/fuzz-and-sanitize.sh does. Each target runs as a libFuzzer binary:
+#   build-asan/test/fuzz/fuzz_problem -max_total_time=60 corpus/ seeds/
+foreach(name fuzz_robot fuzz_problem fuzz_plan_json fuzz_trajectory_csv)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE vertebra)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endforeach()

@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# Sanitizer and fuzzing stage of CI (.ci/run runs it after setup-and-test.sh):
+#  1. a clang build with AddressSanitizer + UndefinedBehaviorSanitizer at -O1,
+#     service layer and benchmarks off, every library source also instrumented
+#     for libFuzzer coverage (-fsanitize=fuzzer-no-link);
+#  2. the non-service tests under the sanitizers (ctest; any report fails);
+#  3. each libFuzzer harness of test/fuzz for FUZZ_SECONDS (default 45) seeded
+#     from the shipped files (config/robots, config/problems) and from a short
+#     plan made with config/problems/trot.yaml; any crash, leak, sanitizer
+#     report, timeout (> 10 s per input) or RSS above 2 GB fails the run.
+#
+#   bash tools/fuzz-and-sanitize.sh [BUILD_DIR (default build-asan)]
+# Environment: FUZZ_SECONDS, SANITIZE_TESTS=0 to skip step 2, FUZZ=0 to skip 3.
+# Prints executions, executions per second and the time of each step;
+# crashing inputs are kept in BUILD_DIR/fuzz/<harness>/artifacts.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SRC=$(pwd)
+BUILD_DIR="${1:-build-asan}"
+FUZZ_SECONDS="${FUZZ_SECONDS:-45}"
+JOBS="$(nproc)"
+
+if ! command -v clang++ >/dev/null; then
+  echo "fuzz-and-sanitize: clang++ not found (tools/install-deps.sh installs clang)" >&2
+  exit 1
+fi
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+
+stamp() { date +%s; }
+t0=$(stamp)
+SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
+  -DCMAKE_CXX_FLAGS="$SAN -fsanitize=fuzzer-no-link" \
+  -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" \
+  -DVERTEBRA_BUILD_SERVICE=OFF -DVERTEBRA_BUILD_BENCH=OFF -DVERTEBRA_BUILD_FUZZERS=ON \
+  "${launcher[@]}" >"$BUILD_DIR.configure.log" 2>&1 || { cat "$BUILD_DIR.configure.log"; exit 1; }
+cmake --build "$BUILD_DIR" -j "$JOBS"
+t1=$(stamp)
+echo "fuzz-and-sanitize: sanitizer build $((t1 - t0)) s"
+
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
+export LSAN_OPTIONS="suppressions=$SRC/tools/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+
+if [[ "${SANITIZE_TESTS:-1}" != 0 ]]; then
+  # Not run here: cli.sweep_servers (DDS servers, service layer off) and
+  # cli.install_downstream (an install + downstream CMake build; no library
+  # code runs that the other tests do not cover).
+  (cd "$BUILD_DIR" &&
+    VERTEBRA_HARDEN_TIMEOUT=30 VERTEBRA_HARDEN_NO_ULIMIT=1 \
+      ctest --output-on-failure -j "$JOBS" -E '^cli\.(sweep_servers|install_downstream)$')
+fi
+t2=$(stamp)
+echo "fuzz-and-sanitize: sanitizer tests $((t2 - t1)) s"
+
+if [[ "${FUZZ:-1}" != 0 ]]; then
+  F="$BUILD_DIR/fuzz"
+  rm -rf "$F"
+  mkdir -p "$F"/{robot,problem,plan_json,trajectory_csv}/{seeds,corpus,artifacts}
+  for role in config/robots/*.yaml; do
+    urdf=$(sed -n 's/^urdf: *//p' "$role")
+    [[ -f "config/robots/$urdf" ]] || continue
+    { cat "config/robots/$urdf"; printf '\n%%%%ROLE%%%%\n'; cat "$role"; } >"$F/robot/seeds/$(basename "$role" .yaml)"
+  done
+  cp test/data/bad/*.urdf "$F/robot/seeds/"
+  cp config/problems/*.yaml config/terrains/*.yaml "$F/problem/seeds/"
+  # Seeds for the plan readers: a short plan, made by the optimized build when
+  # there is one (SEED_SOLVER), else by the sanitizer build.
+  solver="${SEED_SOLVER:-build/vertebra-solve}"
+  [[ -x "$solver" ]] || solver="$BUILD_DIR/vertebra-solve"
+  ( ulimit -t 300
+    "$solver" --config config/problems/trot.yaml --distance 0.3 --duration 1 \
+      --rate 20 --max-time 60 --out "$F/seed_plan" >"$F/seed_plan.log" 2>&1 ) || true
+  if [[ ! -f "$F/seed_plan/plan.json" ]]; then
+    echo "fuzz-and-sanitize: no seed plan: $(tail -3 "$F/seed_plan.log")" >&2
+    exit 1
+  fi
+  cp "$F/seed_plan/plan.json" "$F/plan_json/seeds/"
+  cp "$F/seed_plan/trajectory.csv" "$F/trajectory_csv/seeds/"
+  export VERTEBRA_FUZZ_SCRATCH="$F"
+  status=0
+  for h in robot problem plan_json trajectory_csv; do
+    d="$F/$h"
+    set +e
+    "$BUILD_DIR/test/fuzz/fuzz_$h" -max_total_time="$FUZZ_SECONDS" -timeout=10 -rss_limit_mb=2048 \
+      -print_final_stats=1 -artifact_prefix="$d/artifacts/" "$d/corpus" "$d/seeds" >"$d/log" 2>&1
+    rc=$?
+    set -e
+    execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$d/log" | tail -1)
+    rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$d/log" | tail -1)
+    printf 'fuzz-and-sanitize: fuzz_%-15s %4d s  executions %10s  per second %6s  corpus %4d  exit %d\n' \
+      "$h" "$FUZZ_SECONDS" "${execs:-?}" "${rate:-?}" "$(ls "$d/corpus" | wc -l)" "$rc"
+    if [[ $rc -ne 0 ]]; then
+      status=1
+      echo "fuzz-and-sanitize: fuzz_$h FAILED; the end of its log ($d/log):" >&2
+      tail -n 40 "$d/log" >&2
+    fi
+  done
+  rm -rf "$F"/vertebra-fuzz-*
+  t3=$(stamp)
+  echo "fuzz-and-sanitize: fuzzing $((t3 - t2)) s"
+  [[ $status -eq 0 ]] || exit 1
+fi
+echo "fuzz-and-sanitize: total $(($(stamp) - t0)) s"
