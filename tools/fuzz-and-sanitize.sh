@@ -12,7 +12,9 @@
 #   bash tools/fuzz-and-sanitize.sh [BUILD_DIR (default build-asan)]
 # Environment: FUZZ_SECONDS, SANITIZE_TESTS=0 to skip step 2, FUZZ=0 to skip 3.
 # Prints executions, executions per second and the time of each step;
-# crashing inputs are kept in BUILD_DIR/fuzz/<harness>/artifacts.
+# crashing inputs are kept in BUILD_DIR/fuzz/<harness>/artifacts. Not run under
+# the sanitizers: test/ik/no_alloc_test.cpp (it interposes malloc, which ASan
+# owns), cli.sweep_servers and cli.install_downstream (see below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SRC=$(pwd)
@@ -36,6 +38,7 @@ CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInf
   -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" \
   -DVERTEBRA_BUILD_SERVICE=OFF -DVERTEBRA_BUILD_BENCH=OFF -DVERTEBRA_BUILD_FUZZERS=ON \
   "${launcher[@]}" >"$BUILD_DIR.configure.log" 2>&1 || { cat "$BUILD_DIR.configure.log"; exit 1; }
+mv "$BUILD_DIR.configure.log" "$BUILD_DIR/configure.log"
 cmake --build "$BUILD_DIR" -j "$JOBS"
 t1=$(stamp)
 echo "fuzz-and-sanitize: sanitizer build $((t1 - t0)) s"
@@ -45,12 +48,18 @@ export LSAN_OPTIONS="suppressions=$SRC/tools/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 
 if [[ "${SANITIZE_TESTS:-1}" != 0 ]]; then
-  # Not run here: cli.sweep_servers (DDS servers, service layer off) and
+  # Not run here: cli.sweep_servers (DDS servers, service layer off),
   # cli.install_downstream (an install + downstream CMake build; no library
-  # code runs that the other tests do not cover).
+  # code runs that the other tests do not cover), and the tests that assert
+  # solve times or need full-speed solves within their budgets:
+  # solver.SolveIntegration.* (60 s budgets; 1-2 min each at -O1 with ASan)
+  # and cli.solve_cli (checks --max-time 1 is kept within 1.5 s). Their code
+  # paths still run under the sanitizers in the IK tests' plan fixture, the
+  # constraint-Jacobian tests and cli.ik_cli / cli.hardening_cli.
   (cd "$BUILD_DIR" &&
     VERTEBRA_HARDEN_TIMEOUT=30 VERTEBRA_HARDEN_NO_ULIMIT=1 \
-      ctest --output-on-failure -j "$JOBS" -E '^cli\.(sweep_servers|install_downstream)$')
+      ctest --output-on-failure -j "$JOBS" \
+        -E '^(cli\.(sweep_servers|install_downstream|solve_cli)|solver\.SolveIntegration\..*)$')
 fi
 t2=$(stamp)
 echo "fuzz-and-sanitize: sanitizer tests $((t2 - t1)) s"

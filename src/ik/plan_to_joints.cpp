@@ -588,7 +588,7 @@ Status CheckRate(double rate_hz, double span) {
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz) || rate_hz > limits::kMaxIkRate)
     return InvalidArgument("rate: must be a finite number in (0, " + ShortestDecimal(limits::kMaxIkRate) +
                            "] Hz, got " + ShortestDecimal(rate_hz));
-  const double samples = std::floor(span * rate_hz) + 2.0;
+  const double samples = std::ceil(span * rate_hz - 1e-6) + 1.0;  // as OutputSampleTimes
   if (!(samples <= limits::kMaxSamples))
     return InvalidArgument("rate: " + ShortestDecimal(rate_hz) + " Hz over " + ShortestDecimal(span) + " s gives " +
                            ShortestDecimal(samples) + " samples, at most " + ShortestDecimal(limits::kMaxSamples) +

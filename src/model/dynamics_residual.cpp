@@ -84,9 +84,11 @@ Vec6 CalcDynamicsResidual(const RigidBodyTree& tree, const DynamicsInput& in, Dy
   const Mat3 Fx = Skew(F);
 
   // Joints: through G and through the CoM c (in D_tau and in the contact torque).
-  apply_RT(wd_.d_q, jac->d_q);
-  apply_RT(wd_.d_qd, jac->d_q_d);
-  apply_RT(wd_.d_qdd, jac->d_q_dd);
+  if (nj > 0) {  // (no 6 x 0 blocks: Eigen offsets their null data pointer, UB)
+    apply_RT(wd_.d_q, jac->d_q);
+    apply_RT(wd_.d_qd, jac->d_q_d);
+    apply_RT(wd_.d_qdd, jac->d_q_dd);
+  }
   for (int j = 0; j < nj; ++j) {
     const int cj = tree.body_of_joint(j);
     const Vec6& Sj = d->tree.S[cj];

@@ -45,14 +45,22 @@ Result<std::unique_ptr<HeightMapTerrain>> HeightMapTerrain::Create(double origin
   if (rows < 2 || cols < 2)
     return InvalidArgument("heights: " + std::to_string(rows) + " x " + std::to_string(cols) +
                            " samples, expected at least 2 rows and 2 columns");
+  // limits.h: coordinates and heights within kMaxCoordinate [m], at most
+  // kMaxHeightMapSamples samples.
+  if (std::abs(origin_x) > limits::kMaxCoordinate || std::abs(origin_y) > limits::kMaxCoordinate ||
+      resolution > limits::kMaxCoordinate)
+    return InvalidArgument("origin and resolution must lie within " + Num(limits::kMaxCoordinate) + " m");
+  if (static_cast<double>(rows) * cols > static_cast<double>(limits::kMaxHeightMapSamples))
+    return InvalidArgument("heights: " + std::to_string(rows) + " x " + std::to_string(cols) +
+                           " samples, at most " + std::to_string(limits::kMaxHeightMapSamples) + " allowed");
   if (heights.size() != static_cast<size_t>(rows) * cols)
     return InvalidArgument("heights: " + std::to_string(heights.size()) + " values, expected rows * cols = " +
                            std::to_string(rows * cols));
   for (int j = 0; j < rows; ++j)
     for (int i = 0; i < cols; ++i)
-      if (!std::isfinite(heights[j * cols + i]))
+      if (!std::isfinite(heights[j * cols + i]) || std::abs(heights[j * cols + i]) > limits::kMaxCoordinate)
         return InvalidArgument("heights[" + std::to_string(j) + "][" + std::to_string(i) + "] = " +
-                               Num(heights[j * cols + i]) + ", expected a finite height [m]");
+                               Num(heights[j * cols + i]) + ", expected a finite height within 1000 m");
   std::unique_ptr<HeightMapTerrain> t(new HeightMapTerrain());
   t->x0_ = origin_x;
   t->y0_ = origin_y;

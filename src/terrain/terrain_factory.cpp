@@ -4,6 +4,7 @@
 #include <functional>
 #include <sstream>
 
+#include "vertebra/common/limits.h"
 #include "vertebra/terrain/analytic_terrains.h"
 #include "vertebra/terrain/height_map.h"
 
@@ -47,6 +48,13 @@ Status ApplyFields(const std::string& terrain, const TerrainParams& params, std:
       return InvalidArgument(ctx + ": field '" + key + "' = " + Num(value) + ", expected a finite number");
     if (!f->valid(value))
       return InvalidArgument(ctx + ": field '" + key + "' = " + Num(value) + ", expected " + f->expected);
+    // Every terrain length, height and count: within limits::kMaxCoordinate [m].
+    if (std::abs(value) > limits::kMaxCoordinate)
+      return InvalidArgument(ctx + ": field '" + key + "' = " + Num(value) + ", expected at most " +
+                             Num(limits::kMaxCoordinate) + " in magnitude");
+    if (!f->target && value > limits::kMaxFriction)
+      return InvalidArgument(ctx + ": field '" + key + "' = " + Num(value) + ", expected at most " +
+                             Num(limits::kMaxFriction));
     if (f->target) *f->target = value;
     else *friction = value;
   }

@@ -46,6 +46,7 @@ inline constexpr int kMaxOuterIterations = 1000;
 inline constexpr int kMaxInnerIterations = 100000;
 inline constexpr int kMaxThreads = 256;
 inline constexpr std::size_t kMaxReferencePoints = 10000;
+inline constexpr std::size_t kMaxHeightMapSamples = std::size_t{1} << 20;  // rows * cols (as the service)
 
 // --------------------------------------------------- trajectories and IK
 inline constexpr double kMaxOutputRate = 10000.0;    // output.rate / vertebra-solve --rate [Hz]
