@@ -5,6 +5,7 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update
+# clang + libclang-rt-14-dev: only for tools/fuzz-and-sanitize.sh (ASan/UBSan, libFuzzer).
 $SUDO apt-get install -y --no-install-recommends \
   build-essential cmake pkg-config \
   libceres-dev libeigen3-dev libsuitesparse-dev \
