@@ -5,6 +5,7 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update
+# clang + libclang-rt-14-dev: only for tools/fuzz-and-sanitize.sh (ASan/UBSan, libFuzzer).
 $SUDO apt-get install -y --no-install-recommends \
   build-essential cmake pkg-config \
   libceres-dev libeigen3-dev libsuitesparse-dev \
@@ -12,7 +13,8 @@ $SUDO apt-get install -y --no-install-recommends \
   libgtest-dev libbenchmark-dev \
   liborocos-kdl-dev libkdl-parser-dev \
   libfastrtps-dev fastddsgen openssl \
-  chromium libjs-three libjs-chart.js python3
+  chromium libjs-three libjs-chart.js python3 \
+  clang libclang-rt-14-dev
 # chromium, libjs-three, libjs-chart.js: vertebra-view inlines three.js and
 # Chart.js into its HTML and renders PNGs / runs the browser tests in headless
 # chromium, driven by tools/view/vertebra-view-browser.py (python3 stdlib only).

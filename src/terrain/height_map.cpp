@@ -7,6 +7,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "vertebra/common/read_file.h"
+#include "../common/yaml_reader.h"
+#include "vertebra/common/limits.h"
+
 #include "vertebra/splines/hermite.h"
 
 namespace vertebra {
@@ -41,14 +45,22 @@ Result<std::unique_ptr<HeightMapTerrain>> HeightMapTerrain::Create(double origin
   if (rows < 2 || cols < 2)
     return InvalidArgument("heights: " + std::to_string(rows) + " x " + std::to_string(cols) +
                            " samples, expected at least 2 rows and 2 columns");
+  // limits.h: coordinates and heights within kMaxCoordinate [m], at most
+  // kMaxHeightMapSamples samples.
+  if (std::abs(origin_x) > limits::kMaxCoordinate || std::abs(origin_y) > limits::kMaxCoordinate ||
+      resolution > limits::kMaxCoordinate)
+    return InvalidArgument("origin and resolution must lie within " + Num(limits::kMaxCoordinate) + " m");
+  if (static_cast<double>(rows) * cols > static_cast<double>(limits::kMaxHeightMapSamples))
+    return InvalidArgument("heights: " + std::to_string(rows) + " x " + std::to_string(cols) +
+                           " samples, at most " + std::to_string(limits::kMaxHeightMapSamples) + " allowed");
   if (heights.size() != static_cast<size_t>(rows) * cols)
     return InvalidArgument("heights: " + std::to_string(heights.size()) + " values, expected rows * cols = " +
                            std::to_string(rows * cols));
   for (int j = 0; j < rows; ++j)
     for (int i = 0; i < cols; ++i)
-      if (!std::isfinite(heights[j * cols + i]))
+      if (!std::isfinite(heights[j * cols + i]) || std::abs(heights[j * cols + i]) > limits::kMaxCoordinate)
         return InvalidArgument("heights[" + std::to_string(j) + "][" + std::to_string(i) + "] = " +
-                               Num(heights[j * cols + i]) + ", expected a finite height [m]");
+                               Num(heights[j * cols + i]) + ", expected a finite height within 1000 m");
   std::unique_ptr<HeightMapTerrain> t(new HeightMapTerrain());
   t->x0_ = origin_x;
   t->y0_ = origin_y;
@@ -114,7 +126,8 @@ Result<std::unique_ptr<HeightMapTerrain>> HeightMapTerrain::ParseYaml(const std:
                                                                       const std::string& source) {
   auto err = [&source](const std::string& m) { return InvalidArgument(source + ": " + m); };
   try {
-    const YAML::Node root = YAML::Load(text);
+    YAML::Node root;
+    VERTEBRA_RETURN_IF_ERROR(internal::LoadYaml(text, source, &root));
     if (!root.IsMap()) return err("expected a YAML map with origin, resolution, heights");
     for (const auto& kv : root) {
       const std::string key = kv.first.as<std::string>();
@@ -172,11 +185,9 @@ Result<std::unique_ptr<HeightMapTerrain>> HeightMapTerrain::ParseYaml(const std:
 }
 
 Result<std::unique_ptr<HeightMapTerrain>> HeightMapTerrain::LoadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return NotFound(path + ": cannot open height map file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return ParseYaml(buffer.str(), path);
+  std::string text;
+  VERTEBRA_RETURN_IF_ERROR(ReadRegularFile(path, limits::kMaxHeightMapBytes, "height map", &text));
+  return ParseYaml(text, path);
 }
 
 }  // namespace vertebra

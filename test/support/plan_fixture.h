@@ -38,6 +38,7 @@ inline const PlanJobResult* BoundPlan() {
     config.distance = 1.5;
     config.duration = 2.0;
     config.threads = 2;
+    config.max_refinements = 0;  // a real plan is enough here; dense success is tested in solver/
     PlanJobOptions opt;
     opt.model = SpotArticulated();
     auto j = std::make_unique<PlanJobResult>(RunPlanJob(config, opt));
