@@ -53,37 +53,57 @@ set_target_properties(vertebra PROPERTIES EXPORT_NAME vertebra)
 
 # -------------------------------------------------------------------- service
 # vertebra_service: request-reply over Fast DDS (include/vertebra/service,
-# src/service). Type support is generated from idl/*.idl by fastddsgen at build
-# time into ${PROJECT_BINARY_DIR}/generated/vertebra/idl and included as
-# "vertebra/idl/<Name>PubSubTypes.h".
+# src/service). The wire types are the ROS 2 interface package
+# interfaces/vertebra_msgs (plus the standard ROS 2 packages an action needs,
+# interfaces/ros2_standard, unless a ROS 2 installation provides them),
+# translated with rosidl's adapter and compiled by fastddsgen at build time into
+# ${PROJECT_BINARY_DIR}/generated/interfaces (cmake/VertebraInterfaces.cmake);
+# included as "vertebra_msgs/srv/<Name>PubSubTypes.h".
 set(VERTEBRA_HAVE_SERVICE OFF)
 if(VERTEBRA_BUILD_SERVICE)
   find_program(FASTDDSGEN_EXECUTABLE fastddsgen)
   find_package(fastcdr QUIET)
   find_package(fastrtps QUIET)
-  if(FASTDDSGEN_EXECUTABLE AND fastrtps_FOUND AND fastcdr_FOUND)
+  # The Python that has rosidl_adapter (Debian python3-rosidl): /usr/bin first.
+  find_program(VERTEBRA_ROSIDL_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(VERTEBRA_ROSIDL_PYTHON)
+    execute_process(COMMAND ${VERTEBRA_ROSIDL_PYTHON} -c "import rosidl_adapter, rosidl_parser"
+      RESULT_VARIABLE rosidl_missing OUTPUT_QUIET ERROR_QUIET)
+    if(rosidl_missing)
+      set(VERTEBRA_ROSIDL_PYTHON VERTEBRA_ROSIDL_PYTHON-NOTFOUND)
+    endif()
+  endif()
+  if(FASTDDSGEN_EXECUTABLE AND fastrtps_FOUND AND fastcdr_FOUND AND VERTEBRA_ROSIDL_PYTHON)
     set(VERTEBRA_HAVE_SERVICE ON)
   else()
     message(WARNING "VERTEBRA_BUILD_SERVICE is ON but fastddsgen (${FASTDDSGEN_EXECUTABLE}), "
-      "fastrtps (${fastrtps_FOUND}) or fastcdr (${fastcdr_FOUND}) was not found: "
-      "the service layer is not built")
+      "fastrtps (${fastrtps_FOUND}), fastcdr (${fastcdr_FOUND}) or a python3 with rosidl_adapter "
+      "(python3-rosidl, python3-empy: ${VERTEBRA_ROSIDL_PYTHON}) was not found: the service layer is not built")
   endif()
 endif()
 if(VERTEBRA_HAVE_SERVICE)
-  include(cmake/VertebraFastDdsGen.cmake)
-  set(VERTEBRA_IDL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/idl)
+  include(cmake/VertebraInterfaces.cmake)
   set(VERTEBRA_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
-  file(GLOB VERTEBRA_IDLS CONFIGURE_DEPENDS ${VERTEBRA_IDL_DIR}/*.idl)
-  vertebra_fastddsgen(VERTEBRA_IDL_SOURCES
-    OUTPUT_DIR ${VERTEBRA_GENERATED_DIR}/vertebra/idl
-    IDL_DIR ${VERTEBRA_IDL_DIR}
-    IDLS ${VERTEBRA_IDLS})
+  set(VERTEBRA_INTERFACE_PACKAGES ${CMAKE_CURRENT_SOURCE_DIR}/interfaces/vertebra_msgs)
+  foreach(std_package builtin_interfaces unique_identifier_msgs action_msgs)
+    # A ROS 2 installation's share/<package> holds the package's .msg/.srv files.
+    find_package(${std_package} QUIET)
+    if(${std_package}_FOUND AND EXISTS ${${std_package}_DIR}/../msg)
+      get_filename_component(std_dir ${${std_package}_DIR}/.. ABSOLUTE)
+    else()
+      set(std_dir ${CMAKE_CURRENT_SOURCE_DIR}/interfaces/ros2_standard/${std_package})
+    endif()
+    list(APPEND VERTEBRA_INTERFACE_PACKAGES ${std_dir})
+  endforeach()
+  vertebra_interfaces(VERTEBRA_IDL_SOURCES
+    OUTPUT_DIR ${VERTEBRA_GENERATED_DIR}/interfaces
+    PACKAGES ${VERTEBRA_INTERFACE_PACKAGES})
   file(GLOB VERTEBRA_SERVICE_SOURCES CONFIGURE_DEPENDS src/service/*.cpp)
   add_library(vertebra_service SHARED ${VERTEBRA_SERVICE_SOURCES} ${VERTEBRA_IDL_SOURCES})
   add_library(vertebra::vertebra_service ALIAS vertebra_service)
   target_include_directories(vertebra_service PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<BUILD_INTERFACE:${VERTEBRA_GENERATED_DIR}>
+    $<BUILD_INTERFACE:${VERTEBRA_GENERATED_DIR}/interfaces>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(vertebra_service PUBLIC vertebra fastrtps fastcdr PRIVATE yaml-cpp)
   target_compile_definitions(vertebra_service PRIVATE
@@ -154,8 +174,10 @@ if(VERTEBRA_HAVE_SERVICE)
   install(TARGETS vertebra_service EXPORT vertebraTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY ${VERTEBRA_GENERATED_DIR}/vertebra/idl
-    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/vertebra FILES_MATCHING PATTERN "*.h")
+  foreach(package vertebra_msgs builtin_interfaces unique_identifier_msgs action_msgs)
+    install(DIRECTORY ${VERTEBRA_GENERATED_DIR}/interfaces/${package}
+      DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+  endforeach()
 endif()
 install(DIRECTORY include/vertebra DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h" PATTERN "*.md")

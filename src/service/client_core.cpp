@@ -10,9 +10,14 @@
 //     the announced reply writer (exact GUIDs, from the listeners).
 //  3. A call with target "any" takes the next ready instance round-robin
 //     (ordered by instance id); a named target takes a ready instance with
-//     that name. The request carries the instance id in
-//     header.target_instance; each server's request reader content-filters on
-//     its own instance id, so exactly one server receives and answers it.
+//     that name. The request carries the instance id in its `target` field;
+//     every server receives it, only that instance answers (server_core.cpp).
+//     (A stock ROS 2 client leaves `target` empty; the servers then elect one.)
+//  Replies: the request is written with related_sample_identity.writer_guid =
+//  this client's reply reader (rmw_fastrtps's convention); the server answers
+//  with related_sample_identity = the request's sample identity. Every client's
+//  reply reader receives every reply of the service; replies to other
+//  writers' requests are dropped (ClientStats::replies_foreign).
 //  4. No ready server within the discovery timeout -> kUnavailable. A server
 //     dying after it got the request -> kDeadlineExceeded at the call's
 //     timeout; calls are not retried (requests need not be idempotent).
@@ -34,7 +39,6 @@
 #include <thread>
 
 #include "dds_util.h"
-#include "vertebra/idl/ServiceCommonPubSubTypes.h"
 
 namespace vertebra::service::detail {
 namespace {
@@ -56,6 +60,7 @@ struct PendingCall {
 
 struct KnownServer {
   std::string name, request_reader, reply_writer;
+  uint32_t queue_length = 0, workers_busy = 0, workers = 0;
   milliseconds period{0};
   Clock::time_point last_seen;
 };
@@ -63,7 +68,7 @@ struct KnownServer {
 class ClientCoreImpl final : public ClientCore {
  public:
   ClientCoreImpl(std::shared_ptr<Node> node, ServiceTypeOps ops, ClientOptions options)
-      : node_(std::move(node)), ops_(std::move(ops)), options_(options), client_id_(node_->NewLocalId("c")),
+      : node_(std::move(node)), ops_(std::move(ops)), options_(options),
         writer_listener_(this), reply_listener_(this), announce_listener_(this) {}
   ~ClientCoreImpl() override { Shutdown(); }
 
@@ -77,7 +82,6 @@ class ClientCoreImpl final : public ClientCore {
     std::lock_guard<std::mutex> lock(mu_);
     return stats_;
   }
-  bool reply_content_filtered() const override { return reply_filter_ != nullptr; }
 
  private:
   struct WriterListener final : dds::DataWriterListener {
@@ -120,15 +124,14 @@ class ClientCoreImpl final : public ClientCore {
   std::shared_ptr<Node> node_;
   ServiceTypeOps ops_;  // TypeSupport::create_data is non-const
   const ClientOptions options_;
-  const std::string client_id_;
+  std::string client_id_;  // the request writer's GUID (set by Start)
   WriterListener writer_listener_;
   ReplyListener reply_listener_;
   AnnounceListener announce_listener_;
   dds::DataWriter* request_writer_ = nullptr;
   dds::DataReader* reply_reader_ = nullptr;
   dds::DataReader* announce_reader_ = nullptr;
-  dds::ContentFilteredTopic* reply_filter_ = nullptr;
-  std::string reply_reader_guid_;
+  eprosima::fastrtps::rtps::GUID_t reply_reader_guid_;
   eprosima::fastrtps::rtps::GUID_t request_writer_guid_;
 
   using Buffer = std::unique_ptr<void, std::function<void(void*)>>;
@@ -151,22 +154,16 @@ class ClientCoreImpl final : public ClientCore {
 Status ClientCoreImpl::Start() {
   auto topics = GetServiceTopics(*node_, ops_);
   if (!topics.ok()) return topics.status();
-  // Replies for other clients are filtered out (writer side when possible);
-  // without the filter (ClientOptions::content_filter, or Fast DDS refused it)
-  // OnReplies drops them by header.client_id.
-  reply_filter_ = OptionalFilter(*node_, options_.content_filter, ReplyTopicName(ops_.service_name) + "/" + client_id_,
-                                 topics->reply, "header.client_id = %0", {SqlString(client_id_)});
-  dds::TopicDescription* reply_description =
-      reply_filter_ != nullptr ? static_cast<dds::TopicDescription*>(reply_filter_) : topics->reply;
   const dds::StatusMask reply_mask = dds::StatusMask::subscription_matched() << dds::StatusMask::data_available();
   reply_reader_ =
-      node_->subscriber()->create_datareader(reply_description, ServiceReaderQos(), &reply_listener_, reply_mask);
+      node_->subscriber()->create_datareader(topics->reply, ServiceReaderQos(), &reply_listener_, reply_mask);
   if (reply_reader_ == nullptr) return Internal("could not create the reply reader of '" + ops_.service_name + "'");
-  reply_reader_guid_ = ToString(reply_reader_->guid());
+  reply_reader_guid_ = reply_reader_->guid();
   request_writer_ = node_->publisher()->create_datawriter(topics->request, ServiceWriterQos(), &writer_listener_,
                                                            dds::StatusMask::publication_matched());
   if (request_writer_ == nullptr) return Internal("could not create the request writer of '" + ops_.service_name + "'");
   request_writer_guid_ = request_writer_->guid();
+  client_id_ = ToString(request_writer_guid_);
   worker_ = std::thread([this] { WorkerLoop(); });
   announce_reader_ = node_->subscriber()->create_datareader(topics->announcement, AnnouncementReaderQos(),
                                                              &announce_listener_, dds::StatusMask::data_available());
@@ -191,7 +188,7 @@ void ClientCoreImpl::OnMatched(std::set<std::string>& set, const eprosima::fastr
 
 void ClientCoreImpl::OnAnnouncements(dds::DataReader* reader) noexcept {
   try {
-    msg::dds_::ServerAnnouncement_ a;
+    ServerStatus a;
     dds::SampleInfo info;
     for (int i = 0; i < 1024 && reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK; ++i) {
       if (!info.valid_data || a.service_name() != ops_.service_name) continue;
@@ -204,6 +201,9 @@ void ClientCoreImpl::OnAnnouncements(dds::DataReader* reader) noexcept {
         s.request_reader = a.request_reader();
         s.reply_writer = a.reply_writer();
         s.period = milliseconds(a.announce_period_ms());
+        s.queue_length = a.queue_length();
+        s.workers_busy = a.workers_busy();
+        s.workers = a.workers();
         s.last_seen = Clock::now();
       }
       kicked_ = true;
@@ -223,11 +223,11 @@ void ClientCoreImpl::OnReplies(dds::DataReader* reader) noexcept {
       std::shared_ptr<PendingCall> call;
       {
         std::lock_guard<std::mutex> lock(mu_);
-        if (ops_.reply_header(buffer.get()).client_id() != client_id_) {
+        const SampleIdentity& id = info.related_sample_identity;
+        if (id.writer_guid() != request_writer_guid_) {  // a reply to another client
           ++stats_.replies_foreign;
           continue;
         }
-        const SampleIdentity& id = info.related_sample_identity;
         auto it = pending_.find(id);
         if (it != pending_.end()) {
           call = std::move(it->second);
@@ -325,12 +325,9 @@ void ClientCoreImpl::Send(const std::shared_ptr<PendingCall>& call, const std::s
                           const std::string& instance) {
   call->server = name;
   call->instance = instance;
-  RequestHeader& header = ops_.request_header(call->request.get());
-  header.client_id(client_id_);
-  header.reply_reader(reply_reader_guid_);
-  header.target_server(name);
-  header.target_instance(instance);
+  ops_.request_target(call->request.get()) = instance;
   eprosima::fastrtps::rtps::WriteParams params;
+  params.related_sample_identity().writer_guid(reply_reader_guid_);  // where the reply goes
   if (!request_writer_->write(call->request.get(), params)) {
     return Complete(call, Internal("writing the request to server '" + name + "' failed"), nullptr);
   }
@@ -422,7 +419,10 @@ std::vector<ServerInfo> ClientCoreImpl::servers() const {
   std::lock_guard<std::mutex> lock(mu_);
   std::vector<ServerInfo> out;
   const auto now = Clock::now();
-  for (const auto& entry : servers_) out.push_back({entry.second.name, entry.first, IsReady(entry.second, now)});
+  for (const auto& entry : servers_) {
+    const KnownServer& s = entry.second;
+    out.push_back({s.name, entry.first, IsReady(s, now), s.queue_length, s.workers_busy, s.workers});
+  }
   return out;
 }
 
@@ -459,7 +459,6 @@ void ClientCoreImpl::Shutdown() {
     request_writer_->set_listener(nullptr);
     node_->publisher()->delete_datawriter(request_writer_);
   }
-  node_->DeleteFilteredTopic(reply_filter_);
   std::vector<std::shared_ptr<PendingCall>> left;
   {
     std::lock_guard<std::mutex> lock(mu_);

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "vertebra/idl/ServiceCommonPubSubTypes.h"
+#include "vertebra_msgs/msg/ServerStatusPubSubTypes.h"
 #include "vertebra/service/node.h"
 #include "vertebra/service/service_types.h"
 
@@ -38,32 +38,22 @@ inline Result<ServiceTopics> GetServiceTopics(Node& node, const ServiceTypeOps& 
   if (!reply.ok()) return reply.status();
   auto announcement = node.GetOrCreateTopic(
       kAnnouncementTopic,
-      eprosima::fastdds::dds::TypeSupport(new msg::dds_::ServerAnnouncement_PubSubType()));
+      eprosima::fastdds::dds::TypeSupport(new vertebra_msgs::msg::ServerStatusPubSubType()));
   if (!announcement.ok()) return announcement.status();
   t.request = *request, t.reply = *reply, t.announcement = *announcement;
   return t;
-}
-
-// A content-filtered view of `topic` when `enabled` and Fast DDS accepts the
-// filter, else nullptr (the caller then reads `topic` and filters by header).
-inline eprosima::fastdds::dds::ContentFilteredTopic* OptionalFilter(
-    Node& node, bool enabled, const std::string& base_name, eprosima::fastdds::dds::Topic* topic,
-    const std::string& expression, const std::vector<std::string>& parameters) {
-  if (!enabled) return nullptr;
-  auto filtered = node.CreateFilteredTopic(base_name, topic, expression, parameters);
-  return filtered.ok() ? *filtered : nullptr;
 }
 
 inline std::string HandleToGuidString(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) {
   return ToString(eprosima::fastrtps::rtps::iHandle2GUID(handle));
 }
 
-// Single quotes delimit a string parameter of a DDS-SQL filter expression.
-inline std::string SqlString(const std::string& s) { return "'" + s + "'"; }
-
-// Request and reply endpoints: reliable, volatile, keep-all (with Fast DDS's
-// default resource limits), like ROS 2 services but without KEEP_LAST's
-// silent overwrite when a burst of requests arrives.
+// Request and reply endpoints: reliable, volatile (ROS 2's default service
+// profile, so they match rmw_fastrtps endpoints: history is not part of
+// request/offered matching), but keep-all (with Fast DDS's default resource
+// limits) instead of ROS 2's keep-last 10: a client with more than 10
+// requests in flight, or a burst of requests to a busy server, must not lose
+// one silently (idl/README.md, "QoS").
 inline eprosima::fastdds::dds::DataWriterQos ServiceWriterQos() {
   eprosima::fastdds::dds::DataWriterQos qos = eprosima::fastdds::dds::DATAWRITER_QOS_DEFAULT;
   qos.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
@@ -72,16 +62,7 @@ inline eprosima::fastdds::dds::DataWriterQos ServiceWriterQos() {
   qos.history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
   return qos;
 }
-// The reply writer filters on the reader side only. With writer-side content
-// filtering, Fast DDS 2.9 adds the content-filter-info inline QoS to every
-// DATA_FRAG without shrinking the fragments, so a reply larger than one UDP
-// datagram ("Cannot add RTPS submesage to the CDRMessage. Buffer too small")
-// is never delivered over UDP. (Over SHM such replies fit one message.)
-inline eprosima::fastdds::dds::DataWriterQos ServiceReplyWriterQos() {
-  eprosima::fastdds::dds::DataWriterQos qos = ServiceWriterQos();
-  qos.writer_resource_limits().reader_filters_allocation = eprosima::fastrtps::ResourceLimitedContainerConfig(0u, 0u, 0u);
-  return qos;
-}
+inline eprosima::fastdds::dds::DataWriterQos ServiceReplyWriterQos() { return ServiceWriterQos(); }
 inline eprosima::fastdds::dds::DataReaderQos ServiceReaderQos() {
   eprosima::fastdds::dds::DataReaderQos qos = eprosima::fastdds::dds::DATAREADER_QOS_DEFAULT;
   qos.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;

@@ -19,7 +19,7 @@ bool Sane(double v) { return std::isfinite(v) && std::abs(v) <= 1e3; }
 
 Status SolveIkRequest(const RobotModel& model, const RobotIk& ik, const IkService::Request& r,
                       IkService::Response* out, std::string* field) {
-  auto vec = [](const msg::dds_::Vec3_& v) { return Vec3(v.x(), v.y(), v.z()); };
+  auto vec = [](const vertebra_msgs::msg::Vec3& v) { return Vec3(v.x(), v.y(), v.z()); };
   const Vec3 r_IB = vec(r.base_position()), theta = vec(r.base_euler());
   for (int i = 0; i < 3; ++i) {
     if (!Sane(r_IB[i])) return Bad(field, "base_position", "must be finite with |x| <= 1000 m");
@@ -63,7 +63,7 @@ Status SolveIkRequest(const RobotModel& model, const RobotIk& ik, const IkServic
   bool all = true;
   out->feet().clear();
   for (int f = 0; f < kNumFeet; ++f) {
-    msg::dds_::IkFootResult_ fr;
+    vertebra_msgs::msg::IkFootResult fr;
     fr.unreachable(results[f].unreachable);
     fr.limit_clamped(results[f].limit_clamped);
     fr.distance(results[f].distance);

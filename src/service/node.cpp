@@ -11,10 +11,6 @@
 #include <sstream>
 
 namespace vertebra::service {
-namespace detail {
-void RegisterAllTypeObjects();  // type_objects.cpp
-}  // namespace detail
-
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
@@ -156,7 +152,6 @@ Result<std::shared_ptr<Node>> Node::Create(const NodeOptions& options) {
   auto security = SecurityProperties(options);
   if (!security.ok()) return security.status();
   for (const auto& [key, value] : *security) qos.properties().properties().emplace_back(key, value);
-  detail::RegisterAllTypeObjects();
   std::shared_ptr<Node> node(new Node());
   node->domain_id_ = options.domain_id;
   node->participant_ = factory->create_participant(options.domain_id, qos);

@@ -204,11 +204,7 @@ Status PlanServer::Impl::Start() {
   }
   for (const auto& m : models_) robot_list_ += (robot_list_.empty() ? "" : ", ") + m.first;
 
-  {
-    PlanProgress probe;  // registers the TypeObject (content filters of clients)
-    (void)probe;
-  }
-  auto topic = node_->GetOrCreateTopic(kPlanProgressTopic, dds::TypeSupport(new msg::dds_::PlanProgress_PubSubType()));
+  auto topic = node_->GetOrCreateTopic(kPlanProgressTopic, dds::TypeSupport(new vertebra_msgs::msg::PlanProgressPubSubType()));
   if (!topic.ok()) return topic.status();
   dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
   qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
@@ -231,13 +227,18 @@ Status PlanServer::Impl::Start() {
   ServerOptions options;
   options.server_name = config_.name;
   options.announce_period = std::chrono::milliseconds(config_.announce_ms);
+  options.load = [this, workers](uint32_t* queue, uint32_t* busy, uint32_t* count) {
+    std::lock_guard<std::mutex> lock(mu_);
+    *queue = static_cast<uint32_t>(queue_.size());
+    *busy = static_cast<uint32_t>(active_.size() - std::min(active_.size(), queue_.size()));
+    *count = static_cast<uint32_t>(workers);
+  };
   auto cancel = ServiceServer<CancelService>::Create(
       node_, options, [this](const CancelService::Request& rq, CancelService::Response& rs) { return OnCancel(rq, rs); });
   if (!cancel.ok()) return cancel.status();
   cancel_server_ = std::move(cancel).value();
   ServerOptions ik_options = options;
   ik_options.dispatch_on_dds_thread = true;  // an IK query takes microseconds
-  ik_options.content_filter = false;         // small requests: dropped by header (HandleOne)
   auto ik = ServiceServer<IkService>::Create(
       node_, ik_options, [this](const IkService::Request& rq, IkService::Response& rs) { return OnIk(rq, rs); });
   if (!ik.ok()) return ik.status();
@@ -296,7 +297,7 @@ void PlanServer::Impl::ReplyNow(const Responder<PlanService>& responder, const s
 
 void PlanServer::Impl::OnPlan(const PlanService::Request& request, Responder<PlanService> responder) {
   const auto received = Clock::now();
-  const std::string& client_id = request.header().client_id();
+  const std::string& client_id = responder.client_id();
   std::string request_id = request.request_id();
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -377,7 +378,6 @@ Status PlanServer::Impl::OnCancel(const CancelService::Request& request, CancelS
     std::lock_guard<std::mutex> lock(mu_);
     for (auto& [key, job] : active_) {
       if (job->request_id != request.request_id()) continue;
-      if (!request.plan_client_id().empty() && job->client_id != request.plan_client_id()) continue;
       int expected = 0;
       job->reason.compare_exchange_strong(expected, static_cast<int>(CancelReason::kUser));
       job->cancel = true;
@@ -400,7 +400,7 @@ Status PlanServer::Impl::OnCancel(const CancelService::Request& request, CancelS
   }
   response.found(state != 0);
   response.state(state);
-  LogLine("request " + request.header().client_id() + " cancel:" + request.request_id() + " kind=cancel status=0 (" +
+  LogLine("request - cancel:" + request.request_id() + " kind=cancel status=0 (" +
           (state == 0 ? "not found" : state == kPlanRunning ? "running, cancelling" : "queued, cancelled") +
           ") time=" + Fixed(Seconds(Clock::now() - received)) + "s");
   return Status::Ok();
@@ -414,7 +414,7 @@ Status PlanServer::Impl::OnIk(const IkService::Request& request, IkService::Resp
   const auto received = Clock::now();
   const uint64_t seq = ++ik_sequence_;
   auto log = [&](const Status& s) {
-    LogLine("request " + request.header().client_id().substr(0, kMaxIdLength) + " ik#" + std::to_string(seq) +
+    LogLine("request - ik#" + std::to_string(seq) +
             " kind=ik status=" + std::to_string(response.code()) + (s.ok() ? "" : " (" + s.message().substr(0, 200) + ")") +
             " time=" + Fixed(Seconds(Clock::now() - received), 6) + "s");
   };
@@ -479,7 +479,7 @@ Status PlanServer::Impl::OnJointTrajectory(const JointTrajectoryService::Request
     ++stats_.bad_requests;
   }
   const size_t samples = response.t().size(), joints = response.joint_names().size();
-  LogLine("request " + request.header().client_id() + " kind=joint_trajectory status=" +
+  LogLine("request - kind=joint_trajectory status=" +
           std::to_string(response.code()) + " (" + JointTrajectoryCodeName(response.code()) + ") time=" +
           Fixed(response.convert_time_s()) + "s robot=" + (robot.empty() ? "-" : robot) +
           " samples=" + std::to_string(samples) + " joints=" + std::to_string(joints) +

@@ -11,16 +11,16 @@
 namespace vertebra::service {
 namespace {
 
-using msg::dds_::Vec3_;
+using Vec3Msg = vertebra_msgs::msg::Vec3;
 
-Vec3_ ToIdl(const Vec3& v) {
-  Vec3_ out;
+Vec3Msg ToIdl(const Vec3& v) {
+  Vec3Msg out;
   out.x(v.x());
   out.y(v.y());
   out.z(v.z());
   return out;
 }
-Vec3 FromIdl(const Vec3_& v) { return Vec3(v.x(), v.y(), v.z()); }
+Vec3 FromIdl(const Vec3Msg& v) { return Vec3(v.x(), v.y(), v.z()); }
 
 std::string Num(double v) {
   std::ostringstream os;
@@ -49,7 +49,7 @@ class Checker {
   void Finite(const std::string& field, double v) {
     if (!std::isfinite(v)) Fail(field, "must be a finite number, got " + Num(v));
   }
-  void Finite(const std::string& field, const Vec3_& v) {
+  void Finite(const std::string& field, const Vec3Msg& v) {
     Finite(field + ".x", v.x());
     Finite(field + ".y", v.y());
     Finite(field + ".z", v.z());
@@ -139,10 +139,10 @@ Result<PlanService::Request> MakePlanRequest(const ProblemConfig& c, double dead
   r.gait(c.gait);
   r.duration(c.duration);
 
-  msg::dds_::Terrain_& t = r.terrain();
+  vertebra_msgs::msg::Terrain& t = r.terrain();
   t.name(c.terrain);
   for (const auto& [key, value] : c.terrain_params.values) {
-    msg::dds_::TerrainParam_ p;
+    vertebra_msgs::msg::TerrainParam p;
     p.key(key);
     p.value(value);
     t.params().push_back(p);
@@ -160,7 +160,7 @@ Result<PlanService::Request> MakePlanRequest(const ProblemConfig& c, double dead
     for (int j = 0; j < g->rows; ++j)
       for (int i = 0; i < g->cols; ++i) g->heights.push_back((*map)->sample(i, j));
     if ((*map)->friction_coefficient() && !c.terrain_params.values.count("friction_coefficient")) {
-      msg::dds_::TerrainParam_ p;
+      vertebra_msgs::msg::TerrainParam p;
       p.key("friction_coefficient");
       p.value(*(*map)->friction_coefficient());
       t.params().push_back(p);
@@ -169,7 +169,7 @@ Result<PlanService::Request> MakePlanRequest(const ProblemConfig& c, double dead
   }
   if (grid) {
     t.has_height_map(true);
-    msg::dds_::HeightMap_& h = t.height_map();
+    vertebra_msgs::msg::HeightMap& h = t.height_map();
     h.origin_x(grid->origin_x);
     h.origin_y(grid->origin_y);
     h.resolution(grid->resolution);
@@ -178,7 +178,7 @@ Result<PlanService::Request> MakePlanRequest(const ProblemConfig& c, double dead
     h.heights(grid->heights);
   }
 
-  msg::dds_::PlanOptions_& o = r.options();
+  vertebra_msgs::msg::PlanOptions& o = r.options();
   o.base_node_dt(c.base_node_dt);
   o.dynamics_dt(c.dynamics_dt);
   o.dynamics_both_sides(c.dynamics_both_sides);
@@ -206,7 +206,7 @@ Result<PlanService::Request> MakePlanRequest(const ProblemConfig& c, double dead
   if (c.friction_coefficient) o.friction_coefficient(*c.friction_coefficient);
 
   for (const ReferencePoint& p : c.reference) {
-    msg::dds_::ReferencePoint_ q;
+    vertebra_msgs::msg::ReferencePoint q;
     q.t(p.t);
     q.position(ToIdl(p.position));
     q.has_euler(p.euler.has_value());
@@ -254,7 +254,7 @@ Result<ProblemConfig> PlanRequestToConfig(const PlanService::Request& r, std::st
   if (!k.ok()) return fail();
 
   // Terrain.
-  const msg::dds_::Terrain_& t = r.terrain();
+  const vertebra_msgs::msg::Terrain& t = r.terrain();
   k.Id("terrain.name", t.name(), false);
   if (!k.ok()) return fail();
   {
@@ -279,7 +279,7 @@ Result<ProblemConfig> PlanRequestToConfig(const PlanService::Request& r, std::st
   }
   if (!k.ok()) return fail();
   if (t.has_height_map()) {
-    const msg::dds_::HeightMap_& h = t.height_map();
+    const vertebra_msgs::msg::HeightMap& h = t.height_map();
     if (t.name() != "height_map") k.Fail("terrain.has_height_map", "only terrain 'height_map' takes a height map");
     k.Finite("terrain.height_map.origin_x", h.origin_x());
     k.Finite("terrain.height_map.origin_y", h.origin_y());
@@ -325,7 +325,7 @@ Result<ProblemConfig> PlanRequestToConfig(const PlanService::Request& r, std::st
   c.terrain = t.name();
 
   // Options.
-  const msg::dds_::PlanOptions_& o = r.options();
+  const vertebra_msgs::msg::PlanOptions& o = r.options();
   const std::pair<const char*, double> doubles[] = {
       {"options.base_node_dt", o.base_node_dt()},   {"options.dynamics_dt", o.dynamics_dt()},
       {"options.rom_dt", o.rom_dt()},               {"options.contact_dt", o.contact_dt()},

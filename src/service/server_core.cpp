@@ -4,7 +4,30 @@
 //  - the dispatch thread takes requests and runs the handler; a synchronous
 //    handler's reply is written there, an asynchronous handler's reply
 //    (PendingReply) from whichever thread completes it;
-//  - the announcement thread publishes a ServerAnnouncement_ every period.
+//  - the announcement thread publishes a ServerStatus every period and at
+//    once when the set of matched request writers changes.
+//
+// Wire protocol (rmw_fastrtps's): a request's reply goes to the reader whose
+// GUID the client put into the request's related_sample_identity write
+// parameter (SampleInfo::related_sample_identity.writer_guid() here), and is
+// written with related_sample_identity = the request's sample identity.
+//
+// Which server answers (the request's `target` field):
+//  - a server name or instance id: the server(s) of that name / that instance;
+//  - empty ("any"): exactly one server, chosen by an election every server
+//    evaluates on the same data, without talking to the others:
+//      candidates = the live servers of this service (own state, and peers'
+//        ServerStatus announcements within their lease) that list the
+//        request's writer W in request_writers with a match time no later than
+//        the request's source timestamp + kElectionMatchSlack;
+//      winner = candidates sorted by instance id, index
+//        FNV-1a-64(W's GUID bytes, sequence number) mod |candidates|
+//      (an empty candidate set: every server that got the request answers).
+//    Servers announce a new match at once; a request from a writer this server
+//    matched less than election_settle ago waits until then, so that the other
+//    servers' announcements of W have arrived. Requests are thus spread over
+//    servers pseudo-randomly, per request. Not covered: a server that died
+//    within its lease (requests elected to it are lost until the lease ends).
 #include "vertebra/service/detail/server_core.h"
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -18,13 +41,14 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <algorithm>
 #include <deque>
+#include <map>
 #include <set>
 #include <shared_mutex>
 #include <thread>
 
 #include "dds_util.h"
-#include "vertebra/idl/ServiceCommonPubSubTypes.h"
 
 namespace vertebra::service::detail {
 
@@ -40,6 +64,8 @@ struct ReplyChannel {
 class ReplyState {
  public:
   // match_wait: how long a reply waits for the client's reply reader to match.
+  // client_id: the request writer's GUID; reply_reader: the client's reply
+  // reader GUID (empty: unknown, the reply is written without waiting).
   ReplyState(std::shared_ptr<ReplyChannel> channel, std::string client_id, std::string reply_reader,
              eprosima::fastrtps::rtps::SampleIdentity id, std::chrono::milliseconds match_wait)
       : channel_(std::move(channel)), client_id_(std::move(client_id)), reply_reader_(std::move(reply_reader)),
@@ -74,6 +100,30 @@ namespace {
 namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 using Clock = std::chrono::steady_clock;
+using eprosima::fastrtps::rtps::GUID_t;
+
+// Seconds since the Unix epoch on the system clock (comparable across the
+// processes of one host, and with DDS source timestamps).
+double WallNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+// A server that matched the request's writer up to this long after the
+// request was written still counts as a candidate (reader- and writer-side
+// matching are not simultaneous) [s].
+constexpr double kElectionMatchSlack = 0.05;
+
+uint64_t ElectionHash(const eprosima::fastrtps::rtps::SampleIdentity& id) {
+  uint64_t h = 1469598103934665603ull;  // FNV-1a 64
+  auto mix = [&h](uint8_t b) {
+    h ^= b;
+    h *= 1099511628211ull;
+  };
+  for (auto b : id.writer_guid().guidPrefix.value) mix(b);
+  for (auto b : id.writer_guid().entityId.value) mix(b);
+  const uint64_t seq = id.sequence_number().to64long();
+  for (int i = 0; i < 8; ++i) mix(static_cast<uint8_t>(seq >> (8 * i)));
+  return h;
+}
 
 }  // namespace
 
@@ -107,7 +157,21 @@ class ServerCoreImpl final : public ServerCore {
   struct RequestListener final : dds::DataReaderListener {
     explicit RequestListener(ServerCoreImpl* s) : self(s) {}
     void on_data_available(dds::DataReader*) override { self->NotifyData(); }
+    void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
+      self->OnRequestWriterMatched(status);
+    }
     ServerCoreImpl* self;
+  };
+  struct PeerListener final : dds::DataReaderListener {
+    explicit PeerListener(ServerCoreImpl* s) : self(s) {}
+    void on_data_available(dds::DataReader* reader) override { self->OnPeerStatus(reader); }
+    ServerCoreImpl* self;
+  };
+  // Another server of this service, as its announcements describe it.
+  struct Peer {
+    std::map<std::string, double> request_writers;  // GUID -> matched since [s, epoch]
+    std::chrono::milliseconds period{0};
+    Clock::time_point last_seen;
   };
   struct ReplyListener final : dds::DataWriterListener {
     explicit ReplyListener(ServerCoreImpl* s) : self(s) {}
@@ -154,6 +218,25 @@ class ServerCoreImpl final : public ServerCore {
     }
   }
 
+  void OnRequestWriterMatched(const dds::SubscriptionMatchedStatus& status) noexcept {
+    try {
+      const std::string guid = HandleToGuidString(status.last_publication_handle);
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        if (status.current_count_change > 0) request_writers_[guid] = WallNow();
+        if (status.current_count_change < 0) request_writers_.erase(guid);
+        announce_now_ = true;
+      }
+      cv_.notify_all();
+    } catch (...) {
+    }
+  }
+  void OnPeerStatus(dds::DataReader* reader) noexcept;
+  // How to treat a request: answer it, leave it to another server, or decide
+  // at `decide_at` (an untargeted request from a client matched too recently).
+  enum class Route { kAnswer, kIgnore, kWait };
+  Route RouteRequest(const void* request, const dds::SampleInfo& info, Clock::time_point* decide_at);
+
   static constexpr int kMaxBatch = 256;
   void DispatchLoop();
   // Takes and handles up to max requests (one thread at a time: take_mu_);
@@ -161,13 +244,13 @@ class ServerCoreImpl final : public ServerCore {
   int TakeRequests(int max);
   int TakeRequestsLocked(int max);
   // Handles one request sample (request_ or a deferred copy); match_wait as in ReplyState.
-  void HandleOne(const void* request, const eprosima::fastrtps::rtps::SampleIdentity& id,
-                 std::chrono::milliseconds match_wait);
+  // Needs `info`'s sample_identity, related_sample_identity and source_timestamp.
+  void HandleOne(const void* request, const dds::SampleInfo& info, std::chrono::milliseconds match_wait);
   bool WaitForReplyReader(const std::string& reader_guid, std::chrono::milliseconds timeout);
   // dispatch_on_dds_thread: requests left to the dispatch thread (heap copies).
   struct Deferred {
     std::shared_ptr<void> request;
-    eprosima::fastrtps::rtps::SampleIdentity id;
+    dds::SampleInfo info;
   };
   void HandleDeferred();
   void AnnounceLoop();
@@ -184,8 +267,9 @@ class ServerCoreImpl final : public ServerCore {
 
   RequestListener request_listener_;
   ReplyListener reply_listener_;
-  dds::ContentFilteredTopic* request_filter_ = nullptr;
+  PeerListener peer_listener_{this};
   dds::DataReader* request_reader_ = nullptr;
+  dds::DataReader* peer_reader_ = nullptr;
   dds::DataWriter* reply_writer_ = nullptr;
   dds::DataWriter* announce_writer_ = nullptr;
   std::string request_reader_guid_, reply_writer_guid_;
@@ -199,6 +283,9 @@ class ServerCoreImpl final : public ServerCore {
   bool stop_ = false;
   bool data_pending_ = false;
   std::set<std::string> matched_readers_;
+  std::map<std::string, double> request_writers_;  // matched request writers: GUID -> since [s, epoch]
+  std::map<std::string, Peer> peers_;              // other servers of this service, by instance
+  bool announce_now_ = false;
   ServerStats stats_;
   uint64_t announce_sequence_ = 0;
   std::thread dispatch_thread_, announce_thread_;
@@ -209,15 +296,6 @@ Status ServerCoreImpl::Start() {
   name_claimed_ = true;
   auto topics = GetServiceTopics(*node_, ops_);
   if (!topics.ok()) return topics.status();
-  // Only requests addressed to this instance reach the reader; with Fast DDS's
-  // writer-side filtering they are not even sent here. Without the filter
-  // (ServerOptions::content_filter, or Fast DDS refused it) HandleOne and
-  // TakeRequests drop the others by header.target_instance.
-  request_filter_ = OptionalFilter(*node_, options_.content_filter,
-                                   RequestTopicName(ops_.service_name) + "/" + options_.server_name, topics->request,
-                                   "header.target_instance = %0", {SqlString(instance_)});
-  dds::TopicDescription* request_description =
-      request_filter_ != nullptr ? static_cast<dds::TopicDescription*>(request_filter_) : topics->request;
   reply_writer_ = node_->publisher()->create_datawriter(topics->reply, ServiceReplyWriterQos(), &reply_listener_,
                                                          dds::StatusMask::publication_matched());
   announce_writer_ = node_->publisher()->create_datawriter(topics->announcement, AnnouncementWriterQos());
@@ -225,12 +303,16 @@ Status ServerCoreImpl::Start() {
   if (reply_writer_ == nullptr || announce_writer_ == nullptr || request_ == nullptr) {
     return Internal("could not create the reply or announcement writer of service '" + ops_.service_name + "'");
   }
-  request_reader_ = node_->subscriber()->create_datareader(request_description, ServiceReaderQos(),
-                                                            &request_listener_, dds::StatusMask::data_available());
+  request_reader_ = node_->subscriber()->create_datareader(
+      topics->request, ServiceReaderQos(), &request_listener_,
+      dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
   if (request_reader_ == nullptr) {
     return Internal("could not create the request reader of service '" + ops_.service_name + "'");
   }
   request_reader_guid_ = ToString(request_reader_->guid());
+  peer_reader_ = node_->subscriber()->create_datareader(topics->announcement, AnnouncementReaderQos(), &peer_listener_,
+                                                        dds::StatusMask::data_available());
+  if (peer_reader_ == nullptr) return Internal("could not create the announcement reader of '" + ops_.service_name + "'");
   reply_writer_guid_ = ToString(reply_writer_->guid());
   {
     std::unique_lock<std::shared_mutex> lock(channel_->mu);
@@ -270,11 +352,12 @@ void ServerCoreImpl::HandleDeferred() {
       if (deferred_.empty() || stop_) return;
       d = deferred_.front();
     }
-    const std::string reader = ops_.request_header(d.request.get()).reply_reader();
-    const bool matched = WaitForReplyReader(reader, options_.reply_match_timeout);  // outside take_mu_
+    const GUID_t reader = d.info.related_sample_identity.writer_guid();
+    const bool matched = reader == GUID_t::unknown() ||
+                         WaitForReplyReader(ToString(reader), options_.reply_match_timeout);  // outside take_mu_
     {
       std::lock_guard<std::mutex> take(take_mu_);  // handlers run one at a time
-      if (matched) HandleOne(d.request.get(), d.id, std::chrono::milliseconds(0));
+      if (matched) HandleOne(d.request.get(), d.info, std::chrono::milliseconds(0));
       std::lock_guard<std::mutex> lock(mu_);
       if (!matched) ++stats_.replies_unsent;  // the client never matched: it is gone
       deferred_.pop_front();
@@ -294,31 +377,32 @@ int ServerCoreImpl::TakeRequestsLocked(int max) {
     ++taken;
     if (!info.valid_data) continue;
     if (!options_.dispatch_on_dds_thread) {
-      HandleOne(request_, info.sample_identity, options_.reply_match_timeout);
+      HandleOne(request_, info, options_.reply_match_timeout);
       continue;
     }
-    // On a DDS thread: never wait for a match here (the match may need this very thread).
+    // On a DDS thread: never wait here (for a match or an election: the
+    // match may need this very thread).
+    Clock::time_point decide_at;
+    const Route route = RouteRequest(request_, info, &decide_at);
+    if (route == Route::kIgnore) continue;
     bool defer;
     {
       std::lock_guard<std::mutex> lock(mu_);
-      if (ops_.request_header(request_).target_instance() != instance_) {  // another server's
-        ++stats_.requests_ignored;
-        continue;
-      }
-      defer = !deferred_.empty() ||
-              matched_readers_.count(ops_.request_header(request_).reply_reader()) == 0;
+      const GUID_t reader = info.related_sample_identity.writer_guid();
+      defer = route == Route::kWait || !deferred_.empty() ||
+              (reader != GUID_t::unknown() && matched_readers_.count(ToString(reader)) == 0);
       if (defer) {
         deferred_.push_back({std::shared_ptr<void>(ops_.copy_request(request_),
                                                    [type = ops_.request_type](void* p) mutable {
                                                      type.delete_data(p);
                                                    }),
-                             info.sample_identity});
+                             info});
       }
     }
     if (defer) {
       cv_.notify_all();
     } else {
-      HandleOne(request_, info.sample_identity, std::chrono::milliseconds(0));
+      HandleOne(request_, info, std::chrono::milliseconds(0));
     }
   }
   if (taken == max && options_.dispatch_on_dds_thread) {  // leave the rest to the dispatch thread
@@ -331,16 +415,88 @@ int ServerCoreImpl::TakeRequestsLocked(int max) {
   return taken;
 }
 
-void ServerCoreImpl::HandleOne(const void* request, const eprosima::fastrtps::rtps::SampleIdentity& id,
-                               std::chrono::milliseconds match_wait) {
-  const RequestHeader& request_header = ops_.request_header(const_cast<void*>(request));
-  if (request_header.target_instance() != instance_) {
+ServerCoreImpl::Route ServerCoreImpl::RouteRequest(const void* request, const dds::SampleInfo& info,
+                                                   Clock::time_point* decide_at) {
+  const std::string& target = ops_.request_target(const_cast<void*>(request));
+  if (!target.empty()) {
+    if (target == options_.server_name || target == instance_) return Route::kAnswer;
     std::lock_guard<std::mutex> lock(mu_);
     ++stats_.requests_ignored;
-    return;
+    return Route::kIgnore;
   }
-  PendingReply reply(std::make_shared<ReplyState>(channel_, request_header.client_id(),
-                                                  request_header.reply_reader(), id, match_wait));
+  const std::string writer = ToString(info.sample_identity.writer_guid());
+  const double written = static_cast<double>(info.source_timestamp.to_ns()) * 1e-9;
+  const double now = WallNow();
+  const double settle = std::chrono::duration<double>(options_.election_settle).count();
+  std::vector<std::string> candidates;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto own = request_writers_.find(writer);
+    const double since = own != request_writers_.end() ? own->second : now;
+    if (now < since + settle) {
+      *decide_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(since + settle - now));
+      return Route::kWait;
+    }
+    if (since <= written + kElectionMatchSlack) candidates.push_back(instance_);
+    const auto steady_now = Clock::now();
+    for (const auto& [instance, peer] : peers_) {
+      const auto lease = std::max(std::chrono::milliseconds(1000), 5 * peer.period);
+      if (steady_now - peer.last_seen > lease) continue;
+      auto it = peer.request_writers.find(writer);
+      if (it != peer.request_writers.end() && it->second <= written + kElectionMatchSlack) {
+        candidates.push_back(instance);
+      }
+    }
+  }
+  if (candidates.empty()) return Route::kAnswer;
+  std::sort(candidates.begin(), candidates.end());
+  if (candidates[ElectionHash(info.sample_identity) % candidates.size()] == instance_) return Route::kAnswer;
+  std::lock_guard<std::mutex> lock(mu_);
+  ++stats_.requests_ignored;
+  return Route::kIgnore;
+}
+
+void ServerCoreImpl::OnPeerStatus(dds::DataReader* reader) noexcept {
+  try {
+    ServerStatus a;
+    dds::SampleInfo info;
+    bool changed = false;
+    for (int i = 0; i < 1024 && reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK; ++i) {
+      if (!info.valid_data || a.service_name() != ops_.service_name || a.server_instance() == instance_) continue;
+      std::lock_guard<std::mutex> lock(mu_);
+      changed = true;
+      if (a.announce_period_ms() == 0) {
+        peers_.erase(a.server_instance());
+        continue;
+      }
+      Peer& peer = peers_[a.server_instance()];
+      peer.period = std::chrono::milliseconds(a.announce_period_ms());
+      peer.last_seen = Clock::now();
+      peer.request_writers.clear();
+      const size_t n = std::min(a.request_writers().size(), a.request_writers_since().size());
+      for (size_t k = 0; k < n; ++k) peer.request_writers[a.request_writers()[k]] = a.request_writers_since()[k];
+    }
+    if (changed) cv_.notify_all();
+  } catch (...) {
+  }
+}
+
+void ServerCoreImpl::HandleOne(const void* request, const dds::SampleInfo& info, std::chrono::milliseconds match_wait) {
+  Clock::time_point decide_at;
+  Route route = RouteRequest(request, info, &decide_at);
+  while (route == Route::kWait) {  // only on the dispatch thread (DDS threads defer kWait)
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      if (cv_.wait_until(lock, decide_at, [this] { return stop_; })) return;
+    }
+    route = RouteRequest(request, info, &decide_at);
+  }
+  if (route == Route::kIgnore) return;
+  const GUID_t reader = info.related_sample_identity.writer_guid();
+  PendingReply reply(std::make_shared<ReplyState>(channel_, ToString(info.sample_identity.writer_guid()),
+                                                  reader == GUID_t::unknown() ? std::string() : ToString(reader),
+                                                  info.sample_identity, match_wait));
   Status thrown;
   try {
     handler_(request, reply);
@@ -359,14 +515,13 @@ void ServerCoreImpl::HandleOne(const void* request, const eprosima::fastrtps::rt
 bool ServerCoreImpl::WriteReply(const std::string& client_id, const std::string& reply_reader,
                                 const eprosima::fastrtps::rtps::SampleIdentity& id, const Status& status,
                                 void* response, std::chrono::milliseconds match_wait) {
-  ReplyHeader& reply_header = ops_.reply_header(response);
-  reply_header.client_id(client_id);
+  ReplyInfo& reply_header = ops_.reply_info(response);
   reply_header.server_name(options_.server_name);
   reply_header.server_instance(instance_);
   reply_header.status(static_cast<int32_t>(status.code()));
   reply_header.error(status.message());
   bool sent = false;
-  if (WaitForReplyReader(reply_reader, match_wait)) {
+  if (reply_reader.empty() || WaitForReplyReader(reply_reader, match_wait)) {
     eprosima::fastrtps::rtps::WriteParams params;
     params.related_sample_identity(id);
     sent = reply_writer_->write(response, params);
@@ -398,12 +553,13 @@ void ServerCoreImpl::AnnounceLoop() {
     lock.unlock();
     Announce(static_cast<uint32_t>(period.count()));
     lock.lock();
-    cv_.wait_for(lock, period, [this] { return stop_; });
+    cv_.wait_for(lock, period, [this] { return stop_ || announce_now_; });
+    announce_now_ = false;
   }
 }
 
 void ServerCoreImpl::Announce(uint32_t period_ms) {
-  msg::dds_::ServerAnnouncement_ a;
+  ServerStatus a;
   a.service_name(ops_.service_name);
   a.server_name(options_.server_name);
   a.server_instance(instance_);
@@ -412,6 +568,20 @@ void ServerCoreImpl::Announce(uint32_t period_ms) {
   a.announce_period_ms(period_ms);
   a.announcement_count(announce_sequence_++);
   a.process_id(static_cast<int32_t>(::getpid()));
+  if (options_.load) {
+    uint32_t queue = 0, busy = 0, workers = 0;
+    options_.load(&queue, &busy, &workers);
+    a.queue_length(queue);
+    a.workers_busy(busy);
+    a.workers(workers);
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (const auto& [guid, since] : request_writers_) {
+      a.request_writers().push_back(guid);
+      a.request_writers_since().push_back(since);
+    }
+  }
   announce_writer_->write(&a);
 }
 
@@ -447,7 +617,10 @@ void ServerCoreImpl::Shutdown() {
     node_->publisher()->delete_datawriter(reply_writer_);
   }
   if (announce_writer_ != nullptr) node_->publisher()->delete_datawriter(announce_writer_);
-  node_->DeleteFilteredTopic(request_filter_);
+  if (peer_reader_ != nullptr) {
+    peer_reader_->set_listener(nullptr);
+    node_->subscriber()->delete_datareader(peer_reader_);
+  }
   if (request_ != nullptr) ops_.request_type.delete_data(request_);
   if (name_claimed_) node_->ReleaseServerName(ops_.service_name, options_.server_name);
 }

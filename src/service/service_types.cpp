@@ -19,7 +19,7 @@ Status ValidateServerName(const std::string& name) {
   return Status::Ok();
 }
 
-Status ReplyStatus(const ReplyHeader& header) {
+Status ReplyStatus(const ReplyInfo& header) {
   if (header.status() == 0) return Status::Ok();
   const int max_code = static_cast<int>(StatusCode::kDeadlineExceeded);
   const StatusCode code = (header.status() > 0 && header.status() <= max_code)

@@ -46,7 +46,7 @@ Status WriteJointTrajectoryReply(const JointTrajectoryService::Response& reply, 
   auto jt = JointTrajectoryFromResponse(reply);
   if (!jt.ok()) return jt.status();
   // As vertebra-ik: the two client-side paths, then joints.csv, then the summary.
-  jt->summary["source"] = source.empty() ? "vertebra-server:" + reply.header().server_name() : source;
+  jt->summary["source"] = source.empty() ? "vertebra-server:" + reply.info().server_name() : source;
   jt->summary["joints_csv"] = joints_csv_path;
   Status s = WriteJointsCsv(joints_csv_path, *jt);
   if (!s.ok()) return s;
@@ -88,7 +88,6 @@ class VertebraClient::Impl {
       progress_reader_->set_listener(nullptr);
       node_->subscriber()->delete_datareader(progress_reader_);
     }
-    node_->DeleteFilteredTopic(progress_filter_);
     plan_.reset();
     cancel_.reset();
     ik_.reset();
@@ -102,7 +101,6 @@ class VertebraClient::Impl {
   std::unique_ptr<ServiceClient<JointTrajectoryService>> joint_trajectory_;
   ProgressListener listener_;
   dds::DataReader* progress_reader_ = nullptr;
-  dds::ContentFilteredTopic* progress_filter_ = nullptr;
   std::mutex mu_;
   ProgressCallback progress_cb_;
   std::atomic<uint64_t> next_request_{0};
@@ -126,17 +124,10 @@ Result<std::unique_ptr<VertebraClient>> VertebraClient::Create(std::shared_ptr<N
   auto cancel = ServiceClient<CancelService>::Create(node, co);
   if (!cancel.ok()) return cancel.status();
   impl->cancel_ = std::move(cancel).value();
-  ClientOptions ik_co = co;
-  ik_co.content_filter = false;  // small replies: dropped by header.client_id (OnReplies)
-  auto ik = ServiceClient<IkService>::Create(node, ik_co);
+  auto ik = ServiceClient<IkService>::Create(node, co);
   if (!ik.ok()) return ik.status();
   impl->ik_ = std::move(ik).value();
-  ClientOptions jt_co = co;
-  // Replies carry ~10^6 doubles, and Fast DDS 2.9's DDS-SQL filter would turn
-  // each sequence element into a DynamicData (seconds and gigabytes per reply,
-  // minutes to free at exit): dropped by header.client_id instead (OnReplies).
-  jt_co.content_filter = false;
-  auto jt = ServiceClient<JointTrajectoryService>::Create(node, jt_co);
+  auto jt = ServiceClient<JointTrajectoryService>::Create(node, co);
   if (!jt.ok()) return jt.status();
   impl->joint_trajectory_ = std::move(jt).value();
   return std::unique_ptr<VertebraClient>(new VertebraClient(std::move(impl)));
@@ -151,7 +142,12 @@ ClientStats VertebraClient::ik_stats() const { return impl_->ik_->stats(); }
 const std::string& VertebraClient::plan_client_id() const { return impl_->plan_->client_id(); }
 
 std::string VertebraClient::NewRequestId() {
-  return "r" + std::to_string(impl_->next_request_++) + "@" + impl_->plan_->client_id();
+  // "p<n>-<participant GUID prefix without dots>": unique on the domain, and
+  // what `vertebra-client cancel --id` takes.
+  std::string prefix;
+  for (char c : impl_->node_->guid_prefix())
+    if (c != '.') prefix += c;
+  return "p" + std::to_string(impl_->next_request_++) + "-" + prefix;
 }
 
 std::future<Result<PlanReply>> VertebraClient::Plan(const ProblemConfig& problem, const PlanCallOptions& options) {
@@ -188,12 +184,12 @@ std::future<Result<PlanReply>> VertebraClient::Plan(PlanService::Request request
     out.message = r.message();
     out.error_field = r.error_field();
     out.request_id = r.request_id();
-    out.server_name = r.header().server_name();
-    out.server_instance = r.header().server_instance();
-    if (r.header().status() != 0 && r.code() == kPlanOk) {
+    out.server_name = r.info().server_name();
+    out.server_instance = r.info().server_instance();
+    if (r.info().status() != 0 && r.code() == kPlanOk) {
       // The server core answered for the handler (it threw or dropped the request).
       out.code = kPlanInternal;
-      out.message = r.header().error();
+      out.message = r.info().error();
     }
     out.has_plan = r.has_plan();
     out.plan_json = std::move(r.plan_json());
@@ -209,10 +205,9 @@ std::future<Result<PlanReply>> VertebraClient::Plan(PlanService::Request request
 }
 
 std::future<Result<CancelReply>> VertebraClient::Cancel(const std::string& request_id,
-                                                        const std::string& plan_client_id,
                                                         std::chrono::milliseconds timeout) {
   ServiceClient<CancelService>* client = impl_->cancel_.get();
-  return std::async(std::launch::async, [client, request_id, plan_client_id, timeout]() -> Result<CancelReply> {
+  return std::async(std::launch::async, [client, request_id, timeout]() -> Result<CancelReply> {
     std::set<std::string> names;
     if (!client->WaitForServer(kAnyServer, timeout)) {
       return Unavailable("no vertebra/cancel server discovered within " + std::to_string(timeout.count()) + " ms");
@@ -224,7 +219,6 @@ std::future<Result<CancelReply>> VertebraClient::Cancel(const std::string& reque
     for (const std::string& name : names) {
       CancelService::Request rq;
       rq.request_id(request_id);
-      rq.plan_client_id(plan_client_id);
       CallOptions co;
       co.target = name;
       co.timeout = timeout;
@@ -238,7 +232,7 @@ std::future<Result<CancelReply>> VertebraClient::Cancel(const std::string& reque
         if (first_error.ok()) first_error = r.status();
         continue;
       }
-      Status s = ReplyStatus(r->header());
+      Status s = ReplyStatus(r->info());
       if (!s.ok()) {
         if (first_error.ok()) first_error = s;
         continue;
@@ -258,9 +252,9 @@ std::future<Result<IkService::Response>> VertebraClient::Ik(IkService::Request r
   auto promise = std::make_shared<std::promise<Result<IkService::Response>>>();
   auto future = promise->get_future();
   impl_->ik_->CallAsync(std::move(request), call, [promise](Result<IkService::Response> result) {
-    if (result.ok() && result->header().status() != 0 && result->code() == 0) {
+    if (result.ok() && result->info().status() != 0 && result->code() == 0) {
       result->code(kPlanInternal);  // the server core answered for the handler
-      result->message(result->header().error());
+      result->message(result->info().error());
     }
     promise->set_value(std::move(result));
   });
@@ -276,9 +270,9 @@ std::future<Result<JointTrajectoryService::Response>> VertebraClient::JointTraje
   auto future = promise->get_future();
   impl_->joint_trajectory_->CallAsync(
       std::move(request), call, [promise](Result<JointTrajectoryService::Response> result) {
-        if (result.ok() && result->header().status() != 0 && result->code() == 0) {
+        if (result.ok() && result->info().status() != 0 && result->code() == 0) {
           result->code(kPlanInternal);  // the server core answered for the handler
-          result->message(result->header().error());
+          result->message(result->info().error());
         }
         promise->set_value(std::move(result));
       });
@@ -291,17 +285,10 @@ Status VertebraClient::SubscribeProgress(ProgressCallback callback) {
     impl_->progress_cb_ = std::move(callback);
     if (impl_->progress_reader_ != nullptr) return Status::Ok();
   }
-  { PlanProgress probe; (void)probe; }  // registers the TypeObject for the filter
   auto topic = impl_->node_->GetOrCreateTopic(kPlanProgressTopic,
-                                              dds::TypeSupport(new msg::dds_::PlanProgress_PubSubType()));
+                                              dds::TypeSupport(new vertebra_msgs::msg::PlanProgressPubSubType()));
   if (!topic.ok()) return topic.status();
-  dds::TopicDescription* description = *topic;
-  auto filtered = impl_->node_->CreateFilteredTopic(std::string(kPlanProgressTopic) + "/" + plan_client_id(), *topic,
-                                                    "client_id = %0", {detail::SqlString(plan_client_id())});
-  if (filtered.ok()) {
-    impl_->progress_filter_ = *filtered;
-    description = impl_->progress_filter_;
-  }
+  dds::TopicDescription* description = *topic;  // other clients' progress is dropped on arrival (client_id)
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
   qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
@@ -320,6 +307,13 @@ std::vector<std::string> VertebraClient::PlanServers() const {
   for (const ServerInfo& s : impl_->plan_->servers())
     if (s.ready) names.insert(s.name);
   return {names.begin(), names.end()};
+}
+
+std::vector<ServerInfo> VertebraClient::PlanServerInfos() const {
+  std::vector<ServerInfo> out;
+  for (const ServerInfo& s : impl_->plan_->servers())
+    if (s.ready) out.push_back(s);
+  return out;
 }
 
 bool VertebraClient::WaitForServers(size_t count, std::chrono::milliseconds timeout) const {

@@ -132,7 +132,7 @@ TEST_F(JointTrajectoryServiceTest, RoundTripWritesTheFilesVertebraIkWrites) {
   fs::remove(csv), fs::remove(summary);
   const JointTrajectoryService::Response reply = Call(*client, MakeJointTrajectoryRequest(ReadFile(plan)));
   ASSERT_EQ(reply.code(), kPlanOk) << reply.message();
-  EXPECT_EQ(reply.header().server_name(), "jt");
+  EXPECT_EQ(reply.info().server_name(), "jt");
   ASSERT_TRUE(WriteJointTrajectoryReply(reply, csv, summary, plan).ok());
   EXPECT_TRUE(ReadFile(csv) == ik_csv);
   EXPECT_EQ(ReadFile(summary), ik_summary);
@@ -201,7 +201,7 @@ TEST_F(JointTrajectoryServiceTest, UnreachableFootIsCodeThreeWithTheFilesWritten
   ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
   const JointTrajectoryService::Response reply = Call(*client, MakeJointTrajectoryRequest(ReadFile(plan), 200));
   EXPECT_EQ(reply.code(), kPlanInfeasible) << reply.message();
-  EXPECT_TRUE(ReplyStatus(reply.header()).ok());
+  EXPECT_TRUE(ReplyStatus(reply.info()).ok());
   EXPECT_TRUE(reply.error_field().empty());
   EXPECT_NE(reply.message().find("unreachable"), std::string::npos) << reply.message();
   EXPECT_EQ(reply.t().size(), 201u);
@@ -251,7 +251,7 @@ TEST_F(JointTrajectoryServiceTest, MalformedRequestsGetTypedErrorsNamingTheField
     EXPECT_EQ(reply.code(), kPlanBadRequest) << kind.field << ": " << reply.message();
     EXPECT_EQ(reply.error_field(), kind.field) << reply.message();
     EXPECT_NE(reply.message().find(kind.field), std::string::npos) << reply.message();
-    EXPECT_EQ(ReplyStatus(reply.header()).code(), StatusCode::kInvalidArgument) << kind.field;
+    EXPECT_EQ(ReplyStatus(reply.info()).code(), StatusCode::kInvalidArgument) << kind.field;
     EXPECT_TRUE(reply.t().empty() && reply.q().empty() && reply.summary_json().empty()) << kind.field;
   }
   // The server is still up and converts a valid request (robot named explicitly).

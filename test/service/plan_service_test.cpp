@@ -110,7 +110,7 @@ IkService::Request NominalIkRequest() {
   request.base_position().z(r_IB.z());
   for (int f = 0; f < kNumFeet; ++f) {
     const Vec3 p = FootPosition(**model, data, f);
-    msg::dds_::Vec3_ v;
+    vertebra_msgs::msg::Vec3 v;
     v.x(p.x()), v.y(p.y()), v.z(p.z());
     request.feet().push_back(v);
   }
@@ -168,8 +168,8 @@ struct Malformed {
 };
 
 std::vector<Malformed> MalformedKinds() {
-  using msg::dds_::ReferencePoint_;
-  using msg::dds_::TerrainParam_;
+  using vertebra_msgs::msg::ReferencePoint;
+  using vertebra_msgs::msg::TerrainParam;
   std::vector<Malformed> kinds = {
       {"duration", [](auto& r) { r.duration(std::nan("")); }},
       {"initial_yaw", [](auto& r) { r.initial_yaw(INFINITY); }},
@@ -179,13 +179,13 @@ std::vector<Malformed> MalformedKinds() {
       {"gait", [](auto& r) { r.gait("moonwalk"); }},
       {"terrain.name", [](auto& r) { r.terrain().name("lava"); }},
       {"terrain.params[0]", [](auto& r) {
-         TerrainParam_ p;
+         TerrainParam p;
          p.key("bogus");
          p.value(1.0);
          r.terrain().params().push_back(p);
        }},
       {"terrain.params", [](auto& r) {
-         TerrainParam_ p;
+         TerrainParam p;
          p.key("height");
          for (int i = 0; i < 100; ++i) r.terrain().params().push_back(p);
        }},
@@ -203,9 +203,9 @@ std::vector<Malformed> MalformedKinds() {
       {"options.sparse_library", [](auto& r) { r.options().sparse_library("magic"); }},
       {"options.base_node_dt", [](auto& r) { r.options().base_node_dt(1e-9); }},
       {"options.output_rate", [](auto& r) { r.options().output_rate(1e9); }},
-      {"reference", [](auto& r) { r.reference(std::vector<ReferencePoint_>(kMaxReferencePoints + 1)); }},
+      {"reference", [](auto& r) { r.reference(std::vector<ReferencePoint>(kMaxReferencePoints + 1)); }},
       {"reference[1].t", [](auto& r) {
-         ReferencePoint_ a, b;
+         ReferencePoint a, b;
          a.t(0.5);
          b.t(std::nan(""));
          r.reference({a, b});
@@ -333,7 +333,9 @@ TEST_F(PlanServiceTest, EightClientsMixedRequestsEachAnsweredOnce) {
     const ClientStats stats = c->plan_stats();
     EXPECT_EQ(stats.replies_duplicate, 0u);
     EXPECT_EQ(stats.replies_unmatched, 0u);
-    EXPECT_EQ(stats.replies_foreign, 0u);
+    // Every reply reaches every client's reader (rmw_fastrtps's protocol); the
+    // others' are dropped by related_sample_identity.
+    EXPECT_LE(stats.replies_foreign, static_cast<uint64_t>((kClients - 1) * kPerClient));
     EXPECT_EQ(stats.replies_matched, static_cast<uint64_t>(kPerClient));
     const ClientStats ik = c->ik_stats();
     EXPECT_EQ(ik.replies_matched, static_cast<uint64_t>(kIkPerClient));
@@ -491,7 +493,7 @@ TEST_F(PlanServiceTest, TwoServersEachRequestAnsweredOnceBothServe) {
     auto r = client->Ik(ik_request).get();
     ASSERT_TRUE(r.ok()) << r.status().message();
     EXPECT_EQ(r->code(), 0) << r->message();
-    ++ik_by_server[r->header().server_name()];
+    ++ik_by_server[r->info().server_name()];
   }
   EXPECT_GE(ik_by_server["A"], 1);
   EXPECT_GE(ik_by_server["B"], 1);
@@ -529,7 +531,7 @@ TEST_F(PlanServiceTest, IkQueryMatchesInProcessIkAndRejectsBadInput) {
   request.torso_joints({q[0], q[1]});
   for (int f = 0; f < kNumFeet; ++f) {
     const Vec3 p = FootPosition(**model, data, f);
-    msg::dds_::Vec3_ v;
+    vertebra_msgs::msg::Vec3 v;
     v.x(p.x()), v.y(p.y()), v.z(p.z());
     request.feet().push_back(v);
   }

@@ -13,7 +13,7 @@
 //       nominal stance under the base; prints the joint vector as JSON)
 //   vertebra-client [--domain N] bench-ik [--requests 10000] [--robot ID]   (round-trip latency)
 //   vertebra-client [--domain N] cancel --id ID [--client-id CLIENT]
-//   vertebra-client [--domain N] servers
+//   vertebra-client [--domain N] servers [--wait S]   (default 2 s; name, instance, queue, busy/workers)
 //   Global: [--security DIR [--identity NAME]]   DDS Security (DIR from tools/make-test-certs.sh;
 //       identity default "client"); a secure client only talks to secure servers of the same CA.
 //   vertebra-client [--domain N] bench-plan --requests N --concurrency C [--servers K] [problem flags]
@@ -159,7 +159,7 @@ Result<IkService::Request> MakeIkRequest(const std::string& robot, const std::ve
   IkService::Request r;
   r.robot(robot);
   if (base.size() != 3 || euler.size() != 3) return InvalidArgument("--base and --euler take 3 numbers each");
-  msg::dds_::Vec3_ b, e;
+  vertebra_msgs::msg::Vec3 b, e;
   b.x(base[0]), b.y(base[1]), b.z(base[2]);
   e.x(euler[0]), e.y(euler[1]), e.z(euler[2]);
   r.base_position(b);
@@ -183,7 +183,7 @@ Result<IkService::Request> MakeIkRequest(const std::string& robot, const std::ve
     f[3 * k] = p.x(), f[3 * k + 1] = p.y(), f[3 * k + 2] = p.z();
   }
   for (int k = 0; k < kNumFeet; ++k) {
-    msg::dds_::Vec3_ p;
+    vertebra_msgs::msg::Vec3 p;
     p.x(f[3 * k]), p.y(f[3 * k + 1]), p.z(f[3 * k + 2]);
     r.feet().push_back(p);
   }
@@ -244,7 +244,7 @@ int WholePlan(VertebraClient& c, const CLI::App& ik, const WholePlanFlags& w, co
                                  std::chrono::milliseconds(static_cast<int64_t>(w.timeout_s * 1000))).get();
   if (!reply.ok()) return ExitForStatus(reply.status());
   const JointTrajectoryService::Response& r = *reply;
-  const std::string server = r.header().server_name();
+  const std::string server = r.info().server_name();
   if (r.code() == kPlanBadRequest) {
     std::cerr << "vertebra-client: server '" << server << "' rejected the request: " << r.message() << "\n";
     return 2;
@@ -349,12 +349,14 @@ int main(int argc, char** argv) {
   bench_ik->add_option("--requests", bench_ik_requests, "number of requests")->check(CLI::Range(1, 10000000));
   bench_ik->add_option("--target", target, "server name or 'any'");
 
-  std::string cancel_id, cancel_client;
+  std::string cancel_id;
   CLI::App* cancel = app.add_subcommand("cancel", "cancel a queued or running plan request");
   cancel->add_option("--id", cancel_id, "request id")->required();
-  cancel->add_option("--client-id", cancel_client, "client id of the request (default: any client)");
 
-  app.add_subcommand("servers", "list the live plan servers");
+  auto* servers_cmd = app.add_subcommand("servers", "list the live plan servers with their load");
+  double servers_wait_s = 2.0;
+  servers_cmd->add_option("--wait", servers_wait_s, "discovery time [s]: every server seen within it is listed")
+      ->check(CLI::Range(0.0, 600.0));
 
   ProblemFlags bench_problem;
   int bench_requests = 20, bench_concurrency = 2;
@@ -415,7 +417,9 @@ int main(int argc, char** argv) {
       PlanCallOptions call;
       call.target = target;
       call.deadline_s = deadline_s;
-      call.request_id = request_id;
+      call.request_id = request_id.empty() ? c.NewRequestId() : request_id;
+      // At once, so that another shell can `vertebra-client cancel --id <id>`.
+      std::cerr << "request " << call.request_id << std::endl;
       if (timeout_s > 0) call.timeout = std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));
       auto reply = c.Plan(config, call).get();
       if (!reply.ok()) return ExitForStatus(reply.status());
@@ -484,12 +488,12 @@ int main(int argc, char** argv) {
         auto r = c.Ik(*request, target, options.discovery_timeout + std::chrono::seconds(5)).get();
         if (!r.ok()) return ExitForStatus(r.status());
         if (r->code() == kPlanBadRequest || r->code() == kPlanInternal) {
-          std::cerr << "vertebra-client: server '" << r->header().server_name() << "' rejected the request: "
+          std::cerr << "vertebra-client: server '" << r->info().server_name() << "' rejected the request: "
                     << r->message() << "\n";
           return r->code();
         }
         nlohmann::json j;
-        j["server"] = r->header().server_name();
+        j["server"] = r->info().server_name();
         j["code"] = r->code();
         j["message"] = r->message();
         for (size_t i = 0; i < r->q().size() && i < r->joint_names().size(); ++i) j["q"][r->joint_names()[i]] = r->q()[i];
@@ -519,7 +523,7 @@ int main(int argc, char** argv) {
     }
 
     if (cancel->parsed()) {
-      auto r = c.Cancel(cancel_id, cancel_client, options.discovery_timeout).get();
+      auto r = c.Cancel(cancel_id, options.discovery_timeout).get();
       if (!r.ok()) return ExitForStatus(r.status());
       std::cout << (r->found ? "cancelled " : "not found ") << cancel_id << " (asked " << r->servers_asked.size()
                 << " server(s))\n";
@@ -527,14 +531,19 @@ int main(int argc, char** argv) {
     }
 
     if (app.got_subcommand("servers")) {
-      c.WaitForServers(1, options.discovery_timeout);
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let the others announce too
-      const auto servers = c.PlanServers();
+      // Every server announces itself every announce period (200 ms by
+      // default); within the wait, every live one has been seen.
+      std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int64_t>(servers_wait_s * 1000)));
+      const auto servers = c.PlanServerInfos();
       if (servers.empty()) {
         return ExitForStatus(Unavailable("no plan server discovered on domain " +
-                                         std::to_string(node_options.domain_id)));
+                                         std::to_string(node_options.domain_id) + " within " +
+                                         std::to_string(servers_wait_s) + " s"));
       }
-      for (const auto& s : servers) std::cout << s << "\n";
+      for (const auto& s : servers) {
+        std::cout << s.name << "  " << s.instance << "  queue " << s.queue_length << "  busy " << s.workers_busy
+                  << "/" << s.workers << "\n";
+      }
       return 0;
     }
 

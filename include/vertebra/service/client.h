@@ -2,14 +2,17 @@
 //
 // Calls are asynchronous and thread-safe; any number may be in flight. Each
 // call completes exactly once:
-//   - Ok with the reply (whose header.status may still carry the server's
+//   - Ok with the reply (whose info.status may still carry the server's
 //     error: see ReplyStatus());
 //   - kUnavailable if no matching server was ready within
 //     min(CallOptions.timeout, ClientOptions.discovery_timeout);
 //   - kDeadlineExceeded if the reply did not arrive within CallOptions.timeout;
 //   - kInvalidArgument for a bad target or timeout; kInternal if DDS refused the write.
-// Replies are matched to calls by the request's DDS sample identity; this
-// client only receives replies whose header.client_id is its own (content filter).
+// The wire protocol is rmw_fastrtps's (idl/README.md): the request is written
+// with the client's reply-reader GUID in its related_sample_identity write
+// parameter, the server answers with related_sample_identity = the request's
+// sample identity, and replies are matched to calls by it (every client's
+// reply reader sees every reply of the service; others' are dropped).
 // How "any" picks one server: see src/service/client_core.cpp (top comment).
 #pragma once
 
@@ -64,7 +67,6 @@ class ServiceClient {
   std::vector<ServerInfo> servers() const { return core_->servers(); }
   const std::string& client_id() const { return core_->client_id(); }
   ClientStats stats() const { return core_->stats(); }
-  bool reply_content_filtered() const { return core_->reply_content_filtered(); }
 
  private:
   explicit ServiceClient(std::unique_ptr<detail::ClientCore> core) : core_(std::move(core)) {}

@@ -1,21 +1,21 @@
-// The Echo service (idl/Echo.idl): the minimal real service that exercises
+// The Echo service (interfaces/vertebra_msgs/srv/Echo.srv): the minimal real service that exercises
 // the service layer end to end. vertebra-echo-server serves it.
 #pragma once
 
 #include <atomic>
 #include <memory>
 
-#include "vertebra/idl/EchoPubSubTypes.h"
+#include "vertebra_msgs/srv/EchoPubSubTypes.h"
 #include "vertebra/service/client.h"
 #include "vertebra/service/server.h"
 
 namespace vertebra::service {
 
 struct EchoService {
-  using Request = vertebra::srv::dds_::Echo_Request_;
-  using Response = vertebra::srv::dds_::Echo_Response_;
-  using RequestPubSubType = vertebra::srv::dds_::Echo_Request_PubSubType;
-  using ResponsePubSubType = vertebra::srv::dds_::Echo_Response_PubSubType;
+  using Request = vertebra_msgs::srv::Echo_Request;
+  using Response = vertebra_msgs::srv::Echo_Response;
+  using RequestPubSubType = vertebra_msgs::srv::Echo_RequestPubSubType;
+  using ResponsePubSubType = vertebra_msgs::srv::Echo_ResponsePubSubType;
   static constexpr const char* kName = "vertebra/echo";
 };
 

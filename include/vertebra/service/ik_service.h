@@ -1,10 +1,10 @@
-// The IK service (idl/Ik.idl): one whole-robot IK query per request.
+// The IK service (interfaces/vertebra_msgs/srv/Ik.srv): one whole-robot IK query per request.
 //   vertebra/ik  Ik_Request_ -> Ik_Response_  (IkService)
 #pragma once
 
 #include <string>
 
-#include "vertebra/idl/IkPubSubTypes.h"
+#include "vertebra_msgs/srv/IkPubSubTypes.h"
 #include "vertebra/ik/robot_ik.h"
 #include "vertebra/service/client.h"
 #include "vertebra/service/server.h"
@@ -12,10 +12,10 @@
 namespace vertebra::service {
 
 struct IkService {
-  using Request = vertebra::srv::dds_::Ik_Request_;
-  using Response = vertebra::srv::dds_::Ik_Response_;
-  using RequestPubSubType = vertebra::srv::dds_::Ik_Request_PubSubType;
-  using ResponsePubSubType = vertebra::srv::dds_::Ik_Response_PubSubType;
+  using Request = vertebra_msgs::srv::Ik_Request;
+  using Response = vertebra_msgs::srv::Ik_Response;
+  using RequestPubSubType = vertebra_msgs::srv::Ik_RequestPubSubType;
+  using ResponsePubSubType = vertebra_msgs::srv::Ik_ResponsePubSubType;
   static constexpr const char* kName = "vertebra/ik";
 };
 

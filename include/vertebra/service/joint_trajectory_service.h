@@ -1,4 +1,4 @@
-// The whole-plan IK service (idl/JointTrajectory.idl): plan.json -> joint
+// The whole-plan IK service (interfaces/vertebra_msgs/srv/JointTrajectory.srv): plan.json -> joint
 // trajectory, computed exactly as `vertebra-ik --plan` computes it
 // (PlanToJoints, include/vertebra/ik/plan_to_joints.h).
 //
@@ -12,7 +12,7 @@
 #include <map>
 #include <string>
 
-#include "vertebra/idl/JointTrajectoryPubSubTypes.h"
+#include "vertebra_msgs/srv/JointTrajectoryPubSubTypes.h"
 #include "vertebra/ik/plan_to_joints.h"
 #include "vertebra/model/robot_model.h"
 #include "vertebra/service/client.h"
@@ -21,10 +21,10 @@
 namespace vertebra::service {
 
 struct JointTrajectoryService {
-  using Request = vertebra::srv::dds_::JointTrajectory_Request_;
-  using Response = vertebra::srv::dds_::JointTrajectory_Response_;
-  using RequestPubSubType = vertebra::srv::dds_::JointTrajectory_Request_PubSubType;
-  using ResponsePubSubType = vertebra::srv::dds_::JointTrajectory_Response_PubSubType;
+  using Request = vertebra_msgs::srv::JointTrajectory_Request;
+  using Response = vertebra_msgs::srv::JointTrajectory_Response;
+  using RequestPubSubType = vertebra_msgs::srv::JointTrajectory_RequestPubSubType;
+  using ResponsePubSubType = vertebra_msgs::srv::JointTrajectory_ResponsePubSubType;
   static constexpr const char* kName = "vertebra/joint_trajectory";
 };
 

@@ -1,4 +1,4 @@
-// The planner's DDS services (idl/Plan.idl): traits for ServiceServer /
+// The planner's DDS services (interfaces/vertebra_msgs/srv/Plan.srv, Cancel.srv): traits for ServiceServer /
 // ServiceClient, the conversions between ProblemConfig and Plan_Request_, and
 // the size limits a server enforces on requests.
 //
@@ -9,7 +9,9 @@
 
 #include <string>
 
-#include "vertebra/idl/PlanPubSubTypes.h"
+#include "vertebra_msgs/msg/PlanProgressPubSubTypes.h"
+#include "vertebra_msgs/srv/CancelPubSubTypes.h"
+#include "vertebra_msgs/srv/PlanPubSubTypes.h"
 #include "vertebra/problem/problem_config.h"
 #include "vertebra/service/client.h"
 #include "vertebra/service/server.h"
@@ -17,20 +19,20 @@
 namespace vertebra::service {
 
 struct PlanService {
-  using Request = vertebra::srv::dds_::Plan_Request_;
-  using Response = vertebra::srv::dds_::Plan_Response_;
-  using RequestPubSubType = vertebra::srv::dds_::Plan_Request_PubSubType;
-  using ResponsePubSubType = vertebra::srv::dds_::Plan_Response_PubSubType;
+  using Request = vertebra_msgs::srv::Plan_Request;
+  using Response = vertebra_msgs::srv::Plan_Response;
+  using RequestPubSubType = vertebra_msgs::srv::Plan_RequestPubSubType;
+  using ResponsePubSubType = vertebra_msgs::srv::Plan_ResponsePubSubType;
   static constexpr const char* kName = "vertebra/plan";
 };
 struct CancelService {
-  using Request = vertebra::srv::dds_::Cancel_Request_;
-  using Response = vertebra::srv::dds_::Cancel_Response_;
-  using RequestPubSubType = vertebra::srv::dds_::Cancel_Request_PubSubType;
-  using ResponsePubSubType = vertebra::srv::dds_::Cancel_Response_PubSubType;
+  using Request = vertebra_msgs::srv::Cancel_Request;
+  using Response = vertebra_msgs::srv::Cancel_Response;
+  using RequestPubSubType = vertebra_msgs::srv::Cancel_RequestPubSubType;
+  using ResponsePubSubType = vertebra_msgs::srv::Cancel_ResponsePubSubType;
   static constexpr const char* kName = "vertebra/cancel";
 };
-using PlanProgress = vertebra::msg::dds_::PlanProgress_;
+using PlanProgress = vertebra_msgs::msg::PlanProgress;
 inline constexpr const char* kPlanProgressTopic = "rt/vertebra/plan_progress";
 
 // Plan_Response_.code. 0..4 and 6 are vertebra-solve's exit codes

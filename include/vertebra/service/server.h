@@ -1,15 +1,15 @@
 // ServiceServer<Service>: answers requests of one service on a Node.
 //
 // `Service` is a traits struct (see echo.h):
-//   using Request = <pkg>::srv::dds_::<Name>_Request_;    // first member: RequestHeader_ header
-//   using Response = <pkg>::srv::dds_::<Name>_Response_;  // first member: ReplyHeader_ header
+//   using Request = vertebra_msgs::srv::<Name>_Request;    // has `string target`
+//   using Response = vertebra_msgs::srv::<Name>_Response;  // has `ReplyInfo info`
 //   using RequestPubSubType = ...; using ResponsePubSubType = ...;  // fastddsgen
 //   static constexpr const char* kName = "<pkg>/<name>";  // ROS 2 service name
 //
 // Requests are taken on the server's own dispatch thread (never a DDS thread)
 // and handed to the handler one at a time, in arrival order. The handler fills
-// the response body; the server fills the reply header (client id, server
-// name, status = the handler's Status, error message). A handler that throws
+// the response body; the server fills its `info` (server name and instance,
+// status = the handler's Status, error message). A handler that throws
 // produces a kInternal reply; nothing escapes into DDS.
 //
 // CreateAsync takes a handler that gets a Responder instead of filling the
@@ -32,7 +32,7 @@ class Responder {
   using Response = typename Service::Response;
   Responder() = default;
   explicit Responder(detail::PendingReply reply) : reply_(std::move(reply)) {}
-  // Sends `response` with its header filled from `status` (any thread). False
+  // Sends `response` with its info filled from `status` (any thread). False
   // if already answered, the server is gone, or the client is unreachable.
   bool Reply(const Status& status, Response response = Response()) const {
     return reply_.Send(status, &response);
@@ -50,7 +50,7 @@ class ServiceServer {
  public:
   using Request = typename Service::Request;
   using Response = typename Service::Response;
-  // `response` starts value-initialized; its header is overwritten after the call.
+  // `response` starts value-initialized; its info is overwritten after the call.
   using Handler = std::function<Status(const Request& request, Response& response)>;
   // `request` is valid only during the call: copy what a later reply needs.
   using AsyncHandler = std::function<void(const Request& request, Responder<Service> responder)>;
@@ -67,8 +67,9 @@ class ServiceServer {
     return std::unique_ptr<ServiceServer>(new ServiceServer(std::move(core).value()));
   }
 
-  // Starts serving: announces itself and answers requests addressed to
-  // options.server_name (or resolved from "any" by clients).
+  // Starts serving: announces itself and answers requests whose target is
+  // options.server_name or this instance, and untargeted requests it wins
+  // the election for (server_core.cpp).
   static Result<std::unique_ptr<ServiceServer>> Create(std::shared_ptr<Node> node, ServerOptions options,
                                                        Handler handler) {
     if (!handler) return InvalidArgument("ServiceServer: handler is empty");

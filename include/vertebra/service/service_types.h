@@ -11,13 +11,15 @@
 #include <string>
 
 #include "vertebra/common/status.h"
-#include "vertebra/idl/ServiceCommon.h"
+#include "vertebra_msgs/msg/ReplyInfo.h"
+#include "vertebra_msgs/msg/ServerStatus.h"
 
 namespace vertebra::service {
 
-using RequestHeader = vertebra::msg::dds_::RequestHeader_;
-using ReplyHeader = vertebra::msg::dds_::ReplyHeader_;
-using ServerAnnouncement = vertebra::msg::dds_::ServerAnnouncement_;
+// First member of every Vertebra service response (msg/ReplyInfo.msg).
+using ReplyInfo = vertebra_msgs::msg::ReplyInfo;
+// A server's announcement and load (msg/ServerStatus.msg).
+using ServerStatus = vertebra_msgs::msg::ServerStatus;
 
 // Target of a call that any live server of the service may answer.
 inline constexpr const char* kAnyServer = "any";
@@ -32,16 +34,18 @@ inline constexpr const char* kAnnouncementTopic = "rt/vertebra/service_servers";
 // Server names: 1..64 characters of [A-Za-z0-9_.-], not "any".
 Status ValidateServerName(const std::string& name);
 
-// The reply header's status as a Status (Ok when status == 0).
-Status ReplyStatus(const ReplyHeader& header);
+// The reply info's status as a Status (Ok when status == 0).
+Status ReplyStatus(const ReplyInfo& info);
 
 // Everything the type-erased cores need to know about one service's types.
 struct ServiceTypeOps {
   std::string service_name;                          // "vertebra/echo"
   eprosima::fastdds::dds::TypeSupport request_type;  // <Name>_Request_PubSubType
   eprosima::fastdds::dds::TypeSupport response_type; // <Name>_Response_PubSubType
-  RequestHeader& (*request_header)(void* request) = nullptr;
-  ReplyHeader& (*reply_header)(void* response) = nullptr;
+  // The request's `target` field (server name or instance; empty: any).
+  std::string& (*request_target)(void* request) = nullptr;
+  // The response's `info` field (filled by the server core).
+  ReplyInfo& (*reply_info)(void* response) = nullptr;
   // A heap copy of a request sample (delete with request_type.delete_data).
   void* (*copy_request)(const void* request) = nullptr;
 };
@@ -59,17 +63,19 @@ struct ServerOptions {
   // dispatch thread, which waits for the match; so do all requests after it
   // until that backlog is empty.
   bool dispatch_on_dds_thread = false;
-  // Content-filter the request topic so only requests addressed to this
-  // server instance reach it. Fast DDS 2.9 evaluates a DDS-SQL filter through
-  // DynamicData and the TypeObject registry (tens of microseconds per sample);
-  // for small, frequent requests (IK) dropping the others by header is cheaper.
-  bool content_filter = true;
+  // Called for announcements: the server's current load (queue length,
+  // workers busy, workers), published in ServerStatus. Empty: zeros.
+  std::function<void(uint32_t* queue_length, uint32_t* workers_busy, uint32_t* workers)> load;
+  // An untargeted request from a client this server matched less than this
+  // long ago waits until then before the election (see server_core.cpp), so
+  // that every server's announcement of that client has arrived.
+  std::chrono::milliseconds election_settle{300};
 };
 
 struct ServerStats {
   uint64_t requests_handled = 0;    // replies written
   uint64_t handler_errors = 0;      // handler returned an error or threw
-  uint64_t requests_ignored = 0;    // not addressed to this instance (content filter missed it)
+  uint64_t requests_ignored = 0;    // addressed to another server, or untargeted and elected another
   uint64_t replies_unsent = 0;      // client reader never matched, or write failed
 };
 
@@ -79,9 +85,6 @@ struct ClientOptions {
   // A server is live until this long after its last announcement; 0 means
   // max(1 s, 5 announce periods of that server).
   std::chrono::milliseconds server_lease{0};
-  // Content-filter the reply topic by client id (see ServerOptions::content_filter):
-  // worth it for large replies (plans), not for small frequent ones (IK).
-  bool content_filter = true;
 };
 
 struct CallOptions {
@@ -94,7 +97,7 @@ struct ClientStats {
   uint64_t replies_matched = 0;     // replies that completed a call
   uint64_t replies_duplicate = 0;   // a second reply to an already completed call
   uint64_t replies_unmatched = 0;   // replies no call of this client was waiting for (incl. late ones)
-  uint64_t replies_foreign = 0;     // replies for another client (content filter missed them)
+  uint64_t replies_foreign = 0;     // replies to another client's requests (every client sees every reply)
   uint64_t calls_timed_out = 0;
   uint64_t calls_no_server = 0;
 };
@@ -104,6 +107,7 @@ struct ServerInfo {
   std::string name;
   std::string instance;
   bool ready = false;  // live, and both its request reader and reply writer matched ours
+  uint32_t queue_length = 0, workers_busy = 0, workers = 0;  // load, as last announced
 };
 
 }  // namespace vertebra::service

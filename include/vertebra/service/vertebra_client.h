@@ -87,10 +87,10 @@ class VertebraClient {
   // Sends `request` as is (request_id and deadline_s of `options` override the request's when set).
   std::future<Result<PlanReply>> Plan(PlanService::Request request, const PlanCallOptions& options = {});
 
-  // Cancels request `request_id` of this client (plan_client_id empty: of any client) on every live server.
-  std::future<Result<CancelReply>> Cancel(const std::string& request_id, const std::string& plan_client_id,
+  // Cancels plan request `request_id` (of any client: ids from NewRequestId
+  // are unique on the domain) on every live server.
+  std::future<Result<CancelReply>> Cancel(const std::string& request_id,
                                           std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
-  std::future<Result<CancelReply>> Cancel(const std::string& request_id) { return Cancel(request_id, plan_client_id()); }
 
   // One IK query (see ik_service.h). Ok with the reply (check reply.code():
   // 0 reached, 2 bad request naming error_field(), 3 some foot not reached),
@@ -113,12 +113,14 @@ class VertebraClient {
 
   // Names of the live plan servers, sorted, unique.
   std::vector<std::string> PlanServers() const;
+  // Every live plan server instance with its announced load, by instance id.
+  std::vector<ServerInfo> PlanServerInfos() const;
   // Waits until at least `count` plan servers are live.
   bool WaitForServers(size_t count, std::chrono::milliseconds timeout) const;
 
   ClientStats plan_stats() const;             // of the Plan ServiceClient (duplicates, unmatched replies, ...)
   ClientStats ik_stats() const;               // of the IK ServiceClient (replies_foreign: other clients' replies dropped)
-  const std::string& plan_client_id() const;  // header.client_id of this client's Plan requests
+  const std::string& plan_client_id() const;  // GUID of this client's plan request writer (PlanProgress.client_id)
   std::string NewRequestId();                 // unique on the domain
 
   class Impl;

@@ -21,7 +21,8 @@ class ClientCore {
                                                     ClientOptions options);
   virtual ~ClientCore() = default;
 
-  // `request` is a sample of the request type; its header is overwritten.
+  // `request` is a sample of the request type; its `target` is overwritten
+  // with the resolved server instance.
   virtual void Call(std::shared_ptr<void> request, const CallOptions& options, Completion done) = 0;
 
   virtual const std::string& client_id() const = 0;
@@ -29,7 +30,6 @@ class ClientCore {
   // Blocks until a server matching `target` is ready or `timeout` passes.
   virtual bool WaitForServer(const std::string& target, std::chrono::milliseconds timeout) const = 0;
   virtual ClientStats stats() const = 0;
-  virtual bool reply_content_filtered() const = 0;  // false: Fast DDS refused the filter, filtered here
 };
 
 }  // namespace vertebra::service::detail

@@ -20,13 +20,13 @@ class PendingReply {
   PendingReply() = default;
   explicit PendingReply(std::shared_ptr<ReplyState> state) : state_(std::move(state)) {}
 
-  // Fills the reply header of `response` (a sample of the response type) from
+  // Fills the reply info of `response` (a sample of the response type) from
   // `status` and writes it. Thread-safe. False if already sent, the server is
   // gone, the client's reply reader never matched, or the write failed.
   bool Send(const Status& status, void* response) const;
   bool sent() const;
   bool valid() const { return state_ != nullptr; }
-  // header.client_id of the request (who will get the reply).
+  // The requesting client: the GUID of the request's writer ("01.0f...|0.0.1.3").
   const std::string& client_id() const;
 
  private:

@@ -1,0 +1,2 @@
+# A universally unique identifier (RFC 4122), 16 bytes.
+uint8[16] uuid
