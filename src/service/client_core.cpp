@@ -115,6 +115,7 @@ class ClientCoreImpl final : public ClientCore {
   void Send(const std::shared_ptr<PendingCall>& call, const std::string& name, const std::string& instance);
   static void Complete(const std::shared_ptr<PendingCall>& call, const Status& status, void* response) noexcept;
   bool IsReady(const KnownServer& s, Clock::time_point now) const;
+  bool UnannouncedServerMatched(Clock::time_point now) const;  // needs mu_
   // Picks an instance for `target` (advancing round-robin if `advance`); needs mu_.
   std::optional<std::pair<std::string, std::string>> Resolve(const std::string& target, Clock::time_point now,
                                                              bool advance);
@@ -125,6 +126,7 @@ class ClientCoreImpl final : public ClientCore {
   ServiceTypeOps ops_;  // TypeSupport::create_data is non-const
   const ClientOptions options_;
   std::string client_id_;  // the request writer's GUID (set by Start)
+  const Clock::time_point created_ = Clock::now();
   WriterListener writer_listener_;
   ReplyListener reply_listener_;
   AnnounceListener announce_listener_;
@@ -266,6 +268,24 @@ void ClientCoreImpl::Complete(const std::shared_ptr<PendingCall>& call, const St
   }
 }
 
+// A server that does not announce itself (a stock ROS 2 service server): our
+// request writer matched a reader and our reply reader a writer that no
+// announcement names. Only for target "any", and only after a grace period
+// in which the announcements of Vertebra servers (transient local, sent at
+// match) have certainly arrived. Such a call goes out untargeted.
+bool ClientCoreImpl::UnannouncedServerMatched(Clock::time_point now) const {
+  if (now - created_ < milliseconds(1000)) return false;
+  std::set<std::string> announced_readers, announced_writers;
+  for (const auto& entry : servers_) {
+    announced_readers.insert(entry.second.request_reader);
+    announced_writers.insert(entry.second.reply_writer);
+  }
+  bool reader = false, writer = false;
+  for (const auto& g : matched_request_readers_) reader = reader || announced_readers.count(g) == 0;
+  for (const auto& g : matched_reply_writers_) writer = writer || announced_writers.count(g) == 0;
+  return reader && writer;
+}
+
 bool ClientCoreImpl::IsReady(const KnownServer& s, Clock::time_point now) const {
   const milliseconds lease = options_.server_lease.count() > 0
                                  ? options_.server_lease
@@ -280,7 +300,10 @@ std::optional<std::pair<std::string, std::string>> ClientCoreImpl::Resolve(const
   for (const auto& entry : servers_) {
     if ((target == kAnyServer || entry.second.name == target) && IsReady(entry.second, now)) ready.push_back(&entry);
   }
-  if (ready.empty()) return std::nullopt;
+  if (ready.empty()) {
+    if (target == kAnyServer && UnannouncedServerMatched(now)) return std::make_pair(std::string(), std::string());
+    return std::nullopt;
+  }
   const auto* chosen = ready[round_robin_ % ready.size()];
   if (advance) ++round_robin_;
   return std::make_pair(chosen->second.name, chosen->first);
@@ -434,6 +457,7 @@ bool ClientCoreImpl::WaitForServer(const std::string& target, milliseconds timeo
     for (const auto& entry : servers_) {
       if ((target == kAnyServer || entry.second.name == target) && IsReady(entry.second, now)) return true;
     }
+    if (target == kAnyServer && UnannouncedServerMatched(now)) return true;
     if (now >= deadline || stop_) return false;
     cv_.wait_until(lock, std::min(deadline, now + milliseconds(100)));
   }
