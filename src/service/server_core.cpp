@@ -64,23 +64,33 @@ struct ReplyChannel {
 class ReplyState {
  public:
   // match_wait: how long a reply waits for the client's reply reader to match.
-  // client_id: the request writer's GUID; reply_reader: the client's reply
-  // reader GUID (empty: unknown, the reply is written without waiting).
-  ReplyState(std::shared_ptr<ReplyChannel> channel, std::string client_id, std::string reply_reader,
+  // id: the request's sample identity (its writer is the client);
+  // reply_reader: the client's reply reader (unknown: the reply is written
+  // without waiting for a match).
+  ReplyState(std::shared_ptr<ReplyChannel> channel, eprosima::fastrtps::rtps::GUID_t reply_reader,
              eprosima::fastrtps::rtps::SampleIdentity id, std::chrono::milliseconds match_wait)
-      : channel_(std::move(channel)), client_id_(std::move(client_id)), reply_reader_(std::move(reply_reader)),
-        id_(id), match_wait_(match_wait) {}
+      : channel_(std::move(channel)), reply_reader_(reply_reader), id_(id), match_wait_(match_wait) {}
   ~ReplyState();
   ReplyState(const ReplyState&) = delete;
   ReplyState& operator=(const ReplyState&) = delete;
 
   bool Send(const Status& status, void* response);
   bool sent() const { return claimed_.load(); }
-  const std::string& client_id() const { return client_id_; }
+  // The request writer's GUID as text (formatted on first use: not per request).
+  const std::string& client_id() const {
+    std::call_once(client_id_once_, [this] {
+      std::ostringstream os;
+      os << id_.writer_guid();
+      client_id_ = os.str();
+    });
+    return client_id_;
+  }
 
  private:
   std::shared_ptr<ReplyChannel> channel_;
-  const std::string client_id_, reply_reader_;
+  mutable std::once_flag client_id_once_;
+  mutable std::string client_id_;
+  const eprosima::fastrtps::rtps::GUID_t reply_reader_;
   const eprosima::fastrtps::rtps::SampleIdentity id_;
   const std::chrono::milliseconds match_wait_;
   std::atomic<bool> claimed_{false};
@@ -139,8 +149,7 @@ class ServerCoreImpl final : public ServerCore {
   Status Start();
 
   // Writes one reply (any thread). Needs the channel's shared lock.
-  bool WriteReply(const std::string& client_id, const std::string& reply_reader,
-                  const eprosima::fastrtps::rtps::SampleIdentity& id, const Status& status, void* response,
+  bool WriteReply(const GUID_t& reply_reader, const eprosima::fastrtps::rtps::SampleIdentity& id, const Status& status, void* response,
                   std::chrono::milliseconds match_wait);
   // A fresh response sample (for replies the handler never filled); delete with DeleteResponse.
   void* NewResponse() { return ops_.response_type.create_data(); }
@@ -206,7 +215,7 @@ class ServerCoreImpl final : public ServerCore {
   }
   void OnReplyMatched(const dds::PublicationMatchedStatus& status) noexcept {
     try {
-      const std::string guid = HandleToGuidString(status.last_subscription_handle);
+      const GUID_t guid = eprosima::fastrtps::rtps::iHandle2GUID(status.last_subscription_handle);
       {
         std::lock_guard<std::mutex> lock(mu_);
         if (status.current_count_change > 0) matched_readers_.insert(guid);
@@ -246,7 +255,7 @@ class ServerCoreImpl final : public ServerCore {
   // Handles one request sample (request_ or a deferred copy); match_wait as in ReplyState.
   // Needs `info`'s sample_identity, related_sample_identity and source_timestamp.
   void HandleOne(const void* request, const dds::SampleInfo& info, std::chrono::milliseconds match_wait);
-  bool WaitForReplyReader(const std::string& reader_guid, std::chrono::milliseconds timeout);
+  bool WaitForReplyReader(const GUID_t& reader_guid, std::chrono::milliseconds timeout);
   // dispatch_on_dds_thread: requests left to the dispatch thread (heap copies).
   struct Deferred {
     std::shared_ptr<void> request;
@@ -282,7 +291,7 @@ class ServerCoreImpl final : public ServerCore {
   std::condition_variable cv_;
   bool stop_ = false;
   bool data_pending_ = false;
-  std::set<std::string> matched_readers_;
+  std::set<GUID_t> matched_readers_;  // reply readers our reply writer matched
   std::map<std::string, double> request_writers_;  // matched request writers: GUID -> since [s, epoch]
   std::map<std::string, Peer> peers_;              // other servers of this service, by instance
   bool announce_now_ = false;
@@ -354,7 +363,7 @@ void ServerCoreImpl::HandleDeferred() {
     }
     const GUID_t reader = d.info.related_sample_identity.writer_guid();
     const bool matched = reader == GUID_t::unknown() ||
-                         WaitForReplyReader(ToString(reader), options_.reply_match_timeout);  // outside take_mu_
+                         WaitForReplyReader(reader, options_.reply_match_timeout);  // outside take_mu_
     {
       std::lock_guard<std::mutex> take(take_mu_);  // handlers run one at a time
       if (matched) HandleOne(d.request.get(), d.info, std::chrono::milliseconds(0));
@@ -390,7 +399,7 @@ int ServerCoreImpl::TakeRequestsLocked(int max) {
       std::lock_guard<std::mutex> lock(mu_);
       const GUID_t reader = info.related_sample_identity.writer_guid();
       defer = route == Route::kWait || !deferred_.empty() ||
-              (reader != GUID_t::unknown() && matched_readers_.count(ToString(reader)) == 0);
+              (reader != GUID_t::unknown() && matched_readers_.count(reader) == 0);
       if (defer) {
         deferred_.push_back({std::shared_ptr<void>(ops_.copy_request(request_),
                                                    [type = ops_.request_type](void* p) mutable {
@@ -494,9 +503,7 @@ void ServerCoreImpl::HandleOne(const void* request, const dds::SampleInfo& info,
   }
   if (route == Route::kIgnore) return;
   const GUID_t reader = info.related_sample_identity.writer_guid();
-  PendingReply reply(std::make_shared<ReplyState>(channel_, ToString(info.sample_identity.writer_guid()),
-                                                  reader == GUID_t::unknown() ? std::string() : ToString(reader),
-                                                  info.sample_identity, match_wait));
+  PendingReply reply(std::make_shared<ReplyState>(channel_, reader, info.sample_identity, match_wait));
   Status thrown;
   try {
     handler_(request, reply);
@@ -512,8 +519,7 @@ void ServerCoreImpl::HandleOne(const void* request, const dds::SampleInfo& info,
   }
 }
 
-bool ServerCoreImpl::WriteReply(const std::string& client_id, const std::string& reply_reader,
-                                const eprosima::fastrtps::rtps::SampleIdentity& id, const Status& status,
+bool ServerCoreImpl::WriteReply(const GUID_t& reply_reader, const eprosima::fastrtps::rtps::SampleIdentity& id, const Status& status,
                                 void* response, std::chrono::milliseconds match_wait) {
   ReplyInfo& reply_header = ops_.reply_info(response);
   reply_header.server_name(options_.server_name);
@@ -521,7 +527,7 @@ bool ServerCoreImpl::WriteReply(const std::string& client_id, const std::string&
   reply_header.status(static_cast<int32_t>(status.code()));
   reply_header.error(status.message());
   bool sent = false;
-  if (reply_reader.empty() || WaitForReplyReader(reply_reader, match_wait)) {
+  if (reply_reader == GUID_t::unknown() || WaitForReplyReader(reply_reader, match_wait)) {
     eprosima::fastrtps::rtps::WriteParams params;
     params.related_sample_identity(id);
     sent = reply_writer_->write(response, params);
@@ -539,7 +545,7 @@ bool ServerCoreImpl::WriteReply(const std::string& client_id, const std::string&
 // Discovery is asymmetric: the client saw our request reader, but our reply
 // writer may not have matched its reply reader yet, and a volatile reply
 // written before that match would reach nobody.
-bool ServerCoreImpl::WaitForReplyReader(const std::string& reader_guid, std::chrono::milliseconds timeout) {
+bool ServerCoreImpl::WaitForReplyReader(const GUID_t& reader_guid, std::chrono::milliseconds timeout) {
   std::unique_lock<std::mutex> lock(mu_);
   return cv_.wait_for(lock, timeout,
                       [&] { return stop_ || matched_readers_.count(reader_guid) > 0; }) &&
@@ -633,7 +639,7 @@ ReplyState::~ReplyState() {
     void* response = channel_->core->NewResponse();
     if (response == nullptr) return;
     claimed_ = true;
-    channel_->core->WriteReply(client_id_, reply_reader_, id_,
+    channel_->core->WriteReply(reply_reader_, id_,
                                Internal("the server dropped the request without answering it"), response,
                                match_wait_);
     channel_->core->DeleteResponse(response);
@@ -646,7 +652,7 @@ bool ReplyState::Send(const Status& status, void* response) {
   try {
     std::shared_lock<std::shared_mutex> lock(channel_->mu);
     return channel_->core != nullptr &&
-           channel_->core->WriteReply(client_id_, reply_reader_, id_, status, response, match_wait_);
+           channel_->core->WriteReply(reply_reader_, id_, status, response, match_wait_);
   } catch (...) {
     return false;
   }
