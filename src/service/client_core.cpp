@@ -348,7 +348,7 @@ void ClientCoreImpl::Send(const std::shared_ptr<PendingCall>& call, const std::s
                           const std::string& instance) {
   call->server = name;
   call->instance = instance;
-  ops_.request_target(call->request.get()) = instance;
+  if (std::string* target = ops_.request_target(call->request.get())) *target = instance;
   eprosima::fastrtps::rtps::WriteParams params;
   params.related_sample_identity().writer_guid(reply_reader_guid_);  // where the reply goes
   if (!request_writer_->write(call->request.get(), params)) {

@@ -102,11 +102,16 @@ namespace {
 
 enum class CancelReason : int { kNone = 0, kUser = 1, kDeadline = 2, kShutdown = 3 };
 
+// Sends the outcome of a plan: to the service client's Responder, or to the
+// action goal's get_result callers.
+using ReplyFn = std::function<void(const Status& status, PlanService::Response response)>;
+
 struct Job {
   std::string key, client_id, request_id;
+  std::string goal_id;  // non-empty for an action goal (its UUID in hex)
   ProblemConfig config;
   RobotModelPtr model;
-  Responder<PlanService> responder;
+  ReplyFn reply;
   std::atomic<bool> cancel{false};
   std::atomic<int> reason{0};
   Clock::time_point received, deadline, started;
@@ -149,6 +154,20 @@ class PlanServer::Impl {
 
  private:
   void OnPlan(const PlanService::Request& request, Responder<PlanService> responder);
+  // Validates and queues a plan (service request or action goal).
+  void Submit(const PlanService::Request& request, const std::string& client_id, ReplyFn reply,
+              const std::string& goal_id);
+  // Sets the cancel flag of request `request_id`, removes it from the queue
+  // (answered code 6); returns its PlanState, 0 if not found.
+  uint32_t CancelRequest(const std::string& request_id);
+  // The action (vertebra/plan/_action/*).
+  Status OnSendGoal(const PlanSendGoalService::Request& request, PlanSendGoalService::Response& response);
+  void OnGetResult(const PlanGetResultService::Request& request, Responder<PlanGetResultService> responder);
+  Status OnCancelGoal(const PlanCancelGoalService::Request& request, PlanCancelGoalService::Response& response);
+  void FinishGoal(const std::string& id, const PlanService::Response& r);
+  void SetGoalStatus(const std::string& id, int8_t status);
+  void PublishGoalStatus() noexcept;
+  bool OwnsGoal(const std::array<uint8_t, 16>& uuid) const;
   Status OnCancel(const CancelService::Request& request, CancelService::Response& response);
   Status OnIk(const IkService::Request& request, IkService::Response& response);
   Status OnJointTrajectory(const JointTrajectoryService::Request& request, JointTrajectoryService::Response& response);
@@ -156,7 +175,7 @@ class PlanServer::Impl {
   void WatchdogLoop();
   void RunJob(const std::shared_ptr<Job>& job);
   void Reply(const std::shared_ptr<Job>& job, PlanService::Response response);
-  void ReplyNow(const Responder<PlanService>& responder, const std::string& client_id, const std::string& request_id,
+  void ReplyNow(const ReplyFn& reply, const std::string& client_id, const std::string& request_id,
                 int32_t code, const std::string& field, const std::string& message, Clock::time_point received);
   void Publish(const Job& job, uint32_t state, const OuterIteration* it) noexcept;
   void LogLine(const std::string& line) noexcept {
@@ -179,7 +198,24 @@ class PlanServer::Impl {
   std::unique_ptr<ServiceServer<JointTrajectoryService>> joint_trajectory_server_;
   std::map<std::string, std::shared_ptr<const RobotIk>> iks_;
   dds::DataWriter* progress_writer_ = nullptr;
+  dds::DataWriter* feedback_writer_ = nullptr;  // action feedback, guarded by progress_mu_
+  dds::DataWriter* status_writer_ = nullptr;    // action status, guarded by progress_mu_
   std::mutex progress_mu_;
+  std::unique_ptr<ServiceServer<PlanSendGoalService>> send_goal_server_;
+  std::unique_ptr<ServiceServer<PlanGetResultService>> get_result_server_;
+  std::unique_ptr<ServiceServer<PlanCancelGoalService>> cancel_goal_server_;
+  struct ActionGoal {
+    std::array<uint8_t, 16> uuid{};
+    builtin_interfaces::msg::Time stamp;
+    int8_t status = kGoalAccepted;
+    bool done = false;
+    vertebra_msgs::action::Plan_Result result;
+    std::vector<Responder<PlanGetResultService>> waiting;  // get_result calls before the end
+  };
+  mutable std::mutex goals_mu_;
+  std::map<std::string, ActionGoal> goals_;  // by GoalIdHex
+  std::deque<std::string> finished_goals_;    // oldest first; at most kKeptGoals are kept
+  static constexpr size_t kKeptGoals = 256;
 
   mutable std::mutex mu_;
   std::condition_variable cv_;        // workers: queue or stop
@@ -214,6 +250,22 @@ Status PlanServer::Impl::Start() {
   qos.history().depth = 32;
   progress_writer_ = node_->publisher()->create_datawriter(*topic, qos);
   if (progress_writer_ == nullptr) return Internal("could not create the progress writer");
+  // The action's topics, with rcl_action's default QoS: feedback reliable,
+  // volatile, keep last 10; status reliable, transient local, keep last 1.
+  auto feedback_topic = node_->GetOrCreateTopic(
+      kPlanFeedbackTopic, dds::TypeSupport(new vertebra_msgs::action::Plan_FeedbackMessagePubSubType()));
+  if (!feedback_topic.ok()) return feedback_topic.status();
+  auto status_topic = node_->GetOrCreateTopic(kPlanStatusTopic,
+                                              dds::TypeSupport(new action_msgs::msg::GoalStatusArrayPubSubType()));
+  if (!status_topic.ok()) return status_topic.status();
+  dds::DataWriterQos feedback_qos = qos;
+  feedback_qos.history().depth = 10;
+  dds::DataWriterQos status_qos = qos;
+  status_qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  status_qos.history().depth = 1;
+  feedback_writer_ = node_->publisher()->create_datawriter(*feedback_topic, feedback_qos);
+  status_writer_ = node_->publisher()->create_datawriter(*status_topic, status_qos);
+  if (feedback_writer_ == nullptr || status_writer_ == nullptr) return Internal("could not create the action writers");
 
   const int workers = config_.workers > 0 ? config_.workers
                                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -249,6 +301,32 @@ Status PlanServer::Impl::Start() {
       });
   if (!jt.ok()) return jt.status();
   joint_trajectory_server_ = std::move(jt).value();
+  auto send_goal = ServiceServer<PlanSendGoalService>::Create(
+      node_, options, [this](const PlanSendGoalService::Request& rq, PlanSendGoalService::Response& rs) {
+        return OnSendGoal(rq, rs);
+      });
+  if (!send_goal.ok()) return send_goal.status();
+  send_goal_server_ = std::move(send_goal).value();
+  ServerOptions owner_options = options;  // only the server that has the goal answers
+  owner_options.route = [this](const void* rq) {
+    return OwnsGoal(static_cast<const PlanGetResultService::Request*>(rq)->goal_id().uuid()) ? 1 : -1;
+  };
+  auto get_result = ServiceServer<PlanGetResultService>::CreateAsync(
+      node_, owner_options,
+      [this](const PlanGetResultService::Request& rq, Responder<PlanGetResultService> r) { OnGetResult(rq, r); });
+  if (!get_result.ok()) return get_result.status();
+  get_result_server_ = std::move(get_result).value();
+  owner_options.route = [this](const void* rq) {
+    const auto& uuid = static_cast<const PlanCancelGoalService::Request*>(rq)->goal_info().goal_id().uuid();
+    const bool all = uuid == std::array<uint8_t, 16>{};
+    return all || OwnsGoal(uuid) ? 1 : -1;
+  };
+  auto cancel_goal = ServiceServer<PlanCancelGoalService>::Create(
+      node_, owner_options, [this](const PlanCancelGoalService::Request& rq, PlanCancelGoalService::Response& rs) {
+        return OnCancelGoal(rq, rs);
+      });
+  if (!cancel_goal.ok()) return cancel_goal.status();
+  cancel_goal_server_ = std::move(cancel_goal).value();
   auto plan = ServiceServer<PlanService>::CreateAsync(
       node_, options, [this](const PlanService::Request& rq, Responder<PlanService> r) { OnPlan(rq, std::move(r)); });
   if (!plan.ok()) return plan.status();
@@ -275,13 +353,28 @@ void PlanServer::Impl::Publish(const Job& job, uint32_t state, const OuterIterat
       p.worst_violation(it->violations.Worst());
     }
     p.elapsed_s(Seconds(Clock::now() - job.received));
+    if (!job.goal_id.empty() && state == kPlanRunning && it == nullptr) SetGoalStatus(job.goal_id, kGoalExecuting);
     std::lock_guard<std::mutex> lock(progress_mu_);
     if (progress_writer_ != nullptr) progress_writer_->write(&p);
+    if (!job.goal_id.empty() && it != nullptr && feedback_writer_ != nullptr) {
+      vertebra_msgs::action::Plan_FeedbackMessage f;
+      {
+        std::lock_guard<std::mutex> goals(goals_mu_);
+        auto g = goals_.find(job.goal_id);
+        if (g != goals_.end()) f.goal_id().uuid(g->second.uuid);
+      }
+      f.feedback().outer_iteration(p.outer_iteration());
+      f.feedback().inner_iterations(p.inner_iterations());
+      f.feedback().cost(p.cost());
+      f.feedback().worst_violation(p.worst_violation());
+      f.feedback().elapsed_s(p.elapsed_s());
+      feedback_writer_->write(&f);
+    }
   } catch (...) {
   }
 }
 
-void PlanServer::Impl::ReplyNow(const Responder<PlanService>& responder, const std::string& client_id,
+void PlanServer::Impl::ReplyNow(const ReplyFn& reply, const std::string& client_id,
                                 const std::string& request_id, int32_t code, const std::string& field,
                                 const std::string& message, Clock::time_point received) {
   PlanService::Response r;
@@ -289,15 +382,20 @@ void PlanServer::Impl::ReplyNow(const Responder<PlanService>& responder, const s
   r.code(code);
   r.error_field(field);
   r.message(message);
-  responder.Reply(Status(HeaderCode(code), HeaderCode(code) == StatusCode::kOk ? "" : message), std::move(r));
+  reply(Status(HeaderCode(code), HeaderCode(code) == StatusCode::kOk ? "" : message), std::move(r));
   LogLine("request " + client_id + " " + request_id + " kind=plan status=" + std::to_string(code) + " (" +
           PlanCodeName(code) + ") time=" + Fixed(Seconds(Clock::now() - received)) + "s" +
           (message.empty() ? "" : ": " + message));
 }
 
 void PlanServer::Impl::OnPlan(const PlanService::Request& request, Responder<PlanService> responder) {
+  Submit(request, responder.client_id(),
+         [responder](const Status& status, PlanService::Response r) { responder.Reply(status, std::move(r)); }, "");
+}
+
+void PlanServer::Impl::Submit(const PlanService::Request& request, const std::string& client_id, ReplyFn responder,
+                              const std::string& goal_id) {
   const auto received = Clock::now();
-  const std::string& client_id = responder.client_id();
   std::string request_id = request.request_id();
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -332,7 +430,8 @@ void PlanServer::Impl::OnPlan(const PlanService::Request& request, Responder<Pla
   job->key = client_id + "\n" + request_id;
   job->config = std::move(config).value();
   job->model = model->second;
-  job->responder = responder;
+  job->reply = responder;
+  job->goal_id = goal_id;
   job->received = received;
   job->deadline_s = request.deadline_s() > 0 ? request.deadline_s() : config_.default_deadline_s;
   job->deadline = received + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(job->deadline_s));
@@ -372,12 +471,22 @@ Status PlanServer::Impl::OnCancel(const CancelService::Request& request, CancelS
   const auto received = Clock::now();
   if (request.request_id().empty() || request.request_id().size() > kMaxIdLength)
     return InvalidArgument("field 'request_id': must have 1.." + std::to_string(kMaxIdLength) + " characters");
+  const uint32_t state = CancelRequest(request.request_id());
+  response.found(state != 0);
+  response.state(state);
+  LogLine("request - cancel:" + request.request_id() + " kind=cancel status=0 (" +
+          (state == 0 ? "not found" : state == kPlanRunning ? "running, cancelling" : "queued, cancelled") +
+          ") time=" + Fixed(Seconds(Clock::now() - received)) + "s");
+  return Status::Ok();
+}
+
+uint32_t PlanServer::Impl::CancelRequest(const std::string& request_id) {
   std::vector<std::shared_ptr<Job>> dequeued;
   uint32_t state = 0;
   {
     std::lock_guard<std::mutex> lock(mu_);
     for (auto& [key, job] : active_) {
-      if (job->request_id != request.request_id()) continue;
+      if (job->request_id != request_id) continue;
       int expected = 0;
       job->reason.compare_exchange_strong(expected, static_cast<int>(CancelReason::kUser));
       job->cancel = true;
@@ -395,15 +504,10 @@ Status PlanServer::Impl::OnCancel(const CancelService::Request& request, CancelS
     }
   }
   for (const auto& job : dequeued) {
-    ReplyNow(job->responder, job->client_id, job->request_id, kPlanCancelled, "", "cancelled while queued",
+    ReplyNow(job->reply, job->client_id, job->request_id, kPlanCancelled, "", "cancelled while queued",
              job->received);
   }
-  response.found(state != 0);
-  response.state(state);
-  LogLine("request - cancel:" + request.request_id() + " kind=cancel status=0 (" +
-          (state == 0 ? "not found" : state == kPlanRunning ? "running, cancelling" : "queued, cancelled") +
-          ") time=" + Fixed(Seconds(Clock::now() - received)) + "s");
-  return Status::Ok();
+  return state;
 }
 
 // IK queries take microseconds: answered on the DDS thread that delivers them
@@ -513,7 +617,7 @@ void PlanServer::Impl::WatchdogLoop() {
     if (!expired.empty()) {
       lock.unlock();
       for (const auto& job : expired) {
-        ReplyNow(job->responder, job->client_id, job->request_id, kPlanTimeLimit, "",
+        ReplyNow(job->reply, job->client_id, job->request_id, kPlanTimeLimit, "",
                  "deadline of " + Fixed(job->deadline_s) + " s reached while queued; no iterate", job->received);
       }
       lock.lock();
@@ -538,10 +642,10 @@ void PlanServer::Impl::WorkerLoop() {
     try {
       RunJob(job);
     } catch (const std::exception& e) {
-      ReplyNow(job->responder, job->client_id, job->request_id, kPlanInternal, "",
+      ReplyNow(job->reply, job->client_id, job->request_id, kPlanInternal, "",
                std::string("internal error: ") + e.what(), job->received);
     } catch (...) {
-      ReplyNow(job->responder, job->client_id, job->request_id, kPlanInternal, "", "internal error", job->received);
+      ReplyNow(job->reply, job->client_id, job->request_id, kPlanInternal, "", "internal error", job->received);
     }
     {
       std::lock_guard<std::mutex> lock(mu_);
@@ -622,10 +726,163 @@ void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
     if (code == kPlanBadRequest) ++stats_.bad_requests;
   }
   const double queue_s = r.queue_time_s(), solve_s = r.solve_time_s();
-  job->responder.Reply(Status(HeaderCode(code), HeaderCode(code) == StatusCode::kOk ? "" : message), std::move(r));
+  job->reply(Status(HeaderCode(code), HeaderCode(code) == StatusCode::kOk ? "" : message), std::move(r));
   LogLine("request " + job->client_id + " " + job->request_id + " kind=plan status=" + std::to_string(code) + " (" +
           PlanCodeName(code) + ") time=" + Fixed(Seconds(Clock::now() - job->received)) + "s queue=" + Fixed(queue_s) +
           "s solve=" + Fixed(solve_s) + "s" + (message.empty() ? "" : ": " + message));
+}
+
+// ------------------------------------------------------------------ action
+// A goal is accepted at once (unless its id is in use) and planned exactly
+// like a vertebra/plan request whose request_id is the goal id in hex; every
+// outcome, including a bad request (code 2) or a full queue (code 5), is the
+// goal's result: code 0 SUCCEEDED, 6 CANCELED, anything else ABORTED. The
+// result's plan files are those of the plan service, byte for byte.
+Status PlanServer::Impl::OnSendGoal(const PlanSendGoalService::Request& request,
+                                    PlanSendGoalService::Response& response) {
+  const std::string id = GoalIdHex(request.goal_id().uuid());
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  builtin_interfaces::msg::Time stamp;
+  stamp.sec(static_cast<int32_t>(std::chrono::duration_cast<std::chrono::seconds>(now).count()));
+  stamp.nanosec(static_cast<uint32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() % 1000000000));
+  {
+    std::lock_guard<std::mutex> lock(goals_mu_);
+    if (goals_.count(id)) {
+      response.accepted(false);  // a goal id in use
+      response.stamp(stamp);
+      return Status::Ok();
+    }
+    ActionGoal& g = goals_[id];
+    g.uuid = request.goal_id().uuid();
+    g.stamp = stamp;
+  }
+  response.accepted(true);
+  response.stamp(stamp);
+  PublishGoalStatus();
+  Submit(PlanRequestFromGoal(request.goal(), id), "action",
+         [this, id](const Status&, PlanService::Response r) { FinishGoal(id, r); }, id);
+  return Status::Ok();
+}
+
+void PlanServer::Impl::FinishGoal(const std::string& id, const PlanService::Response& r) {
+  std::vector<Responder<PlanGetResultService>> waiting;
+  PlanGetResultService::Response reply;
+  {
+    std::lock_guard<std::mutex> lock(goals_mu_);
+    auto it = goals_.find(id);
+    if (it == goals_.end()) return;
+    ActionGoal& g = it->second;
+    vertebra_msgs::action::Plan_Result& out = g.result;
+    out.server_name(config_.name);
+    out.code(r.code());
+    out.error_field(r.error_field());
+    out.message(r.message());
+    out.has_plan(r.has_plan());
+    out.plan_json(r.plan_json());
+    out.report_json(r.report_json());
+    out.trajectory_csv(r.trajectory_csv());
+    out.outer_iterations(r.outer_iterations());
+    out.worst_violation(r.worst_violation());
+    out.queue_time_s(r.queue_time_s());
+    out.solve_time_s(r.solve_time_s());
+    g.status = r.code() == kPlanOk ? kGoalSucceeded : r.code() == kPlanCancelled ? kGoalCanceled : kGoalAborted;
+    g.done = true;
+    waiting.swap(g.waiting);
+    reply.status(g.status);
+    reply.result(g.result);
+    finished_goals_.push_back(id);
+    while (finished_goals_.size() > kKeptGoals) {
+      goals_.erase(finished_goals_.front());
+      finished_goals_.pop_front();
+    }
+  }
+  PublishGoalStatus();
+  for (auto& w : waiting) w.Reply(Status::Ok(), reply);
+}
+
+void PlanServer::Impl::OnGetResult(const PlanGetResultService::Request& request,
+                                   Responder<PlanGetResultService> responder) {
+  PlanGetResultService::Response reply;
+  {
+    std::lock_guard<std::mutex> lock(goals_mu_);
+    auto it = goals_.find(GoalIdHex(request.goal_id().uuid()));
+    if (it != goals_.end() && !it->second.done) {
+      it->second.waiting.push_back(std::move(responder));
+      return;
+    }
+    if (it != goals_.end()) {
+      reply.status(it->second.status);
+      reply.result(it->second.result);
+    } else {
+      reply.status(kGoalUnknown);
+    }
+  }
+  responder.Reply(Status::Ok(), reply);
+}
+
+Status PlanServer::Impl::OnCancelGoal(const PlanCancelGoalService::Request& request,
+                                      PlanCancelGoalService::Response& response) {
+  const auto& uuid = request.goal_info().goal_id().uuid();
+  const bool all = uuid == std::array<uint8_t, 16>{};
+  std::vector<std::string> ids;
+  bool terminated = false;
+  {
+    std::lock_guard<std::mutex> lock(goals_mu_);
+    for (auto& [id, g] : goals_) {
+      if (!all && g.uuid != uuid) continue;
+      if (g.done) {
+        terminated = true;
+        continue;
+      }
+      ids.push_back(id);
+      action_msgs::msg::GoalInfo info;
+      info.goal_id().uuid(g.uuid);
+      info.stamp(g.stamp);
+      response.goals_canceling().push_back(info);
+    }
+  }
+  response.return_code(!ids.empty() ? 0 : terminated ? 3 : 2);  // ERROR_NONE / GOAL_TERMINATED / UNKNOWN_GOAL_ID
+  for (const auto& id : ids) {
+    SetGoalStatus(id, kGoalCanceling);
+    CancelRequest(id);
+  }
+  LogLine("request - cancel_goal:" + (all ? std::string("all") : GoalIdHex(uuid)) + " kind=cancel status=0 (" +
+          std::to_string(ids.size()) + " goal(s) cancelling)");
+  return Status::Ok();
+}
+
+void PlanServer::Impl::SetGoalStatus(const std::string& id, int8_t status) {
+  {
+    std::lock_guard<std::mutex> lock(goals_mu_);
+    auto it = goals_.find(id);
+    if (it == goals_.end() || it->second.done) return;
+    it->second.status = status;
+  }
+  PublishGoalStatus();
+}
+
+void PlanServer::Impl::PublishGoalStatus() noexcept {
+  try {
+    action_msgs::msg::GoalStatusArray array;
+    {
+      std::lock_guard<std::mutex> lock(goals_mu_);
+      for (const auto& [id, g] : goals_) {
+        action_msgs::msg::GoalStatus st;
+        st.goal_info().goal_id().uuid(g.uuid);
+        st.goal_info().stamp(g.stamp);
+        st.status(g.status);
+        array.status_list().push_back(st);
+      }
+    }
+    std::lock_guard<std::mutex> lock(progress_mu_);
+    if (status_writer_ != nullptr) status_writer_->write(&array);
+  } catch (...) {
+  }
+}
+
+bool PlanServer::Impl::OwnsGoal(const std::array<uint8_t, 16>& uuid) const {
+  std::lock_guard<std::mutex> lock(goals_mu_);
+  return goals_.count(GoalIdHex(uuid)) > 0;
 }
 
 void PlanServer::Impl::Shutdown() {
@@ -647,7 +904,7 @@ void PlanServer::Impl::Shutdown() {
   }
   cv_.notify_all();
   for (const auto& job : dequeued) {
-    ReplyNow(job->responder, job->client_id, job->request_id, kPlanCancelled, "",
+    ReplyNow(job->reply, job->client_id, job->request_id, kPlanCancelled, "",
              "cancelled while queued: server '" + config_.name + "' is shutting down", job->received);
   }
   for (auto& w : workers_)
@@ -659,13 +916,18 @@ void PlanServer::Impl::Shutdown() {
   watch_cv_.notify_all();
   if (watchdog_.joinable()) watchdog_.join();
   plan_server_.reset();
+  send_goal_server_.reset();
+  get_result_server_.reset();
+  cancel_goal_server_.reset();
   cancel_server_.reset();
   ik_server_.reset();
   joint_trajectory_server_.reset();
   {
     std::lock_guard<std::mutex> lock(progress_mu_);
     if (progress_writer_ != nullptr) node_->publisher()->delete_datawriter(progress_writer_);
-    progress_writer_ = nullptr;
+    if (feedback_writer_ != nullptr) node_->publisher()->delete_datawriter(feedback_writer_);
+    if (status_writer_ != nullptr) node_->publisher()->delete_datawriter(status_writer_);
+    progress_writer_ = feedback_writer_ = status_writer_ = nullptr;
   }
 }
 

@@ -432,4 +432,38 @@ Result<ProblemConfig> PlanRequestToConfig(const PlanService::Request& r, std::st
   return c;
 }
 
+std::string GoalIdHex(const std::array<uint8_t, 16>& uuid) {
+  static const char* kHex = "0123456789abcdef";
+  std::string out;
+  for (uint8_t b : uuid) out += kHex[b >> 4], out += kHex[b & 15];
+  return out;
+}
+
+PlanService::Request PlanRequestFromGoal(const vertebra_msgs::action::Plan_Goal& g, const std::string& request_id) {
+  PlanService::Request r;
+  r.target(g.target());
+  r.request_id(request_id);
+  r.robot(g.robot());
+  r.rigid(g.rigid());
+  r.initial_position(g.initial_position());
+  r.initial_yaw(g.initial_yaw());
+  r.initial_velocity(g.initial_velocity());
+  r.distance(g.distance());
+  r.has_goal_xy(g.has_goal_xy());
+  r.goal_x(g.goal_x());
+  r.goal_y(g.goal_y());
+  r.has_goal_yaw(g.has_goal_yaw());
+  r.goal_yaw(g.goal_yaw());
+  r.final_at_rest(g.final_at_rest());
+  r.gait(g.gait());
+  r.duration(g.duration());
+  r.terrain(g.terrain());
+  r.options(g.options());
+  r.reference(g.reference());
+  r.reference_position_weight(g.reference_position_weight());
+  r.reference_orientation_weight(g.reference_orientation_weight());
+  r.deadline_s(g.deadline_s());
+  return r;
+}
+
 }  // namespace vertebra::service

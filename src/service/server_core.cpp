@@ -426,7 +426,13 @@ int ServerCoreImpl::TakeRequestsLocked(int max) {
 
 ServerCoreImpl::Route ServerCoreImpl::RouteRequest(const void* request, const dds::SampleInfo& info,
                                                    Clock::time_point* decide_at) {
-  const std::string& target = ops_.request_target(const_cast<void*>(request));
+  if (options_.route) {
+    const int route = options_.route(request);
+    if (route > 0) return Route::kAnswer;
+    if (route < 0) return Route::kIgnore;
+  }
+  const std::string* target_field = ops_.request_target(const_cast<void*>(request));
+  const std::string target = target_field != nullptr ? *target_field : std::string();
   if (!target.empty()) {
     if (target == options_.server_name || target == instance_) return Route::kAnswer;
     std::lock_guard<std::mutex> lock(mu_);
@@ -521,11 +527,12 @@ void ServerCoreImpl::HandleOne(const void* request, const dds::SampleInfo& info,
 
 bool ServerCoreImpl::WriteReply(const GUID_t& reply_reader, const eprosima::fastrtps::rtps::SampleIdentity& id, const Status& status,
                                 void* response, std::chrono::milliseconds match_wait) {
-  ReplyInfo& reply_header = ops_.reply_info(response);
-  reply_header.server_name(options_.server_name);
-  reply_header.server_instance(instance_);
-  reply_header.status(static_cast<int32_t>(status.code()));
-  reply_header.error(status.message());
+  if (ReplyInfo* reply_header = ops_.reply_info(response)) {
+    reply_header->server_name(options_.server_name);
+    reply_header->server_instance(instance_);
+    reply_header->status(static_cast<int32_t>(status.code()));
+    reply_header->error(status.message());
+  }
   bool sent = false;
   if (reply_reader == GUID_t::unknown() || WaitForReplyReader(reply_reader, match_wait)) {
     eprosima::fastrtps::rtps::WriteParams params;

@@ -12,6 +12,7 @@
 #include <map>
 #include <regex>
 #include <set>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -21,6 +22,9 @@
 #include "vertebra/model/kinematics.h"
 #include "vertebra/model/robot_model.h"
 #include "vertebra/service/vertebra_client.h"
+#include "action_msgs/msg/GoalStatusArrayPubSubTypes.h"
+#include "action_msgs/srv/CancelGoalPubSubTypes.h"
+#include "vertebra_msgs/action/PlanPubSubTypes.h"
 #include "vertebra_msgs/srv/IkPubSubTypes.h"
 #include "vertebra_msgs/srv/JointTrajectoryPubSubTypes.h"
 #include "vertebra_msgs/srv/PlanPubSubTypes.h"
@@ -43,7 +47,73 @@ using JtClient = rmw_style::Client<vertebra_msgs::srv::JointTrajectory_Request,
 using IkServer = rmw_style::Server<vertebra_msgs::srv::Ik_Request, vertebra_msgs::srv::Ik_RequestPubSubType,
                                    vertebra_msgs::srv::Ik_Response, vertebra_msgs::srv::Ik_ResponsePubSubType>;
 
+using SendGoalClient =
+    rmw_style::Client<vertebra_msgs::action::Plan_SendGoal_Request, vertebra_msgs::action::Plan_SendGoal_RequestPubSubType,
+                      vertebra_msgs::action::Plan_SendGoal_Response,
+                      vertebra_msgs::action::Plan_SendGoal_ResponsePubSubType>;
+using GetResultClient = rmw_style::Client<
+    vertebra_msgs::action::Plan_GetResult_Request, vertebra_msgs::action::Plan_GetResult_RequestPubSubType,
+    vertebra_msgs::action::Plan_GetResult_Response, vertebra_msgs::action::Plan_GetResult_ResponsePubSubType>;
+using CancelGoalClient =
+    rmw_style::Client<action_msgs::srv::CancelGoal_Request, action_msgs::srv::CancelGoal_RequestPubSubType,
+                      action_msgs::srv::CancelGoal_Response, action_msgs::srv::CancelGoal_ResponsePubSubType>;
+
 constexpr const char* kProfile = vertebra::test::kUdpProfile;
+
+// An action goal with the fields of a plan request (Plan.action's goal mirrors Plan.srv's request).
+vertebra_msgs::action::Plan_Goal GoalFrom(const vertebra_msgs::srv::Plan_Request& r) {
+  vertebra_msgs::action::Plan_Goal g;
+  g.target(r.target());
+  g.robot(r.robot());
+  g.rigid(r.rigid());
+  g.initial_position(r.initial_position());
+  g.initial_yaw(r.initial_yaw());
+  g.initial_velocity(r.initial_velocity());
+  g.distance(r.distance());
+  g.has_goal_xy(r.has_goal_xy());
+  g.goal_x(r.goal_x());
+  g.goal_y(r.goal_y());
+  g.has_goal_yaw(r.has_goal_yaw());
+  g.goal_yaw(r.goal_yaw());
+  g.final_at_rest(r.final_at_rest());
+  g.gait(r.gait());
+  g.duration(r.duration());
+  g.terrain(r.terrain());
+  g.options(r.options());
+  g.reference(r.reference());
+  g.reference_position_weight(r.reference_position_weight());
+  g.reference_orientation_weight(r.reference_orientation_weight());
+  g.deadline_s(r.deadline_s());
+  return g;
+}
+
+// A reader of one topic, the way rclcpp subscribes (reliable; `transient_local` for a status topic).
+template <typename T, typename PubSub>
+class TopicReader {
+ public:
+  TopicReader(rmw_style::Participant& p, const std::string& topic, bool transient_local) : p_(p) {
+    auto* t = p.Topic(topic, eprosima::fastdds::dds::TypeSupport(new PubSub()));
+    eprosima::fastdds::dds::DataReaderQos qos = rmw_style::ServiceReaderQos();
+    qos.history().depth = transient_local ? 1 : 1000;
+    if (transient_local) qos.durability().kind = eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+    reader_ = p.subscriber()->create_datareader(t, qos);
+  }
+  ~TopicReader() { p_.subscriber()->delete_datareader(reader_); }
+  // Every sample that arrived since the last call.
+  std::vector<T> Take() {
+    std::vector<T> out;
+    T sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader_->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) out.push_back(sample);
+    }
+    return out;
+  }
+
+ private:
+  rmw_style::Participant& p_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+};
 
 // spot_articulated's nominal stance with the base at (0, 0, 0.5) m: feet from FK.
 vertebra_msgs::srv::Ik_Request NominalIk() {
@@ -160,6 +230,113 @@ TEST_F(Ros2InteropTest, RmwStyleClientGetsPlanIkAndWholePlanIk) {
   auto reference_jt = reference_client->JointTrajectory(jt_request).get();
   ASSERT_TRUE(reference_jt.ok());
   EXPECT_EQ(jt_reply->q(), reference_jt->q());
+}
+
+// The planning action, as rclcpp_action's client drives it: send_goal, then
+// get_result; feedback on the feedback topic; cancel_goal mid-solve.
+TEST_F(Ros2InteropTest, PlanActionFeedbackResultAndCancel) {
+  auto server = StartServer("act");
+  rmw_style::Participant participant(domain_, vertebra::test::ProfilesFile(), kProfile);
+  ASSERT_TRUE(participant.ok());
+  SendGoalClient send_goal(participant, "vertebra/plan/_action/send_goal");
+  GetResultClient get_result(participant, "vertebra/plan/_action/get_result");
+  CancelGoalClient cancel_goal(participant, "vertebra/plan/_action/cancel_goal");
+  PlanClient plan(participant, "vertebra/plan");
+  TopicReader<vertebra_msgs::action::Plan_FeedbackMessage, vertebra_msgs::action::Plan_FeedbackMessagePubSubType>
+      feedback(participant, "rt/vertebra/plan/_action/feedback", false);
+  TopicReader<action_msgs::msg::GoalStatusArray, action_msgs::msg::GoalStatusArrayPubSubType> status(
+      participant, "rt/vertebra/plan/_action/status", true);
+  ASSERT_TRUE(send_goal.WaitForService(milliseconds(20000)) && get_result.WaitForService(milliseconds(20000)) &&
+              cancel_goal.WaitForService(milliseconds(20000)) && plan.WaitForService(milliseconds(20000)));
+  std::this_thread::sleep_for(milliseconds(300));  // the feedback and status readers match too
+
+  // 1. A goal that succeeds: accepted, one feedback per outer iteration, and
+  //    the plan service's files byte for byte.
+  auto request = MakePlanRequest(vertebra::test::SmallTrot(), 60.0, "");
+  ASSERT_TRUE(request.ok());
+  vertebra_msgs::action::Plan_SendGoal_Request goal;
+  goal.goal_id().uuid({1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16});
+  goal.goal(GoalFrom(*request));
+  auto accepted = send_goal.Call(goal, milliseconds(10000));
+  ASSERT_TRUE(accepted.has_value());
+  EXPECT_TRUE(accepted->accepted());
+  EXPECT_GT(accepted->stamp().sec(), 0);
+  vertebra_msgs::action::Plan_GetResult_Request result_request;
+  result_request.goal_id(goal.goal_id());
+  auto result = get_result.Call(result_request, milliseconds(60000));
+  ASSERT_TRUE(result.has_value()) << "no result";
+  EXPECT_EQ(result->status(), 4) << result->result().message();  // STATUS_SUCCEEDED
+  EXPECT_EQ(result->result().code(), 0);
+  ASSERT_TRUE(result->result().has_plan());
+  std::this_thread::sleep_for(milliseconds(200));
+  int feedback_of_goal = 0;
+  std::set<uint32_t> outer_seen;
+  for (const auto& f : feedback.Take()) {
+    if (f.goal_id().uuid() != goal.goal_id().uuid()) continue;
+    ++feedback_of_goal;
+    outer_seen.insert(f.feedback().outer_iteration());
+  }
+  EXPECT_GE(feedback_of_goal, static_cast<int>(result->result().outer_iterations()));
+  EXPECT_GE(outer_seen.size(), static_cast<size_t>(result->result().outer_iterations()))
+      << "feedback at least once per outer iteration";
+  auto service_reply = plan.Call(*request, milliseconds(60000));
+  ASSERT_TRUE(service_reply.has_value());
+  EXPECT_EQ(result->result().plan_json(), service_reply->plan_json());
+  EXPECT_EQ(result->result().trajectory_csv(), service_reply->trajectory_csv());
+  EXPECT_EQ(result->result().report_json().empty(), service_reply->report_json().empty());
+
+  // 2. Cancel mid-solve: CANCELED, with the best iterate.
+  ProblemConfig long_problem;
+  long_problem.gait = "gallop";
+  long_problem.distance = 8.0;
+  long_problem.duration = 8.0;
+  long_problem.tolerance = 1e-9;
+  long_problem.max_outer_iterations = 200;
+  long_problem.max_time = 120;
+  long_problem.threads = 1;
+  auto long_request = MakePlanRequest(long_problem, 60.0, "");
+  ASSERT_TRUE(long_request.ok());
+  vertebra_msgs::action::Plan_SendGoal_Request long_goal;
+  long_goal.goal_id().uuid({9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 1});
+  long_goal.goal(GoalFrom(*long_request));
+  auto long_accepted = send_goal.Call(long_goal, milliseconds(10000));
+  ASSERT_TRUE(long_accepted.has_value() && long_accepted->accepted());
+  result_request.goal_id(long_goal.goal_id());
+  const int64_t result_seq = get_result.Send(result_request);  // as rclcpp_action: asked for at once
+  ASSERT_NE(result_seq, 0);
+  bool running = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!running && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
+    for (const auto& f : feedback.Take()) running = running || f.goal_id().uuid() == long_goal.goal_id().uuid();
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  ASSERT_TRUE(running) << "no feedback from the long goal";
+  action_msgs::srv::CancelGoal_Request cancel;
+  cancel.goal_info().goal_id(long_goal.goal_id());
+  auto cancel_reply = cancel_goal.Call(cancel, milliseconds(10000));
+  ASSERT_TRUE(cancel_reply.has_value());
+  EXPECT_EQ(cancel_reply->return_code(), 0);  // ERROR_NONE
+  ASSERT_EQ(cancel_reply->goals_canceling().size(), 1u);
+  EXPECT_EQ(cancel_reply->goals_canceling()[0].goal_id().uuid(), long_goal.goal_id().uuid());
+  auto cancelled = get_result.Receive(milliseconds(20000));
+  ASSERT_TRUE(cancelled.has_value()) << "no result after the cancel";
+  EXPECT_EQ(cancelled->first, result_seq);
+  EXPECT_EQ(cancelled->second.status(), 5);  // STATUS_CANCELED
+  EXPECT_EQ(cancelled->second.result().code(), 6) << cancelled->second.result().message();
+  EXPECT_TRUE(cancelled->second.result().has_plan()) << "the best iterate";
+  EXPECT_FALSE(cancelled->second.result().plan_json().empty());
+  // The status topic's latest array says so too.
+  std::this_thread::sleep_for(milliseconds(200));
+  auto arrays = status.Take();
+  ASSERT_FALSE(arrays.empty());
+  std::map<std::array<uint8_t, 16>, int8_t> last;
+  for (const auto& st : arrays.back().status_list()) last[st.goal_info().goal_id().uuid()] = st.status();
+  EXPECT_EQ(last[goal.goal_id().uuid()], 4);
+  EXPECT_EQ(last[long_goal.goal_id().uuid()], 5);
+  // Cancelling a finished goal: ERROR_GOAL_TERMINATED.
+  auto again = cancel_goal.Call(cancel, milliseconds(10000));
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->return_code(), 3);
 }
 
 // A server written the rmw_fastrtps way (no ServerStatus announcements)

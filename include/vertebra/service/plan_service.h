@@ -7,11 +7,15 @@
 //   rt/vertebra/plan_progress  PlanProgress_ (kPlanProgressTopic)
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "vertebra_msgs/msg/PlanProgressPubSubTypes.h"
 #include "vertebra_msgs/srv/CancelPubSubTypes.h"
 #include "vertebra_msgs/srv/PlanPubSubTypes.h"
+#include "vertebra_msgs/action/PlanPubSubTypes.h"
+#include "action_msgs/srv/CancelGoalPubSubTypes.h"
+#include "action_msgs/msg/GoalStatusArrayPubSubTypes.h"
 #include "vertebra/problem/problem_config.h"
 #include "vertebra/service/client.h"
 #include "vertebra/service/server.h"
@@ -33,6 +37,42 @@ struct CancelService {
   static constexpr const char* kName = "vertebra/cancel";
 };
 using PlanProgress = vertebra_msgs::msg::PlanProgress;
+
+// Planning as a ROS 2 action "vertebra/plan" (action/Plan.action), as
+// rcl_action maps it onto DDS: three services under vertebra/plan/_action/
+// and two topics. Goal ids are UUIDs; GoalStatus values as action_msgs.
+struct PlanSendGoalService {
+  using Request = vertebra_msgs::action::Plan_SendGoal_Request;
+  using Response = vertebra_msgs::action::Plan_SendGoal_Response;
+  using RequestPubSubType = vertebra_msgs::action::Plan_SendGoal_RequestPubSubType;
+  using ResponsePubSubType = vertebra_msgs::action::Plan_SendGoal_ResponsePubSubType;
+  static constexpr const char* kName = "vertebra/plan/_action/send_goal";
+};
+struct PlanGetResultService {
+  using Request = vertebra_msgs::action::Plan_GetResult_Request;
+  using Response = vertebra_msgs::action::Plan_GetResult_Response;
+  using RequestPubSubType = vertebra_msgs::action::Plan_GetResult_RequestPubSubType;
+  using ResponsePubSubType = vertebra_msgs::action::Plan_GetResult_ResponsePubSubType;
+  static constexpr const char* kName = "vertebra/plan/_action/get_result";
+};
+struct PlanCancelGoalService {
+  using Request = action_msgs::srv::CancelGoal_Request;
+  using Response = action_msgs::srv::CancelGoal_Response;
+  using RequestPubSubType = action_msgs::srv::CancelGoal_RequestPubSubType;
+  using ResponsePubSubType = action_msgs::srv::CancelGoal_ResponsePubSubType;
+  static constexpr const char* kName = "vertebra/plan/_action/cancel_goal";
+};
+inline constexpr const char* kPlanFeedbackTopic = "rt/vertebra/plan/_action/feedback";
+inline constexpr const char* kPlanStatusTopic = "rt/vertebra/plan/_action/status";
+// action_msgs/GoalStatus values.
+enum GoalStatusCode : int8_t {
+  kGoalUnknown = 0, kGoalAccepted = 1, kGoalExecuting = 2, kGoalCanceling = 3,
+  kGoalSucceeded = 4, kGoalCanceled = 5, kGoalAborted = 6,
+};
+// 32 lowercase hex digits of a goal id (the plan's request_id for an action goal).
+std::string GoalIdHex(const std::array<uint8_t, 16>& uuid);
+// The plan request of an action goal (the same fields; request_id = `request_id`).
+PlanService::Request PlanRequestFromGoal(const vertebra_msgs::action::Plan_Goal& goal, const std::string& request_id);
 inline constexpr const char* kPlanProgressTopic = "rt/vertebra/plan_progress";
 
 // Plan_Response_.code. 0..4 and 6 are vertebra-solve's exit codes

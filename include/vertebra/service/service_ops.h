@@ -1,24 +1,54 @@
 // Builds the type-erased ServiceTypeOps of a service traits struct.
 #pragma once
 
+#include <type_traits>
+
 #include "vertebra/service/service_types.h"
 
 namespace vertebra::service {
+namespace detail {
+// Which of the Vertebra conventions a generated type follows.
+template <typename T, typename = void>
+struct HasTarget : std::false_type {};
+template <typename T>
+struct HasTarget<T, std::enable_if_t<std::is_same_v<decltype(std::declval<T&>().target()), std::string&>>>
+    : std::true_type {};
+template <typename T, typename = void>
+struct HasGoalTarget : std::false_type {};
+template <typename T>
+struct HasGoalTarget<T, std::enable_if_t<std::is_same_v<decltype(std::declval<T&>().goal().target()), std::string&>>>
+    : std::true_type {};
+template <typename T, typename = void>
+struct HasInfo : std::false_type {};
+template <typename T>
+struct HasInfo<T, std::enable_if_t<std::is_same_v<decltype(std::declval<T&>().info()), ReplyInfo&>>>
+    : std::true_type {};
+}  // namespace detail
 
 template <typename Service>
 ServiceTypeOps MakeServiceTypeOps() {
   using Request = typename Service::Request;
   using Response = typename Service::Response;
-  static_assert(std::is_same_v<decltype(std::declval<Request&>().target()), std::string&>,
-                "Service::Request needs a member 'string target' (empty: any server)");
-  static_assert(std::is_same_v<decltype(std::declval<Response&>().info()), ReplyInfo&>,
-                "Service::Response needs a member 'vertebra_msgs/ReplyInfo info'");
   ServiceTypeOps ops;
   ops.service_name = Service::kName;
   ops.request_type = eprosima::fastdds::dds::TypeSupport(new typename Service::RequestPubSubType());
   ops.response_type = eprosima::fastdds::dds::TypeSupport(new typename Service::ResponsePubSubType());
-  ops.request_target = [](void* p) -> std::string& { return static_cast<Request*>(p)->target(); };
-  ops.reply_info = [](void* p) -> ReplyInfo& { return static_cast<Response*>(p)->info(); };
+  ops.request_target = [](void* p) -> std::string* {
+    if constexpr (detail::HasTarget<Request>::value) {
+      return &static_cast<Request*>(p)->target();
+    } else if constexpr (detail::HasGoalTarget<Request>::value) {
+      return &static_cast<Request*>(p)->goal().target();  // an action's send_goal
+    } else {
+      return nullptr;
+    }
+  };
+  ops.reply_info = [](void* p) -> ReplyInfo* {
+    if constexpr (detail::HasInfo<Response>::value) {
+      return &static_cast<Response*>(p)->info();
+    } else {
+      return nullptr;
+    }
+  };
   // TypeSupport::delete_data of a fastddsgen PubSubType is `delete (T*)p`.
   ops.copy_request = [](const void* p) -> void* { return new Request(*static_cast<const Request*>(p)); };
   return ops;

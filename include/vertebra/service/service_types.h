@@ -42,10 +42,12 @@ struct ServiceTypeOps {
   std::string service_name;                          // "vertebra/echo"
   eprosima::fastdds::dds::TypeSupport request_type;  // <Name>_Request_PubSubType
   eprosima::fastdds::dds::TypeSupport response_type; // <Name>_Response_PubSubType
-  // The request's `target` field (server name or instance; empty: any).
-  std::string& (*request_target)(void* request) = nullptr;
-  // The response's `info` field (filled by the server core).
-  ReplyInfo& (*reply_info)(void* response) = nullptr;
+  // The request's `target` field (server name or instance; empty: any), or
+  // nullptr for a type without one (e.g. an action's get_result).
+  std::string* (*request_target)(void* request) = nullptr;
+  // The response's `info` field (filled by the server core), or nullptr for a
+  // type without one (the standard action types).
+  ReplyInfo* (*reply_info)(void* response) = nullptr;
   // A heap copy of a request sample (delete with request_type.delete_data).
   void* (*copy_request)(const void* request) = nullptr;
 };
@@ -70,6 +72,10 @@ struct ServerOptions {
   // long ago waits until then before the election (see server_core.cpp), so
   // that every server's announcement of that client has arrived.
   std::chrono::milliseconds election_settle{300};
+  // Optional routing before the target rule: > 0 answer, < 0 leave to
+  // another server, 0 apply the target / election rule. An action's
+  // get_result and cancel_goal use it: only the server that has the goal answers.
+  std::function<int(const void* request)> route;
 };
 
 struct ServerStats {
