@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <fstream>
 #include <map>
 #include <set>
@@ -633,6 +634,72 @@ TEST_F(PlanServiceTest, NoServerIsExitSevenWithAClearMessage) {
   EXPECT_EQ(rc, 7) << out;
   EXPECT_NE(out.find("no vertebra-server discovered"), std::string::npos) << out;
   EXPECT_LT(Since(start), 10.0);
+}
+
+// `vertebra-client plan` prints its request id on stderr at once, and
+// `vertebra-client cancel --id <that id>` (another process) cancels it.
+TEST_F(PlanServiceTest, PlanPrintsItsIdAndCancelByThatIdCancels) {
+  auto server = StartServer("cli-cancel", 1);
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  const std::string dir = TempDir("cli-cancel");
+  std::filesystem::create_directories(dir);
+  const std::string err = dir + "/plan.stderr";
+  std::string cmd = "exec";
+  for (const auto& a : ClientArgs(domain_, kProfile)) cmd += " '" + a + "'";
+  cmd += " plan --gait gallop --distance 8 --duration 8 --max-time 60 --threads 1 --out '" + dir + "/out' 2> '" + err +
+         "' > /dev/null";
+  ChildProcess plan({"/bin/sh", "-c", cmd});
+  ASSERT_TRUE(plan.started());
+  std::string id;
+  const auto t0 = Clock::now();
+  while (id.empty() && Since(t0) < 20) {
+    std::istringstream lines(ReadFile(err));
+    std::string line;
+    while (std::getline(lines, line))
+      if (line.rfind("request ", 0) == 0) id = line.substr(8);
+    if (id.empty()) std::this_thread::sleep_for(milliseconds(20));
+  }
+  ASSERT_FALSE(id.empty()) << "no 'request <id>' line on stderr: " << ReadFile(err);
+  std::this_thread::sleep_for(milliseconds(1500));  // queued, then running
+  std::string out;
+  EXPECT_EQ(RunClientCli({"cancel", "--id", id}, &out), 0) << out;
+  EXPECT_NE(out.find("cancelled " + id), std::string::npos) << out;
+  int status = -1;
+  for (int i = 0; i < 200 && plan.running(); ++i) std::this_thread::sleep_for(milliseconds(50));
+  status = plan.Stop(SIGTERM, milliseconds(10000));
+  ASSERT_TRUE(WIFEXITED(status)) << ReadFile(err);
+  EXPECT_EQ(WEXITSTATUS(status), kPlanCancelled) << ReadFile(err);
+  std::filesystem::remove_all(dir);
+}
+
+// `vertebra-client servers` lists every live server with its load, every time.
+TEST_F(PlanServiceTest, ServersListsBothLiveServersEveryTime) {
+  auto a = StartServer("list-a", 1);
+  auto b = StartServer("list-b", 1);
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(2, milliseconds(20000)));
+  // 20 calls, four at a time (each waits its discovery time).
+  constexpr int kCalls = 20, kParallel = 4;
+  int both = 0;
+  for (int round = 0; round < kCalls / kParallel; ++round) {
+    std::vector<std::future<std::pair<int, std::string>>> calls;
+    for (int i = 0; i < kParallel; ++i) {
+      calls.push_back(std::async(std::launch::async, [this] {
+        std::string out;
+        const int code = RunClientCli({"servers", "--wait", "1"}, &out);
+        return std::make_pair(code, out);
+      }));
+    }
+    for (auto& f : calls) {
+      auto [code, out] = f.get();
+      EXPECT_EQ(code, 0) << out;
+      const bool has_a = out.find("list-a ") != std::string::npos, has_b = out.find("list-b ") != std::string::npos;
+      EXPECT_NE(out.find("queue 0  busy 0/1"), std::string::npos) << out;
+      if (has_a && has_b) ++both;
+    }
+  }
+  EXPECT_EQ(both, kCalls);
 }
 
 }  // namespace
