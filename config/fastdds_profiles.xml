@@ -32,7 +32,9 @@
       </transport_descriptor>
     </transport_descriptors>
 
-    <participant profile_name="vertebra_loopback">
+    <!-- is_default_profile: a ROS 2 node that loads this file with
+         FASTRTPS_DEFAULT_PROFILES_FILE gets these transports (README, "ROS 2"). -->
+    <participant profile_name="vertebra_loopback" is_default_profile="true">
       <rtps>
         <name>vertebra</name>
         <useBuiltinTransports>false</useBuiltinTransports>

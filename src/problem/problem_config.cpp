@@ -98,9 +98,13 @@ Status LoadProblemFile(const std::string& path, ProblemConfig* c) {
   if (!in) return NotFound("problem file '" + path + "': cannot be opened");
   std::stringstream ss;
   ss << in.rdbuf();
+  return ParseProblemYaml(ss.str(), path, c);
+}
+
+Status ParseProblemYaml(const std::string& text, const std::string& path, ProblemConfig* c) {
   YAML::Node root;
   try {
-    root = YAML::Load(ss.str());
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     return InvalidArgument(path + ": not valid YAML: " + e.what());
   }

@@ -53,7 +53,7 @@ inline std::string HandleToGuidString(const eprosima::fastrtps::rtps::InstanceHa
 // request/offered matching), but keep-all (with Fast DDS's default resource
 // limits) instead of ROS 2's keep-last 10: a client with more than 10
 // requests in flight, or a burst of requests to a busy server, must not lose
-// one silently (idl/README.md, "QoS").
+// one silently (interfaces/README.md, "QoS").
 inline eprosima::fastdds::dds::DataWriterQos ServiceWriterQos() {
   eprosima::fastdds::dds::DataWriterQos qos = eprosima::fastdds::dds::DATAWRITER_QOS_DEFAULT;
   qos.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;

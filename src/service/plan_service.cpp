@@ -228,6 +228,33 @@ Result<ProblemConfig> PlanRequestToConfig(const PlanService::Request& r, std::st
   };
 
   k.Id("request_id", r.request_id(), true);
+  if (!r.problem_yaml().empty()) {  // the problem-file schema and loader, nothing else
+    if (!k.ok()) return fail();
+    if (r.problem_yaml().size() > kMaxProblemYamlBytes) {
+      k.Fail("problem_yaml", std::to_string(r.problem_yaml().size()) + " bytes, expected at most " +
+                                 std::to_string(kMaxProblemYamlBytes));
+      return fail();
+    }
+    Status loaded = ParseProblemYaml(r.problem_yaml(), "problem_yaml", &c);
+    if (loaded.ok() && !c.gaits_file.empty()) {
+      loaded = InvalidArgument("field 'gaits_file': servers read no files named by a request");
+    }
+    if (loaded.ok() && !c.terrain_params.file.empty()) {
+      loaded = InvalidArgument("field 'terrain.file': servers read no files named by a request; give the "
+                               "height map inline (the request's terrain.height_map)");
+    }
+    if (loaded.ok()) loaded = c.Validate();
+    if (!loaded.ok()) {
+      const std::string inner = FieldFromMessage(loaded.message());
+      k.Fail(inner.empty() ? "problem_yaml" : "problem_yaml." + inner, loaded.message());
+      return fail();
+    }
+    if (!(r.deadline_s() >= 0.0 && r.deadline_s() <= kMaxDeadlineS)) {
+      k.Fail("deadline_s", "must be in [0, " + Num(kMaxDeadlineS) + "] s (0: server default), got " + Num(r.deadline_s()));
+      return fail();
+    }
+    return c;
+  }
   k.Id("robot", r.robot(), false);
   k.Id("gait", r.gait(), false);
   if (!k.ok()) return fail();
@@ -463,6 +490,7 @@ PlanService::Request PlanRequestFromGoal(const vertebra_msgs::action::Plan_Goal&
   r.reference_position_weight(g.reference_position_weight());
   r.reference_orientation_weight(g.reference_orientation_weight());
   r.deadline_s(g.deadline_s());
+  r.problem_yaml(g.problem_yaml());
   return r;
 }
 

@@ -215,6 +215,26 @@ TEST_F(Ros2InteropTest, RmwStyleClientGetsPlanIkAndWholePlanIk) {
   EXPECT_EQ(plan_reply->plan_json(), reference->plan_json);
   EXPECT_EQ(plan_reply->trajectory_csv(), reference->trajectory_csv);
 
+  // The same problem as problem-file YAML text: the same plan.
+  vertebra_msgs::srv::Plan_Request yaml_request;
+  yaml_request.request_id("ros-plan-yaml");
+  yaml_request.deadline_s(60.0);
+  yaml_request.problem_yaml("{gait: trot, distance: 0.3, duration: 1.0, solver: {max_time: 20, threads: 1}}");
+  auto yaml_reply = plan.Call(yaml_request, milliseconds(60000));
+  ASSERT_TRUE(yaml_reply.has_value());
+  EXPECT_EQ(yaml_reply->code(), 0) << yaml_reply->message();
+  EXPECT_EQ(yaml_reply->plan_json(), plan_reply->plan_json());
+  yaml_request.problem_yaml("{gait: trot, solver: {tolerance: -1}}");
+  auto yaml_bad = plan.Call(yaml_request, milliseconds(60000));
+  ASSERT_TRUE(yaml_bad.has_value());
+  EXPECT_EQ(yaml_bad->code(), 2);
+  EXPECT_EQ(yaml_bad->error_field(), "problem_yaml.solver.tolerance") << yaml_bad->message();
+  yaml_request.problem_yaml("{gait: trot, gaits_file: /etc/passwd}");
+  yaml_bad = plan.Call(yaml_request, milliseconds(60000));
+  ASSERT_TRUE(yaml_bad.has_value());
+  EXPECT_EQ(yaml_bad->code(), 2);
+  EXPECT_EQ(yaml_bad->error_field(), "problem_yaml.gaits_file") << yaml_bad->message();
+
   // Whole-plan IK of that plan: every sample, every joint.
   vertebra_msgs::srv::JointTrajectory_Request jt_request;
   jt_request.plan_json(plan_reply->plan_json());

@@ -85,5 +85,8 @@ struct ProblemConfig {
 
 // Applies a YAML file's fields on top of `config`. Errors name the file and field.
 Status LoadProblemFile(const std::string& path, ProblemConfig* config);
+// The same for YAML text; `source` names it in errors and is the directory
+// base of relative file names in it (gaits_file, a height map's file).
+Status ParseProblemYaml(const std::string& text, const std::string& source, ProblemConfig* config);
 
 }  // namespace vertebra

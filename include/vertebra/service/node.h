@@ -42,7 +42,7 @@ struct NodeOptions {
   // rejects the credentials (e.g. a certificate not signed by ca.pem). Fast
   // DDS logs most security failures only to its security log: set
   // VERTEBRA_DDS_SECURITY_LOG=FILE. Secure and non-secure participants never
-  // talk. See idl/README.md "Security".
+  // talk. See interfaces/README.md "Security".
   std::string security_dir;
   std::string security_identity;      // certificate base name in security_dir, e.g. "server"
 

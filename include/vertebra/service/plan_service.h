@@ -96,6 +96,7 @@ inline constexpr size_t kMaxTerrainParams = 32;
 inline constexpr size_t kMaxHeightMapSamples = 1 << 20; // rows * cols
 inline constexpr size_t kMaxReferencePoints = 10000;
 inline constexpr double kMaxDeadlineS = 3600.0;
+inline constexpr size_t kMaxProblemYamlBytes = 1 << 20;  // Plan request's problem_yaml
 
 // A request for `config` (every field explicit). Fails naming the field for
 // what the wire cannot carry: a height map given by file that cannot be read
@@ -105,6 +106,8 @@ Result<PlanService::Request> MakePlanRequest(const ProblemConfig& config, double
                                              const std::string& request_id = "");
 
 // The server side: a ProblemConfig from a request, every field checked
+// (with problem_yaml set: parsed by ParseProblemYaml, the loader of
+// `vertebra-solve --config`, fields named "problem_yaml.<file key>")
 // (finiteness, sizes, ranges, names, then ProblemConfig::Validate()).
 // On failure, `*field` (if not null) gets the offending field's name as in
 // the IDL ("options.tolerance", "reference[3].t", "terrain.params[0].key").
