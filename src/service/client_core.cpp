@@ -61,6 +61,8 @@ struct PendingCall {
 struct KnownServer {
   std::string name, request_reader, reply_writer;
   uint32_t queue_length = 0, workers_busy = 0, workers = 0;
+  bool withdrawn = false;          // announced period 0 (shutting down)
+  Clock::time_point gone_since{};  // first seen withdrawn or with its request reader unmatched
   milliseconds period{0};
   Clock::time_point last_seen;
 };
@@ -116,6 +118,7 @@ class ClientCoreImpl final : public ClientCore {
   static void Complete(const std::shared_ptr<PendingCall>& call, const Status& status, void* response) noexcept;
   bool IsReady(const KnownServer& s, Clock::time_point now) const;
   bool UnannouncedServerMatched(Clock::time_point now) const;  // needs mu_
+  bool ServerLost(const PendingCall& call, Clock::time_point now);  // needs mu_
   // Picks an instance for `target` (advancing round-robin if `advance`); needs mu_.
   std::optional<std::pair<std::string, std::string>> Resolve(const std::string& target, Clock::time_point now,
                                                              bool advance);
@@ -196,7 +199,9 @@ void ClientCoreImpl::OnAnnouncements(dds::DataReader* reader) noexcept {
       if (!info.valid_data || a.service_name() != ops_.service_name) continue;
       std::lock_guard<std::mutex> lock(mu_);
       if (a.announce_period_ms() == 0) {
-        servers_.erase(a.server_instance());
+        // Kept a while: replies it wrote before shutting down may still arrive.
+        auto it = servers_.find(a.server_instance());
+        if (it != servers_.end()) it->second.withdrawn = true;
       } else {
         KnownServer& s = servers_[a.server_instance()];
         s.name = a.server_name();
@@ -271,10 +276,10 @@ void ClientCoreImpl::Complete(const std::shared_ptr<PendingCall>& call, const St
 // A server that does not announce itself (a stock ROS 2 service server): our
 // request writer matched a reader and our reply reader a writer that no
 // announcement names. Only for target "any", and only after a grace period
-// in which the announcements of Vertebra servers (transient local, sent at
-// match) have certainly arrived. Such a call goes out untargeted.
+// (2.5 s from the client's creation) in which the announcements of Vertebra
+// servers (transient local, sent at match) have arrived even on a loaded machine. Such a call goes out untargeted.
 bool ClientCoreImpl::UnannouncedServerMatched(Clock::time_point now) const {
-  if (now - created_ < milliseconds(1000)) return false;
+  if (now - created_ < milliseconds(2500)) return false;
   std::set<std::string> announced_readers, announced_writers;
   for (const auto& entry : servers_) {
     announced_readers.insert(entry.second.request_reader);
@@ -286,11 +291,33 @@ bool ClientCoreImpl::UnannouncedServerMatched(Clock::time_point now) const {
   return reader && writer;
 }
 
+// A call's server is lost when its instance withdrew, its request reader
+// left our request writer (DDS lease: a dead process after about 4 s), or it
+// has not announced itself for max(2 s, 10 periods) (a killed server: about
+// 2.5 s); the first two only after 2 s (replies written before a shutdown). An untargeted call (a server that does not announce) is lost when
+// no request reader is matched any more.
+bool ClientCoreImpl::ServerLost(const PendingCall& call, Clock::time_point now) {
+  if (call.instance.empty()) return matched_request_readers_.empty();
+  auto it = servers_.find(call.instance);
+  if (it == servers_.end()) return true;
+  KnownServer& s = it->second;
+  if (now - s.last_seen > std::max(milliseconds(2000), 10 * s.period)) return true;
+  // A server shutting down withdraws and deletes its request reader before
+  // its last replies are acknowledged: give those 2 s to arrive.
+  const bool gone = s.withdrawn || matched_request_readers_.count(s.request_reader) == 0;
+  if (!gone) {
+    s.gone_since = Clock::time_point();
+    return false;
+  }
+  if (s.gone_since == Clock::time_point()) s.gone_since = now;
+  return now - s.gone_since > milliseconds(2000);
+}
+
 bool ClientCoreImpl::IsReady(const KnownServer& s, Clock::time_point now) const {
   const milliseconds lease = options_.server_lease.count() > 0
                                  ? options_.server_lease
                                  : std::max(milliseconds(1000), 5 * s.period);
-  return now - s.last_seen <= lease && matched_request_readers_.count(s.request_reader) > 0 &&
+  return !s.withdrawn && now - s.last_seen <= lease && matched_request_readers_.count(s.request_reader) > 0 &&
          matched_reply_writers_.count(s.reply_writer) > 0;
 }
 
@@ -395,6 +422,14 @@ void ClientCoreImpl::WorkerLoop() {
                                                          std::to_string(it->second->timeout.count()) + " ms"));
         RememberCompleted(it->first, true);
         it = pending_.erase(it);
+      } else if (ServerLost(*it->second, now)) {
+        ++stats_.calls_server_lost;
+        failed.emplace_back(it->second, Unavailable(std::string(kServerLostPrefix) + " server '" + it->second->server +
+                                                    "' (" + it->second->instance +
+                                                    ") stopped announcing itself or left the domain while the call "
+                                                    "was in flight; the call was not retried"));
+        RememberCompleted(it->first, true);
+        it = pending_.erase(it);
       } else {
         wake = std::min(wake, it->second->deadline);
         ++it;
@@ -424,6 +459,7 @@ void ClientCoreImpl::WorkerLoop() {
         ++it;
       }
     }
+    if (!pending_.empty()) wake = std::min(wake, now + milliseconds(250));  // ServerLost checks
     for (auto it = servers_.begin(); it != servers_.end();) {  // forget long-dead instances
       it = (now - it->second.last_seen > std::chrono::minutes(1)) ? servers_.erase(it) : std::next(it);
     }

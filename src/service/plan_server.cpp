@@ -100,7 +100,7 @@ Result<PlanServerConfig> PlanServerConfig::LoadYaml(const std::string& path) {
 
 namespace {
 
-enum class CancelReason : int { kNone = 0, kUser = 1, kDeadline = 2, kShutdown = 3 };
+enum class CancelReason : int { kNone = 0, kUser = 1, kDeadline = 2, kShutdown = 3, kClientGone = 4 };
 
 // Sends the outcome of a plan: to the service client's Responder, or to the
 // action goal's get_result callers.
@@ -160,6 +160,10 @@ class PlanServer::Impl {
   // Sets the cancel flag of request `request_id`, removes it from the queue
   // (answered code 6); returns its PlanState, 0 if not found.
   uint32_t CancelRequest(const std::string& request_id);
+  // Cancels every request of client `client_id` (its request writer left):
+  // running ones stop at the next iteration, queued ones as soon as a worker
+  // takes them (no DDS thread waits for a reply that goes nowhere).
+  void CancelClient(const std::string& client_id) noexcept;
   // The action (vertebra/plan/_action/*).
   Status OnSendGoal(const PlanSendGoalService::Request& request, PlanSendGoalService::Response& response);
   void OnGetResult(const PlanGetResultService::Request& request, Responder<PlanGetResultService> responder);
@@ -327,8 +331,10 @@ Status PlanServer::Impl::Start() {
       });
   if (!cancel_goal.ok()) return cancel_goal.status();
   cancel_goal_server_ = std::move(cancel_goal).value();
+  ServerOptions plan_options = options;
+  plan_options.on_client_gone = [this](const std::string& writer) { CancelClient(writer); };
   auto plan = ServiceServer<PlanService>::CreateAsync(
-      node_, options, [this](const PlanService::Request& rq, Responder<PlanService> r) { OnPlan(rq, std::move(r)); });
+      node_, plan_options, [this](const PlanService::Request& rq, Responder<PlanService> r) { OnPlan(rq, std::move(r)); });
   if (!plan.ok()) return plan.status();
   plan_server_ = std::move(plan).value();
   instance_ = plan_server_->instance();
@@ -478,6 +484,27 @@ Status PlanServer::Impl::OnCancel(const CancelService::Request& request, CancelS
           (state == 0 ? "not found" : state == kPlanRunning ? "running, cancelling" : "queued, cancelled") +
           ") time=" + Fixed(Seconds(Clock::now() - received)) + "s");
   return Status::Ok();
+}
+
+void PlanServer::Impl::CancelClient(const std::string& client_id) noexcept {
+  try {
+    int running = 0, queued = 0;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      for (auto& [key, job] : active_) {
+        if (job->client_id != client_id) continue;
+        int expected = 0;
+        job->reason.compare_exchange_strong(expected, static_cast<int>(CancelReason::kClientGone));
+        job->cancel = true;  // a queued job ends as soon as a worker takes it
+        ++(job->running ? running : queued);
+      }
+    }
+    cv_.notify_all();
+    if (running + queued == 0) return;
+    LogLine("client " + client_id + " left: cancelling " + std::to_string(running) + " running and " +
+            std::to_string(queued) + " queued request(s)");
+  } catch (...) {
+  }
 }
 
 uint32_t PlanServer::Impl::CancelRequest(const std::string& request_id) {
@@ -677,6 +704,8 @@ void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
     if (reason == CancelReason::kDeadline) {
       code = kPlanTimeLimit;
       message = "deadline of " + Fixed(job->deadline_s) + " s reached; best iterate returned";
+    } else if (reason == CancelReason::kClientGone) {
+      message = "cancelled: the requesting client left the domain";
     } else if (reason == CancelReason::kShutdown) {
       message = "cancelled: server '" + config_.name + "' is shutting down";
     } else {

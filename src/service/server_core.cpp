@@ -219,7 +219,11 @@ class ServerCoreImpl final : public ServerCore {
       {
         std::lock_guard<std::mutex> lock(mu_);
         if (status.current_count_change > 0) matched_readers_.insert(guid);
-        if (status.current_count_change < 0) matched_readers_.erase(guid);
+        if (status.current_count_change < 0) {
+          matched_readers_.erase(guid);
+          if (lost_readers_.size() > 4096) lost_readers_.clear();
+          lost_readers_.insert(guid);  // its client is gone: replies to it do not wait
+        }
       }
       cv_.notify_all();
     } catch (...) {
@@ -237,6 +241,7 @@ class ServerCoreImpl final : public ServerCore {
         announce_now_ = true;
       }
       cv_.notify_all();
+      if (status.current_count_change < 0 && options_.on_client_gone) options_.on_client_gone(guid);
     } catch (...) {
     }
   }
@@ -292,6 +297,7 @@ class ServerCoreImpl final : public ServerCore {
   bool stop_ = false;
   bool data_pending_ = false;
   std::set<GUID_t> matched_readers_;  // reply readers our reply writer matched
+  std::set<GUID_t> lost_readers_;     // reply readers that matched and then left
   std::map<std::string, double> request_writers_;  // matched request writers: GUID -> since [s, epoch]
   std::map<std::string, Peer> peers_;              // other servers of this service, by instance
   bool announce_now_ = false;
@@ -555,7 +561,10 @@ bool ServerCoreImpl::WriteReply(const GUID_t& reply_reader, const eprosima::fast
 bool ServerCoreImpl::WaitForReplyReader(const GUID_t& reader_guid, std::chrono::milliseconds timeout) {
   std::unique_lock<std::mutex> lock(mu_);
   return cv_.wait_for(lock, timeout,
-                      [&] { return stop_ || matched_readers_.count(reader_guid) > 0; }) &&
+                      [&] {
+                        return stop_ || matched_readers_.count(reader_guid) > 0 || lost_readers_.count(reader_guid) > 0;
+                      }) &&
+         matched_readers_.count(reader_guid) > 0 &&
          !stop_;
 }
 

@@ -702,5 +702,91 @@ TEST_F(PlanServiceTest, ServersListsBothLiveServersEveryTime) {
   EXPECT_EQ(both, kCalls);
 }
 
+// A long plan from `vertebra-client plan` in the background: stderr into
+// `err`; returns once it printed its request id (empty: it did not).
+std::string StartLongCliPlan(int domain, const std::string& dir, const std::string& err,
+                             std::unique_ptr<ChildProcess>* child) {
+  std::string cmd = "exec";
+  for (const auto& a : ClientArgs(domain, kProfile)) cmd += " '" + a + "'";
+  cmd += " plan --gait gallop --distance 8 --duration 8 --max-time 60 --threads 1 --out '" + dir + "/out' 2> '" +
+         err + "' > /dev/null";
+  *child = std::make_unique<ChildProcess>(std::vector<std::string>{"/bin/sh", "-c", cmd});
+  const auto t0 = Clock::now();
+  while (Since(t0) < 20) {
+    std::istringstream lines(ReadFile(err));
+    std::string line;
+    while (std::getline(lines, line))
+      if (line.rfind("request ", 0) == 0) return line.substr(8);
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  return "";
+}
+
+// Issue 15 item 4: a server killed mid-plan -> the client exits 9 within 5 s.
+TEST_F(PlanServiceTest, ServerKilledMidPlanClientExitsNineWithinFiveSeconds) {
+  auto server = StartServer("killed", 1);
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  const std::string dir = TempDir("killed");
+  std::filesystem::create_directories(dir);
+  std::unique_ptr<ChildProcess> plan;
+  const std::string err = dir + "/plan.stderr";
+  ASSERT_FALSE(StartLongCliPlan(domain_, dir, err, &plan).empty()) << ReadFile(err);
+  // Running: the server announces a busy worker.
+  auto busy = [&] {
+    for (const auto& s : client->PlanServerInfos())
+      if (s.name == "killed" && s.workers_busy == 1) return true;
+    return false;
+  };
+  const auto t0 = Clock::now();
+  while (!busy() && Since(t0) < 30) std::this_thread::sleep_for(milliseconds(20));
+  ASSERT_TRUE(busy()) << "the request never ran: " << ReadFile(err);
+  server->Stop(SIGKILL, milliseconds(2000));
+  const auto killed = Clock::now();
+  // Signal 0 sends nothing: Stop only waits (up to 10 s) for the exit.
+  const int status = plan->Stop(0, milliseconds(10000));
+  const double took = Since(killed);
+  EXPECT_LT(took, 5.0) << ReadFile(err);
+  ASSERT_TRUE(WIFEXITED(status)) << ReadFile(err);
+  EXPECT_EQ(WEXITSTATUS(status), 9) << ReadFile(err);
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 15 item 4: a client killed mid-plan -> the server cancels its request
+// (once the client's DDS lease, 4 s, has run out) and the worker is free.
+TEST_F(PlanServiceTest, ClientKilledMidPlanServerCancelsItsRequest) {
+  const std::string dir = TempDir("client-gone");
+  std::filesystem::create_directories(dir);
+  const std::string log = dir + "/server.log";
+  std::string cmd = "exec";
+  for (const auto& a : ServerArgs(domain_, "gone", kProfile)) cmd += " '" + a + "'";
+  cmd += " --workers 1 --lifetime-s 120 > '" + log + "' 2>&1";
+  ChildProcess server({"/bin/sh", "-c", cmd});
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  std::unique_ptr<ChildProcess> plan;
+  const std::string err = dir + "/plan.stderr";
+  ASSERT_FALSE(StartLongCliPlan(domain_, dir, err, &plan).empty()) << ReadFile(err);
+  std::this_thread::sleep_for(milliseconds(1500));
+  plan->Stop(SIGKILL, milliseconds(2000));
+  const auto killed = Clock::now();
+  bool cancelled = false;
+  while (!cancelled && Since(killed) < 15) {
+    std::this_thread::sleep_for(milliseconds(100));
+    cancelled = ReadFile(log).find("left: cancelling 1 running") != std::string::npos;
+  }
+  EXPECT_TRUE(cancelled) << ReadFile(log);
+  std::cout << "client killed -> server cancelled its request after " << Since(killed) << " s\n";
+  EXPECT_LT(Since(killed), 8.0);
+  // The worker is free: a small plan is solved at once.
+  PlanCallOptions call;
+  call.deadline_s = 30;
+  auto r = client->Plan(SmallTrot(), call).get();
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->code, kPlanOk) << r->message;
+  EXPECT_LT(r->queue_time_s, 2.0);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace vertebra::service

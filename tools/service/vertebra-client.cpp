@@ -55,6 +55,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kExitNoServer = 7;
 constexpr int kExitNoReply = 8;
+constexpr int kExitServerLost = 9;  // the server went away with the request in flight
 
 struct ProblemFlags {
   std::string config_file, robot, gait, terrain;
@@ -108,6 +109,7 @@ struct ProblemFlags {
 
 int ExitForStatus(const Status& s) {
   std::cerr << "vertebra-client: " << s.message() << "\n";
+  if (s.code() == StatusCode::kUnavailable && s.message().rfind(kServerLostPrefix, 0) == 0) return kExitServerLost;
   if (s.code() == StatusCode::kUnavailable) {
     std::cerr << "vertebra-client: no vertebra-server discovered on this domain; is one running "
                  "(vertebra-server --config config/server.yaml --domain N) with the same --domain?\n";

@@ -7,6 +7,8 @@
 //   - kUnavailable if no matching server was ready within
 //     min(CallOptions.timeout, ClientOptions.discovery_timeout);
 //   - kDeadlineExceeded if the reply did not arrive within CallOptions.timeout;
+//   - kUnavailable with a message starting kServerLostPrefix if the server
+//     went away with the call in flight (noticed within about 2.5 s);
 //   - kInvalidArgument for a bad target or timeout; kInternal if DDS refused the write.
 // The wire protocol is rmw_fastrtps's (interfaces/README.md): the request is written
 // with the client's reply-reader GUID in its related_sample_identity write

@@ -21,6 +21,10 @@ using ReplyInfo = vertebra_msgs::msg::ReplyInfo;
 // A server's announcement and load (msg/ServerStatus.msg).
 using ServerStatus = vertebra_msgs::msg::ServerStatus;
 
+// First word of the kUnavailable message of a call whose server was lost while
+// the call was in flight (ClientStats::calls_server_lost); vertebra-client exits 9.
+inline constexpr const char* kServerLostPrefix = "server lost:";
+
 // Target of a call that any live server of the service may answer.
 inline constexpr const char* kAnyServer = "any";
 
@@ -76,6 +80,10 @@ struct ServerOptions {
   // another server, 0 apply the target / election rule. An action's
   // get_result and cancel_goal use it: only the server that has the goal answers.
   std::function<int(const void* request)> route;
+  // Called (on a DDS thread: return quickly) when a client's request writer
+  // leaves (its process exited, or its DDS lease of about 4 s ran out),
+  // with the writer's GUID (PendingReply::client_id()).
+  std::function<void(const std::string& request_writer)> on_client_gone;
 };
 
 struct ServerStats {
@@ -106,6 +114,7 @@ struct ClientStats {
   uint64_t replies_foreign = 0;     // replies to another client's requests (every client sees every reply)
   uint64_t calls_timed_out = 0;
   uint64_t calls_no_server = 0;
+  uint64_t calls_server_lost = 0;   // the server went away with the call in flight (kUnavailable, kServerLostPrefix)
 };
 
 // A server as a client knows it from its announcements.
