@@ -138,7 +138,7 @@ assert sum(per.values()) == len(grid), per
 assert remote["answered"] == len(grid) == remote["cells"]
 ids = [r["request_id"] for r in grid]
 assert len(set(ids)) == len(ids), "request ids repeat: %s" % ids
-client = ids[0].split("@", 1)[1]
+client = ids[0].split("-", 1)[1]
 # Server log: "... request <client id> <request id> kind=plan status=<code> (...) ..."
 line = re.compile(r" request (\S+) (\S+) kind=plan status=(\d+) ")
 final = {}   # request id -> [servers that answered it with a result]
@@ -146,7 +146,7 @@ busy = 0
 for server, log in ((a, log_a), (b, log_b)):
     for m in line.finditer(open(log).read()):
         _, rid, code = m.groups()
-        if not rid.endswith("@" + client):
+        if not rid.endswith("-" + client):
             continue  # another run's client
         if code == "5":
             busy += 1
