@@ -173,6 +173,13 @@ Status LoadProblemFile(const std::string& path, ProblemConfig* c) {
   std::string text;
   VERTEBRA_RETURN_IF_ERROR(
       ReadRegularFile(path, limits::kMaxProblemFileBytes, "problem file", &text));
+  return ParseProblemYaml(text, path, c);
+}
+
+Status ParseProblemYaml(const std::string& text, const std::string& path, ProblemConfig* c) {
+  if (text.size() > limits::kMaxProblemFileBytes)
+    return InvalidArgument(path + ": problem text of " + std::to_string(text.size()) + " bytes is over the limit of " +
+                           std::to_string(limits::kMaxProblemFileBytes));
   YAML::Node root;
   VERTEBRA_RETURN_IF_ERROR(internal::LoadYaml(text, path, &root));
   if (!root.IsMap()) return InvalidArgument(path + ": expected a YAML mapping at the top level");

@@ -10,9 +10,14 @@
 //     the announced reply writer (exact GUIDs, from the listeners).
 //  3. A call with target "any" takes the next ready instance round-robin
 //     (ordered by instance id); a named target takes a ready instance with
-//     that name. The request carries the instance id in
-//     header.target_instance; each server's request reader content-filters on
-//     its own instance id, so exactly one server receives and answers it.
+//     that name. The request carries the instance id in its `target` field;
+//     every server receives it, only that instance answers (server_core.cpp).
+//     (A stock ROS 2 client leaves `target` empty; the servers then elect one.)
+//  Replies: the request is written with related_sample_identity.writer_guid =
+//  this client's reply reader (rmw_fastrtps's convention); the server answers
+//  with related_sample_identity = the request's sample identity. Every client's
+//  reply reader receives every reply of the service; replies to other
+//  writers' requests are dropped (ClientStats::replies_foreign).
 //  4. No ready server within the discovery timeout -> kUnavailable. A server
 //     dying after it got the request -> kDeadlineExceeded at the call's
 //     timeout; calls are not retried (requests need not be idempotent).
@@ -34,7 +39,6 @@
 #include <thread>
 
 #include "dds_util.h"
-#include "vertebra/idl/ServiceCommonPubSubTypes.h"
 
 namespace vertebra::service::detail {
 namespace {
@@ -56,6 +60,9 @@ struct PendingCall {
 
 struct KnownServer {
   std::string name, request_reader, reply_writer;
+  uint32_t queue_length = 0, workers_busy = 0, workers = 0;
+  bool withdrawn = false;          // announced period 0 (shutting down)
+  Clock::time_point gone_since{};  // first seen withdrawn or with its request reader unmatched
   milliseconds period{0};
   Clock::time_point last_seen;
 };
@@ -63,7 +70,7 @@ struct KnownServer {
 class ClientCoreImpl final : public ClientCore {
  public:
   ClientCoreImpl(std::shared_ptr<Node> node, ServiceTypeOps ops, ClientOptions options)
-      : node_(std::move(node)), ops_(std::move(ops)), options_(options), client_id_(node_->NewLocalId("c")),
+      : node_(std::move(node)), ops_(std::move(ops)), options_(options),
         writer_listener_(this), reply_listener_(this), announce_listener_(this) {}
   ~ClientCoreImpl() override { Shutdown(); }
 
@@ -77,7 +84,6 @@ class ClientCoreImpl final : public ClientCore {
     std::lock_guard<std::mutex> lock(mu_);
     return stats_;
   }
-  bool reply_content_filtered() const override { return reply_filter_ != nullptr; }
 
  private:
   struct WriterListener final : dds::DataWriterListener {
@@ -111,6 +117,8 @@ class ClientCoreImpl final : public ClientCore {
   void Send(const std::shared_ptr<PendingCall>& call, const std::string& name, const std::string& instance);
   static void Complete(const std::shared_ptr<PendingCall>& call, const Status& status, void* response) noexcept;
   bool IsReady(const KnownServer& s, Clock::time_point now) const;
+  bool UnannouncedServerMatched(Clock::time_point now) const;  // needs mu_
+  bool ServerLost(const PendingCall& call, Clock::time_point now);  // needs mu_
   // Picks an instance for `target` (advancing round-robin if `advance`); needs mu_.
   std::optional<std::pair<std::string, std::string>> Resolve(const std::string& target, Clock::time_point now,
                                                              bool advance);
@@ -120,15 +128,15 @@ class ClientCoreImpl final : public ClientCore {
   std::shared_ptr<Node> node_;
   ServiceTypeOps ops_;  // TypeSupport::create_data is non-const
   const ClientOptions options_;
-  const std::string client_id_;
+  std::string client_id_;  // the request writer's GUID (set by Start)
+  const Clock::time_point created_ = Clock::now();
   WriterListener writer_listener_;
   ReplyListener reply_listener_;
   AnnounceListener announce_listener_;
   dds::DataWriter* request_writer_ = nullptr;
   dds::DataReader* reply_reader_ = nullptr;
   dds::DataReader* announce_reader_ = nullptr;
-  dds::ContentFilteredTopic* reply_filter_ = nullptr;
-  std::string reply_reader_guid_;
+  eprosima::fastrtps::rtps::GUID_t reply_reader_guid_;
   eprosima::fastrtps::rtps::GUID_t request_writer_guid_;
 
   using Buffer = std::unique_ptr<void, std::function<void(void*)>>;
@@ -151,22 +159,16 @@ class ClientCoreImpl final : public ClientCore {
 Status ClientCoreImpl::Start() {
   auto topics = GetServiceTopics(*node_, ops_);
   if (!topics.ok()) return topics.status();
-  // Replies for other clients are filtered out (writer side when possible);
-  // without the filter (ClientOptions::content_filter, or Fast DDS refused it)
-  // OnReplies drops them by header.client_id.
-  reply_filter_ = OptionalFilter(*node_, options_.content_filter, ReplyTopicName(ops_.service_name) + "/" + client_id_,
-                                 topics->reply, "header.client_id = %0", {SqlString(client_id_)});
-  dds::TopicDescription* reply_description =
-      reply_filter_ != nullptr ? static_cast<dds::TopicDescription*>(reply_filter_) : topics->reply;
   const dds::StatusMask reply_mask = dds::StatusMask::subscription_matched() << dds::StatusMask::data_available();
   reply_reader_ =
-      node_->subscriber()->create_datareader(reply_description, ServiceReaderQos(), &reply_listener_, reply_mask);
+      node_->subscriber()->create_datareader(topics->reply, ServiceReaderQos(), &reply_listener_, reply_mask);
   if (reply_reader_ == nullptr) return Internal("could not create the reply reader of '" + ops_.service_name + "'");
-  reply_reader_guid_ = ToString(reply_reader_->guid());
+  reply_reader_guid_ = reply_reader_->guid();
   request_writer_ = node_->publisher()->create_datawriter(topics->request, ServiceWriterQos(), &writer_listener_,
                                                            dds::StatusMask::publication_matched());
   if (request_writer_ == nullptr) return Internal("could not create the request writer of '" + ops_.service_name + "'");
   request_writer_guid_ = request_writer_->guid();
+  client_id_ = ToString(request_writer_guid_);
   worker_ = std::thread([this] { WorkerLoop(); });
   announce_reader_ = node_->subscriber()->create_datareader(topics->announcement, AnnouncementReaderQos(),
                                                              &announce_listener_, dds::StatusMask::data_available());
@@ -191,19 +193,24 @@ void ClientCoreImpl::OnMatched(std::set<std::string>& set, const eprosima::fastr
 
 void ClientCoreImpl::OnAnnouncements(dds::DataReader* reader) noexcept {
   try {
-    msg::dds_::ServerAnnouncement_ a;
+    ServerStatus a;
     dds::SampleInfo info;
     for (int i = 0; i < 1024 && reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK; ++i) {
       if (!info.valid_data || a.service_name() != ops_.service_name) continue;
       std::lock_guard<std::mutex> lock(mu_);
       if (a.announce_period_ms() == 0) {
-        servers_.erase(a.server_instance());
+        // Kept a while: replies it wrote before shutting down may still arrive.
+        auto it = servers_.find(a.server_instance());
+        if (it != servers_.end()) it->second.withdrawn = true;
       } else {
         KnownServer& s = servers_[a.server_instance()];
         s.name = a.server_name();
         s.request_reader = a.request_reader();
         s.reply_writer = a.reply_writer();
         s.period = milliseconds(a.announce_period_ms());
+        s.queue_length = a.queue_length();
+        s.workers_busy = a.workers_busy();
+        s.workers = a.workers();
         s.last_seen = Clock::now();
       }
       kicked_ = true;
@@ -223,11 +230,11 @@ void ClientCoreImpl::OnReplies(dds::DataReader* reader) noexcept {
       std::shared_ptr<PendingCall> call;
       {
         std::lock_guard<std::mutex> lock(mu_);
-        if (ops_.reply_header(buffer.get()).client_id() != client_id_) {
+        const SampleIdentity& id = info.related_sample_identity;
+        if (id.writer_guid() != request_writer_guid_) {  // a reply to another client
           ++stats_.replies_foreign;
           continue;
         }
-        const SampleIdentity& id = info.related_sample_identity;
         auto it = pending_.find(id);
         if (it != pending_.end()) {
           call = std::move(it->second);
@@ -266,11 +273,51 @@ void ClientCoreImpl::Complete(const std::shared_ptr<PendingCall>& call, const St
   }
 }
 
+// A server that does not announce itself (a stock ROS 2 service server): our
+// request writer matched a reader and our reply reader a writer that no
+// announcement names. Only for target "any", and only after a grace period
+// (2.5 s from the client's creation) in which the announcements of Vertebra
+// servers (transient local, sent at match) have arrived even on a loaded machine. Such a call goes out untargeted.
+bool ClientCoreImpl::UnannouncedServerMatched(Clock::time_point now) const {
+  if (now - created_ < milliseconds(2500)) return false;
+  std::set<std::string> announced_readers, announced_writers;
+  for (const auto& entry : servers_) {
+    announced_readers.insert(entry.second.request_reader);
+    announced_writers.insert(entry.second.reply_writer);
+  }
+  bool reader = false, writer = false;
+  for (const auto& g : matched_request_readers_) reader = reader || announced_readers.count(g) == 0;
+  for (const auto& g : matched_reply_writers_) writer = writer || announced_writers.count(g) == 0;
+  return reader && writer;
+}
+
+// A call's server is lost when its instance withdrew, its request reader
+// left our request writer (DDS lease: a dead process after about 4 s), or it
+// has not announced itself for max(2 s, 10 periods) (a killed server: about
+// 2.5 s); the first two only after 2 s (replies written before a shutdown). An untargeted call (a server that does not announce) is lost when
+// no request reader is matched any more.
+bool ClientCoreImpl::ServerLost(const PendingCall& call, Clock::time_point now) {
+  if (call.instance.empty()) return matched_request_readers_.empty();
+  auto it = servers_.find(call.instance);
+  if (it == servers_.end()) return true;
+  KnownServer& s = it->second;
+  if (now - s.last_seen > std::max(milliseconds(2000), 10 * s.period)) return true;
+  // A server shutting down withdraws and deletes its request reader before
+  // its last replies are acknowledged: give those 2 s to arrive.
+  const bool gone = s.withdrawn || matched_request_readers_.count(s.request_reader) == 0;
+  if (!gone) {
+    s.gone_since = Clock::time_point();
+    return false;
+  }
+  if (s.gone_since == Clock::time_point()) s.gone_since = now;
+  return now - s.gone_since > milliseconds(2000);
+}
+
 bool ClientCoreImpl::IsReady(const KnownServer& s, Clock::time_point now) const {
   const milliseconds lease = options_.server_lease.count() > 0
                                  ? options_.server_lease
                                  : std::max(milliseconds(1000), 5 * s.period);
-  return now - s.last_seen <= lease && matched_request_readers_.count(s.request_reader) > 0 &&
+  return !s.withdrawn && now - s.last_seen <= lease && matched_request_readers_.count(s.request_reader) > 0 &&
          matched_reply_writers_.count(s.reply_writer) > 0;
 }
 
@@ -280,7 +327,10 @@ std::optional<std::pair<std::string, std::string>> ClientCoreImpl::Resolve(const
   for (const auto& entry : servers_) {
     if ((target == kAnyServer || entry.second.name == target) && IsReady(entry.second, now)) ready.push_back(&entry);
   }
-  if (ready.empty()) return std::nullopt;
+  if (ready.empty()) {
+    if (target == kAnyServer && UnannouncedServerMatched(now)) return std::make_pair(std::string(), std::string());
+    return std::nullopt;
+  }
   const auto* chosen = ready[round_robin_ % ready.size()];
   if (advance) ++round_robin_;
   return std::make_pair(chosen->second.name, chosen->first);
@@ -325,12 +375,9 @@ void ClientCoreImpl::Send(const std::shared_ptr<PendingCall>& call, const std::s
                           const std::string& instance) {
   call->server = name;
   call->instance = instance;
-  RequestHeader& header = ops_.request_header(call->request.get());
-  header.client_id(client_id_);
-  header.reply_reader(reply_reader_guid_);
-  header.target_server(name);
-  header.target_instance(instance);
+  if (std::string* target = ops_.request_target(call->request.get())) *target = instance;
   eprosima::fastrtps::rtps::WriteParams params;
+  params.related_sample_identity().writer_guid(reply_reader_guid_);  // where the reply goes
   if (!request_writer_->write(call->request.get(), params)) {
     return Complete(call, Internal("writing the request to server '" + name + "' failed"), nullptr);
   }
@@ -375,6 +422,14 @@ void ClientCoreImpl::WorkerLoop() {
                                                          std::to_string(it->second->timeout.count()) + " ms"));
         RememberCompleted(it->first, true);
         it = pending_.erase(it);
+      } else if (ServerLost(*it->second, now)) {
+        ++stats_.calls_server_lost;
+        failed.emplace_back(it->second, Unavailable(std::string(kServerLostPrefix) + " server '" + it->second->server +
+                                                    "' (" + it->second->instance +
+                                                    ") stopped announcing itself or left the domain while the call "
+                                                    "was in flight; the call was not retried"));
+        RememberCompleted(it->first, true);
+        it = pending_.erase(it);
       } else {
         wake = std::min(wake, it->second->deadline);
         ++it;
@@ -404,6 +459,7 @@ void ClientCoreImpl::WorkerLoop() {
         ++it;
       }
     }
+    if (!pending_.empty()) wake = std::min(wake, now + milliseconds(250));  // ServerLost checks
     for (auto it = servers_.begin(); it != servers_.end();) {  // forget long-dead instances
       it = (now - it->second.last_seen > std::chrono::minutes(1)) ? servers_.erase(it) : std::next(it);
     }
@@ -422,7 +478,10 @@ std::vector<ServerInfo> ClientCoreImpl::servers() const {
   std::lock_guard<std::mutex> lock(mu_);
   std::vector<ServerInfo> out;
   const auto now = Clock::now();
-  for (const auto& entry : servers_) out.push_back({entry.second.name, entry.first, IsReady(entry.second, now)});
+  for (const auto& entry : servers_) {
+    const KnownServer& s = entry.second;
+    out.push_back({s.name, entry.first, IsReady(s, now), s.queue_length, s.workers_busy, s.workers});
+  }
   return out;
 }
 
@@ -434,6 +493,7 @@ bool ClientCoreImpl::WaitForServer(const std::string& target, milliseconds timeo
     for (const auto& entry : servers_) {
       if ((target == kAnyServer || entry.second.name == target) && IsReady(entry.second, now)) return true;
     }
+    if (target == kAnyServer && UnannouncedServerMatched(now)) return true;
     if (now >= deadline || stop_) return false;
     cv_.wait_until(lock, std::min(deadline, now + milliseconds(100)));
   }
@@ -459,7 +519,6 @@ void ClientCoreImpl::Shutdown() {
     request_writer_->set_listener(nullptr);
     node_->publisher()->delete_datawriter(request_writer_);
   }
-  node_->DeleteFilteredTopic(reply_filter_);
   std::vector<std::shared_ptr<PendingCall>> left;
   {
     std::lock_guard<std::mutex> lock(mu_);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <fstream>
 #include <map>
 #include <set>
@@ -110,7 +111,7 @@ IkService::Request NominalIkRequest() {
   request.base_position().z(r_IB.z());
   for (int f = 0; f < kNumFeet; ++f) {
     const Vec3 p = FootPosition(**model, data, f);
-    msg::dds_::Vec3_ v;
+    vertebra_msgs::msg::Vec3 v;
     v.x(p.x()), v.y(p.y()), v.z(p.z());
     request.feet().push_back(v);
   }
@@ -168,8 +169,8 @@ struct Malformed {
 };
 
 std::vector<Malformed> MalformedKinds() {
-  using msg::dds_::ReferencePoint_;
-  using msg::dds_::TerrainParam_;
+  using vertebra_msgs::msg::ReferencePoint;
+  using vertebra_msgs::msg::TerrainParam;
   std::vector<Malformed> kinds = {
       {"duration", [](auto& r) { r.duration(std::nan("")); }},
       {"initial_yaw", [](auto& r) { r.initial_yaw(INFINITY); }},
@@ -179,13 +180,13 @@ std::vector<Malformed> MalformedKinds() {
       {"gait", [](auto& r) { r.gait("moonwalk"); }},
       {"terrain.name", [](auto& r) { r.terrain().name("lava"); }},
       {"terrain.params[0]", [](auto& r) {
-         TerrainParam_ p;
+         TerrainParam p;
          p.key("bogus");
          p.value(1.0);
          r.terrain().params().push_back(p);
        }},
       {"terrain.params", [](auto& r) {
-         TerrainParam_ p;
+         TerrainParam p;
          p.key("height");
          for (int i = 0; i < 100; ++i) r.terrain().params().push_back(p);
        }},
@@ -203,9 +204,9 @@ std::vector<Malformed> MalformedKinds() {
       {"options.sparse_library", [](auto& r) { r.options().sparse_library("magic"); }},
       {"options.base_node_dt", [](auto& r) { r.options().base_node_dt(1e-9); }},
       {"options.output_rate", [](auto& r) { r.options().output_rate(1e9); }},
-      {"reference", [](auto& r) { r.reference(std::vector<ReferencePoint_>(kMaxReferencePoints + 1)); }},
+      {"reference", [](auto& r) { r.reference(std::vector<ReferencePoint>(kMaxReferencePoints + 1)); }},
       {"reference[1].t", [](auto& r) {
-         ReferencePoint_ a, b;
+         ReferencePoint a, b;
          a.t(0.5);
          b.t(std::nan(""));
          r.reference({a, b});
@@ -333,7 +334,9 @@ TEST_F(PlanServiceTest, EightClientsMixedRequestsEachAnsweredOnce) {
     const ClientStats stats = c->plan_stats();
     EXPECT_EQ(stats.replies_duplicate, 0u);
     EXPECT_EQ(stats.replies_unmatched, 0u);
-    EXPECT_EQ(stats.replies_foreign, 0u);
+    // Every reply reaches every client's reader (rmw_fastrtps's protocol); the
+    // others' are dropped by related_sample_identity.
+    EXPECT_LE(stats.replies_foreign, static_cast<uint64_t>((kClients - 1) * kPerClient));
     EXPECT_EQ(stats.replies_matched, static_cast<uint64_t>(kPerClient));
     const ClientStats ik = c->ik_stats();
     EXPECT_EQ(ik.replies_matched, static_cast<uint64_t>(kIkPerClient));
@@ -491,7 +494,7 @@ TEST_F(PlanServiceTest, TwoServersEachRequestAnsweredOnceBothServe) {
     auto r = client->Ik(ik_request).get();
     ASSERT_TRUE(r.ok()) << r.status().message();
     EXPECT_EQ(r->code(), 0) << r->message();
-    ++ik_by_server[r->header().server_name()];
+    ++ik_by_server[r->info().server_name()];
   }
   EXPECT_GE(ik_by_server["A"], 1);
   EXPECT_GE(ik_by_server["B"], 1);
@@ -529,7 +532,7 @@ TEST_F(PlanServiceTest, IkQueryMatchesInProcessIkAndRejectsBadInput) {
   request.torso_joints({q[0], q[1]});
   for (int f = 0; f < kNumFeet; ++f) {
     const Vec3 p = FootPosition(**model, data, f);
-    msg::dds_::Vec3_ v;
+    vertebra_msgs::msg::Vec3 v;
     v.x(p.x()), v.y(p.y()), v.z(p.z());
     request.feet().push_back(v);
   }
@@ -631,6 +634,158 @@ TEST_F(PlanServiceTest, NoServerIsExitSevenWithAClearMessage) {
   EXPECT_EQ(rc, 7) << out;
   EXPECT_NE(out.find("no vertebra-server discovered"), std::string::npos) << out;
   EXPECT_LT(Since(start), 10.0);
+}
+
+// `vertebra-client plan` prints its request id on stderr at once, and
+// `vertebra-client cancel --id <that id>` (another process) cancels it.
+TEST_F(PlanServiceTest, PlanPrintsItsIdAndCancelByThatIdCancels) {
+  auto server = StartServer("cli-cancel", 1);
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  const std::string dir = TempDir("cli-cancel");
+  std::filesystem::create_directories(dir);
+  const std::string err = dir + "/plan.stderr";
+  std::string cmd = "exec";
+  for (const auto& a : ClientArgs(domain_, kProfile)) cmd += " '" + a + "'";
+  cmd += " plan --gait gallop --distance 8 --duration 8 --max-time 60 --threads 1 --out '" + dir + "/out' 2> '" + err +
+         "' > /dev/null";
+  ChildProcess plan({"/bin/sh", "-c", cmd});
+  ASSERT_TRUE(plan.started());
+  std::string id;
+  const auto t0 = Clock::now();
+  while (id.empty() && Since(t0) < 20) {
+    std::istringstream lines(ReadFile(err));
+    std::string line;
+    while (std::getline(lines, line))
+      if (line.rfind("request ", 0) == 0) id = line.substr(8);
+    if (id.empty()) std::this_thread::sleep_for(milliseconds(20));
+  }
+  ASSERT_FALSE(id.empty()) << "no 'request <id>' line on stderr: " << ReadFile(err);
+  std::this_thread::sleep_for(milliseconds(1500));  // queued, then running
+  std::string out;
+  EXPECT_EQ(RunClientCli({"cancel", "--id", id}, &out), 0) << out;
+  EXPECT_NE(out.find("cancelled " + id), std::string::npos) << out;
+  int status = -1;
+  for (int i = 0; i < 200 && plan.running(); ++i) std::this_thread::sleep_for(milliseconds(50));
+  status = plan.Stop(SIGTERM, milliseconds(10000));
+  ASSERT_TRUE(WIFEXITED(status)) << ReadFile(err);
+  EXPECT_EQ(WEXITSTATUS(status), kPlanCancelled) << ReadFile(err);
+  std::filesystem::remove_all(dir);
+}
+
+// `vertebra-client servers` lists every live server with its load, every time.
+TEST_F(PlanServiceTest, ServersListsBothLiveServersEveryTime) {
+  auto a = StartServer("list-a", 1);
+  auto b = StartServer("list-b", 1);
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(2, milliseconds(20000)));
+  // 20 calls, four at a time (each waits its discovery time).
+  constexpr int kCalls = 20, kParallel = 4;
+  int both = 0;
+  for (int round = 0; round < kCalls / kParallel; ++round) {
+    std::vector<std::future<std::pair<int, std::string>>> calls;
+    for (int i = 0; i < kParallel; ++i) {
+      calls.push_back(std::async(std::launch::async, [this] {
+        std::string out;
+        const int code = RunClientCli({"servers", "--wait", "1"}, &out);
+        return std::make_pair(code, out);
+      }));
+    }
+    for (auto& f : calls) {
+      auto [code, out] = f.get();
+      EXPECT_EQ(code, 0) << out;
+      const bool has_a = out.find("list-a ") != std::string::npos, has_b = out.find("list-b ") != std::string::npos;
+      EXPECT_NE(out.find("queue 0  busy 0/1"), std::string::npos) << out;
+      if (has_a && has_b) ++both;
+    }
+  }
+  EXPECT_EQ(both, kCalls);
+}
+
+// A long plan from `vertebra-client plan` in the background: stderr into
+// `err`; returns once it printed its request id (empty: it did not).
+std::string StartLongCliPlan(int domain, const std::string& dir, const std::string& err,
+                             std::unique_ptr<ChildProcess>* child) {
+  std::string cmd = "exec";
+  for (const auto& a : ClientArgs(domain, kProfile)) cmd += " '" + a + "'";
+  cmd += " plan --gait gallop --distance 8 --duration 8 --max-time 60 --threads 1 --out '" + dir + "/out' 2> '" +
+         err + "' > /dev/null";
+  *child = std::make_unique<ChildProcess>(std::vector<std::string>{"/bin/sh", "-c", cmd});
+  const auto t0 = Clock::now();
+  while (Since(t0) < 20) {
+    std::istringstream lines(ReadFile(err));
+    std::string line;
+    while (std::getline(lines, line))
+      if (line.rfind("request ", 0) == 0) return line.substr(8);
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  return "";
+}
+
+// Issue 15 item 4: a server killed mid-plan -> the client exits 9 within 5 s.
+TEST_F(PlanServiceTest, ServerKilledMidPlanClientExitsNineWithinFiveSeconds) {
+  auto server = StartServer("killed", 1);
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  const std::string dir = TempDir("killed");
+  std::filesystem::create_directories(dir);
+  std::unique_ptr<ChildProcess> plan;
+  const std::string err = dir + "/plan.stderr";
+  ASSERT_FALSE(StartLongCliPlan(domain_, dir, err, &plan).empty()) << ReadFile(err);
+  // Running: the server announces a busy worker.
+  auto busy = [&] {
+    for (const auto& s : client->PlanServerInfos())
+      if (s.name == "killed" && s.workers_busy == 1) return true;
+    return false;
+  };
+  const auto t0 = Clock::now();
+  while (!busy() && Since(t0) < 30) std::this_thread::sleep_for(milliseconds(20));
+  ASSERT_TRUE(busy()) << "the request never ran: " << ReadFile(err);
+  server->Stop(SIGKILL, milliseconds(2000));
+  const auto killed = Clock::now();
+  // Signal 0 sends nothing: Stop only waits (up to 10 s) for the exit.
+  const int status = plan->Stop(0, milliseconds(10000));
+  const double took = Since(killed);
+  EXPECT_LT(took, 5.0) << ReadFile(err);
+  ASSERT_TRUE(WIFEXITED(status)) << ReadFile(err);
+  EXPECT_EQ(WEXITSTATUS(status), 9) << ReadFile(err);
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 15 item 4: a client killed mid-plan -> the server cancels its request
+// (once the client's DDS lease, 4 s, has run out) and the worker is free.
+TEST_F(PlanServiceTest, ClientKilledMidPlanServerCancelsItsRequest) {
+  const std::string dir = TempDir("client-gone");
+  std::filesystem::create_directories(dir);
+  const std::string log = dir + "/server.log";
+  std::string cmd = "exec";
+  for (const auto& a : ServerArgs(domain_, "gone", kProfile)) cmd += " '" + a + "'";
+  cmd += " --workers 1 --lifetime-s 120 > '" + log + "' 2>&1";
+  ChildProcess server({"/bin/sh", "-c", cmd});
+  auto client = MakeClient();
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
+  std::unique_ptr<ChildProcess> plan;
+  const std::string err = dir + "/plan.stderr";
+  ASSERT_FALSE(StartLongCliPlan(domain_, dir, err, &plan).empty()) << ReadFile(err);
+  std::this_thread::sleep_for(milliseconds(1500));
+  plan->Stop(SIGKILL, milliseconds(2000));
+  const auto killed = Clock::now();
+  bool cancelled = false;
+  while (!cancelled && Since(killed) < 15) {
+    std::this_thread::sleep_for(milliseconds(100));
+    cancelled = ReadFile(log).find("left: cancelling 1 running") != std::string::npos;
+  }
+  EXPECT_TRUE(cancelled) << ReadFile(log);
+  std::cout << "client killed -> server cancelled its request after " << Since(killed) << " s\n";
+  EXPECT_LT(Since(killed), 8.0);
+  // The worker is free: a small plan is solved at once.
+  PlanCallOptions call;
+  call.deadline_s = 30;
+  auto r = client->Plan(SmallTrot(), call).get();
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->code, kPlanOk) << r->message;
+  EXPECT_LT(r->queue_time_s, 2.0);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The planner's DDS services (idl/Plan.idl): traits for ServiceServer /
+// The planner's DDS services (interfaces/vertebra_msgs/srv/Plan.srv, Cancel.srv): traits for ServiceServer /
 // ServiceClient, the conversions between ProblemConfig and Plan_Request_, and
 // the size limits a server enforces on requests.
 //
@@ -7,9 +7,15 @@
 //   rt/vertebra/plan_progress  PlanProgress_ (kPlanProgressTopic)
 #pragma once
 
+#include <array>
 #include <string>
 
-#include "vertebra/idl/PlanPubSubTypes.h"
+#include "vertebra_msgs/msg/PlanProgressPubSubTypes.h"
+#include "vertebra_msgs/srv/CancelPubSubTypes.h"
+#include "vertebra_msgs/srv/PlanPubSubTypes.h"
+#include "vertebra_msgs/action/PlanPubSubTypes.h"
+#include "action_msgs/srv/CancelGoalPubSubTypes.h"
+#include "action_msgs/msg/GoalStatusArrayPubSubTypes.h"
 #include "vertebra/problem/problem_config.h"
 #include "vertebra/service/client.h"
 #include "vertebra/service/server.h"
@@ -17,20 +23,56 @@
 namespace vertebra::service {
 
 struct PlanService {
-  using Request = vertebra::srv::dds_::Plan_Request_;
-  using Response = vertebra::srv::dds_::Plan_Response_;
-  using RequestPubSubType = vertebra::srv::dds_::Plan_Request_PubSubType;
-  using ResponsePubSubType = vertebra::srv::dds_::Plan_Response_PubSubType;
+  using Request = vertebra_msgs::srv::Plan_Request;
+  using Response = vertebra_msgs::srv::Plan_Response;
+  using RequestPubSubType = vertebra_msgs::srv::Plan_RequestPubSubType;
+  using ResponsePubSubType = vertebra_msgs::srv::Plan_ResponsePubSubType;
   static constexpr const char* kName = "vertebra/plan";
 };
 struct CancelService {
-  using Request = vertebra::srv::dds_::Cancel_Request_;
-  using Response = vertebra::srv::dds_::Cancel_Response_;
-  using RequestPubSubType = vertebra::srv::dds_::Cancel_Request_PubSubType;
-  using ResponsePubSubType = vertebra::srv::dds_::Cancel_Response_PubSubType;
+  using Request = vertebra_msgs::srv::Cancel_Request;
+  using Response = vertebra_msgs::srv::Cancel_Response;
+  using RequestPubSubType = vertebra_msgs::srv::Cancel_RequestPubSubType;
+  using ResponsePubSubType = vertebra_msgs::srv::Cancel_ResponsePubSubType;
   static constexpr const char* kName = "vertebra/cancel";
 };
-using PlanProgress = vertebra::msg::dds_::PlanProgress_;
+using PlanProgress = vertebra_msgs::msg::PlanProgress;
+
+// Planning as a ROS 2 action "vertebra/plan" (action/Plan.action), as
+// rcl_action maps it onto DDS: three services under vertebra/plan/_action/
+// and two topics. Goal ids are UUIDs; GoalStatus values as action_msgs.
+struct PlanSendGoalService {
+  using Request = vertebra_msgs::action::Plan_SendGoal_Request;
+  using Response = vertebra_msgs::action::Plan_SendGoal_Response;
+  using RequestPubSubType = vertebra_msgs::action::Plan_SendGoal_RequestPubSubType;
+  using ResponsePubSubType = vertebra_msgs::action::Plan_SendGoal_ResponsePubSubType;
+  static constexpr const char* kName = "vertebra/plan/_action/send_goal";
+};
+struct PlanGetResultService {
+  using Request = vertebra_msgs::action::Plan_GetResult_Request;
+  using Response = vertebra_msgs::action::Plan_GetResult_Response;
+  using RequestPubSubType = vertebra_msgs::action::Plan_GetResult_RequestPubSubType;
+  using ResponsePubSubType = vertebra_msgs::action::Plan_GetResult_ResponsePubSubType;
+  static constexpr const char* kName = "vertebra/plan/_action/get_result";
+};
+struct PlanCancelGoalService {
+  using Request = action_msgs::srv::CancelGoal_Request;
+  using Response = action_msgs::srv::CancelGoal_Response;
+  using RequestPubSubType = action_msgs::srv::CancelGoal_RequestPubSubType;
+  using ResponsePubSubType = action_msgs::srv::CancelGoal_ResponsePubSubType;
+  static constexpr const char* kName = "vertebra/plan/_action/cancel_goal";
+};
+inline constexpr const char* kPlanFeedbackTopic = "rt/vertebra/plan/_action/feedback";
+inline constexpr const char* kPlanStatusTopic = "rt/vertebra/plan/_action/status";
+// action_msgs/GoalStatus values.
+enum GoalStatusCode : int8_t {
+  kGoalUnknown = 0, kGoalAccepted = 1, kGoalExecuting = 2, kGoalCanceling = 3,
+  kGoalSucceeded = 4, kGoalCanceled = 5, kGoalAborted = 6,
+};
+// 32 lowercase hex digits of a goal id (the plan's request_id for an action goal).
+std::string GoalIdHex(const std::array<uint8_t, 16>& uuid);
+// The plan request of an action goal (the same fields; request_id = `request_id`).
+PlanService::Request PlanRequestFromGoal(const vertebra_msgs::action::Plan_Goal& goal, const std::string& request_id);
 inline constexpr const char* kPlanProgressTopic = "rt/vertebra/plan_progress";
 
 // Plan_Response_.code. 0..4 and 6 are vertebra-solve's exit codes
@@ -54,6 +96,7 @@ inline constexpr size_t kMaxTerrainParams = 32;
 inline constexpr size_t kMaxHeightMapSamples = 1 << 20; // rows * cols
 inline constexpr size_t kMaxReferencePoints = 10000;
 inline constexpr double kMaxDeadlineS = 3600.0;
+inline constexpr size_t kMaxProblemYamlBytes = 1 << 20;  // Plan request's problem_yaml
 
 // A request for `config` (every field explicit). Fails naming the field for
 // what the wire cannot carry: a height map given by file that cannot be read
@@ -63,6 +106,8 @@ Result<PlanService::Request> MakePlanRequest(const ProblemConfig& config, double
                                              const std::string& request_id = "");
 
 // The server side: a ProblemConfig from a request, every field checked
+// (with problem_yaml set: parsed by ParseProblemYaml, the loader of
+// `vertebra-solve --config`, fields named "problem_yaml.<file key>")
 // (finiteness, sizes, ranges, names, then ProblemConfig::Validate()).
 // On failure, `*field` (if not null) gets the offending field's name as in
 // the IDL ("options.tolerance", "reference[3].t", "terrain.params[0].key").
