@@ -69,3 +69,18 @@ foreach(case default terrains)
       $<TARGET_FILE_DIR:vertebra-view> ${PROJECT_SOURCE_DIR})
   set_tests_properties(view.browser_${case} PROPERTIES TIMEOUT 600)
 endforeach()
+
+# vertebra-bench --torso-comparison (issue 17): one run of 6 solves (bound 4, 5,
+# 6 m, both torso modes, cycle rule fixed) shared by two checks.
+if(TARGET vertebra-bench)
+  set(torso_out ${CMAKE_CURRENT_BINARY_DIR}/torso_comparison)
+  add_test(NAME bench.torso_comparison_run
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/torso_comparison_test.py run
+      $<TARGET_FILE_DIR:vertebra-bench> ${torso_out})
+  set_tests_properties(bench.torso_comparison_run PROPERTIES TIMEOUT 600 FIXTURES_SETUP torso_comparison)
+  foreach(check consistency measures)
+    add_test(NAME bench.torso_comparison_${check}
+      COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench/torso_comparison_test.py ${check} ${torso_out})
+    set_tests_properties(bench.torso_comparison_${check} PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED torso_comparison)
+  endforeach()
+endif()

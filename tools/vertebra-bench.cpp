@@ -12,6 +12,8 @@
 //
 //   vertebra-bench --sweep ... [--servers N [--domain D] [--server-timeout S]]
 //       the Figure 5-2 sweep (tools/bench/sweep.h), in process or over DDS.
+//   vertebra-bench --torso-comparison ... articulated versus rigid torso on the
+//       Figure 5-2 grid under both gait cycle rules (tools/bench/torso_comparison.h).
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -19,11 +21,14 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/sweep.h"  // tools/ is on the include path
+#include "bench/torso_comparison.h"
 
 int main(int argc, char** argv) {
   // The solver sweep (thesis Figure 5-2) has its own flags; see --sweep --help.
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--sweep") return RunSweep(argc, argv);
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--torso-comparison") return RunTorsoComparison(argc, argv);
   // Google Benchmark prints its own flags for --help (and exits); ours come first.
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
@@ -35,7 +40,11 @@ int main(int argc, char** argv) {
           "      the sweep's grid solved by N or more vertebra-server processes on DDS domain D (default 0),\n"
           "      requests round-robin to \"any\" server, busy replies retried; the headline and horizon-scaling\n"
           "      timings stay in this process. Exit 7 when fewer than N servers are found within S s (default 10).\n"
-          "  vertebra-bench --sweep --help lists every sweep flag.\n\n");
+          "  vertebra-bench --sweep --help lists every sweep flag;\n"
+          "  vertebra-bench --torso-comparison [--gaits ...] [--distances ...] [--rules fixed,speed_adaptive]\n"
+          "                 [--modes articulated,rigid] [--out-dir DIR] ...\n"
+          "      articulated versus rigid torso: dense success, joint-limit checks and physical measures per plan,\n"
+          "      comparison.json, a printed table and comparison.html (--torso-comparison --help for every flag).\n\n");
       break;
     }
   benchmark::Initialize(&argc, argv);
