@@ -13,6 +13,7 @@
 Python 3 standard library only.
 """
 import csv
+import importlib.util
 import json
 import math
 import os
@@ -58,6 +59,26 @@ def run(bin_dir, out_dir):
     html = open(os.path.join(out_dir, "comparison.html")).read()
     if "new Chart" not in html or '"cells"' not in html:
         fail("comparison.html lacks the charts or the data")
+    # The page in real headless chromium (the viewer's driver): every chart built, no console error.
+    src = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    spec = importlib.util.spec_from_file_location(
+        "vertebra_view_browser", os.path.join(src, "tools", "view", "vertebra-view-browser.py"))
+    vb = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(vb)
+    with vb.Browser(width=1400, height=1000) as b:
+        b.open(os.path.join(out_dir, "comparison.html"))
+        attrs = b.attributes()
+        if b.console_errors:
+            fail("comparison.html: console errors %s" % b.console_errors)
+        if attrs.get("charts") != "9":
+            fail("comparison.html: %s charts, expected 9 (one rule)" % attrs.get("charts"))
+        n_sets = b.evaluate("Object.values(Chart.instances).map(function(c){return c.data.datasets.length;})")
+        if n_sets != [2] * 9:
+            fail("comparison.html: datasets per chart %r, expected 2 (articulated, rigid)" % n_sets)
+        dashed = b.evaluate("Object.values(Chart.instances)[0].data.datasets.map(function(d){return d.borderDash.length;})")
+        if dashed != [0, 2]:
+            fail("comparison.html: articulated solid, rigid dashed expected, got %r" % dashed)
+        b.screenshot(os.path.join(out_dir, "comparison.png"))
     # The printed table has one row per cell.
     rows = [l for l in p.stdout.splitlines() if l.startswith("fixed ")]
     if len(rows) != 6:

@@ -361,7 +361,10 @@ rules.forEach(function(rule){
         plugins: {title: {display: true, text: meas[1] + ' (' + rule + ')'}, legend: {position: 'bottom'}}}});
   });
 });
-document.body.setAttribute('data-charts', String(document.querySelectorAll('canvas').length));
+document.body.dataset.charts = String(document.querySelectorAll('canvas').length);
+document.body.dataset.errors = '0';
+document.body.dataset.ready = '1';
+document.body.dataset.plotsReady = '1';
 )JS";
 
 bool WritePlots(const json& out, const std::string& path, std::string* err) {
