@@ -110,6 +110,11 @@ def consistency(out_dir):
         if c["outer_iterations"] != rep["iterations"]["outer"] or c["inner_iterations"] != rep["iterations"]["inner"]:
             fail(name + ": iterations")
         close(c["solve_time_s"], rep["solve_time_s"], name + ": solve_time_s", 0.0)
+        fams = {k: v["max"] for k, v in rep["violations"].items() if isinstance(v, dict) and "max" in v}
+        if fams:
+            close(c["max_violation"], max(fams.values()), name + ": max_violation", 0.0)
+            if fams[c["worst_family"]] != c["max_violation"]:
+                fail(name + ": worst_family %s" % c["worst_family"])
         plan = json.load(open(os.path.join(c["dir"], "plan.json")))
         if plan["robot"]["rigid"] != (c["mode"] == "rigid"):
             fail(name + ": plan.json robot.rigid does not match the mode")

@@ -198,6 +198,8 @@ json RunCell(const RobotModelPtr& model, const std::string& robot, const std::st
                {"inner_iterations", r.inner},
                {"solve_time_s", r.solve_time_s},
                {"wall_time_s", wall},
+               {"max_violation", Num(r.max_violation)},  // worst family after the last outer iteration
+               {"worst_family", r.worst_family},
                {"joint_limits", nullptr},
                {"measures", nullptr}};
   if (!job.problem) return cell;
@@ -357,7 +359,8 @@ rules.forEach(function(rule){
     new Chart(cv, {type: 'line', data: {datasets: datasets},
       options: {animation: false, responsive: true, maintainAspectRatio: false,
         scales: {x: {type: 'linear', title: {display: true, text: 'final distance [m] (T = ' + DATA.duration_s + ' s)'}},
-                 y: {title: {display: true, text: meas[1]}}},
+                 y: meas[0] === 'success' ? {min: 0, max: 1, title: {display: true, text: meas[1]}}
+                                          : {title: {display: true, text: meas[1]}}},
         plugins: {title: {display: true, text: meas[1] + ' (' + rule + ')'}, legend: {position: 'bottom'}}}});
   });
 });
