@@ -173,7 +173,16 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
     (*next)->WarmStartFrom(*job.problem);
     SolverOptions round = so;
     round.max_time_s = std::max(1e-3, config.max_time - job.solve.solve_time_s);
+    // Outer iterations are numbered on from the earlier rounds (progress and history).
+    const int offset = job.solve.outer_iterations;
+    if (so.on_outer_iteration)
+      round.on_outer_iteration = [&so, offset](const OuterIteration& it) {
+        OuterIteration shifted = it;
+        shifted.outer += offset;
+        so.on_outer_iteration(shifted);
+      };
     SolveResult r = Solve(next->get(), round);
+    for (OuterIteration& it : r.history) it.outer += offset;
     job.refinements.push_back({added, r.outer_iterations, r.inner_iterations, r.solve_time_s});
     r.outer_iterations += job.solve.outer_iterations;
     r.inner_iterations += job.solve.inner_iterations;
