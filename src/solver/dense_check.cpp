@@ -145,7 +145,6 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
   const int ns = static_cast<int>(out.samples.size());
   out.values.assign(static_cast<size_t>(ns) * kNumDenseFamilies, 0.0);
   std::array<double, kNumDenseFamilies> sum_sq{};
-  std::array<Vec3, kNumFeet> touch_down;
   const Vec2 fwd = problem.forward_B();
 
   for (int k = 0; k < ns; ++k) {
@@ -184,10 +183,9 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
       if (s.contact[i]) {
         const ContactPhases& ph = tr.phases(i);
         const int phase = ph.PhaseAt(t, side);
-        Vec3 p0;
-        tr.foot(i).Evaluate(ph.StartTime(phase), &p0, nullptr, nullptr, Side::kAfter);
-        touch_down[i] = p0;
-        worst(F::kStanceSlip, (s.p[i] - touch_down[i]).norm());
+        Vec3 touch_down;
+        tr.foot(i).Evaluate(ph.StartTime(phase), &touch_down, nullptr, nullptr, Side::kAfter);
+        worst(F::kStanceSlip, (s.p[i] - touch_down).norm());
         worst(F::kTerrainStance, std::abs(s.p[i].z() - h.h));
         worst(F::kTerrainSlope, std::max(0.0, std::atan(h.grad.norm()) - cfg.max_stance_slope));
         Vec3 nrm;

@@ -74,8 +74,7 @@ Result<PhaseSpline> PhaseSpline::FootPosition(const ContactPhases& phases, int p
   return s;
 }
 
-Result<PhaseSpline> PhaseSpline::ContactForce(const ContactPhases& phases, int pieces_per_stance,
-                                              const std::vector<double>* knots) {
+Result<PhaseSpline> PhaseSpline::ContactForce(const ContactPhases& phases, int pieces_per_stance) {
   VERTEBRA_RETURN_IF_ERROR(phases.Validate("contact force spline: phases"));
   if (pieces_per_stance < 1)
     return InvalidArgument("contact force spline: pieces_per_stance = " +
@@ -87,18 +86,8 @@ Result<PhaseSpline> PhaseSpline::ContactForce(const ContactPhases& phases, int p
     const double t_end = phases.StartTime(i + 1);
     const double d = t_end - t;
     if (phases.InContact(i)) {
-      std::vector<double> nodes;
-      if (knots) {
-        nodes.push_back(t);
-        for (double k : *knots)
-          if (k > t && k < t_end) nodes.push_back(k);
-        nodes.push_back(t_end);
-      } else {
-        for (int j = 0; j < pieces_per_stance; ++j) nodes.push_back(CanonicalTime(t + j * (d / pieces_per_stance)));
-        nodes.push_back(t_end);
-      }
-      const int n = static_cast<int>(nodes.size()) - 1;
-      auto node_time = [&](int j) { return nodes[j]; };
+      const int n = pieces_per_stance;
+      auto node_time = [&](int j) { return j == n ? t_end : CanonicalTime(t + j * (d / n)); };
       int prev = s.AddBlock(6, i, t, t);
       for (int j = 0; j < n; ++j) {
         const int next = s.AddBlock(6, i, node_time(j + 1), node_time(j + 1));

@@ -10,9 +10,9 @@
 //     that starts at t = 0 or ends at t = T has its own free 6-block for that endpoint.
 //   Hence p is C1 everywhere and pd = 0 in every stance.
 // Contact force (PhaseSpline::ContactForce):
-//   - stance phase: `pieces_per_stance` cubic pieces (default 3), or one piece per base
-//     knot interval (Trajectory: force nodes on the base knots); every node of the
-//     stance, both ends included, is a free 6-block = [f (3), fd (3) [N/s]].
+//   - stance phase (ContactForce): `pieces_per_stance` cubic pieces (default 3); every
+//     node of the stance, both ends included, is a free 6-block = [f (3), fd (3) [N/s]].
+//     LinearContactForce (the planner's): linear pieces on the base knots, 3-blocks [f].
 //   - swing phase: f = 0 identically, no parameters.
 //
 // Blocks are numbered in time order; block(i) points into the spline's own buffer
@@ -72,15 +72,14 @@ class PhaseSpline {
 
   // Errors name the argument: invalid phases (see ContactPhases::Validate), pieces < 1.
   static Result<PhaseSpline> FootPosition(const ContactPhases& phases, int pieces_per_swing = 2);
-  // With `knots` (sorted times, e.g. the base spline's), a stance's force nodes are its
-  // two ends and every knot inside it; otherwise `pieces_per_stance` equal pieces.
   // Piecewise-linear contact force (the planner's): in each stance, nodes at both ends
   // and at every knot inside it, each a free 3-block [f (3)]; linear in between, so a
   // force inside a convex cone at the nodes stays inside it, and a sum of such forces
   // is linear on every piece of a cubic base spline with the same knots.
   static Result<PhaseSpline> LinearContactForce(const ContactPhases& phases, const std::vector<double>& knots);
-  static Result<PhaseSpline> ContactForce(const ContactPhases& phases, int pieces_per_stance = 3,
-                                          const std::vector<double>* knots = nullptr);
+  // Cubic Hermite contact force, `pieces_per_stance` equal pieces per stance (round 1's
+  // parameterization; the planner uses LinearContactForce).
+  static Result<PhaseSpline> ContactForce(const ContactPhases& phases, int pieces_per_stance = 3);
 
   Kind kind() const { return kind_; }
   const ContactPhases& phases() const { return phases_; }
