@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vertebra/problem/parallel_evaluation.h"
+
 namespace vertebra {
 
 AugmentedLagrangianResidual::AugmentedLagrangianResidual(std::unique_ptr<Constraint> constraint,
@@ -12,8 +14,41 @@ AugmentedLagrangianResidual::AugmentedLagrangianResidual(std::unique_ptr<Constra
   *mutable_parameter_block_sizes() = constraint_->parameter_block_sizes();
 }
 
+void AugmentedLagrangianResidual::AttachEvaluator(const ParallelConstraintEvaluator* evaluator) {
+  evaluator_ = evaluator;
+  const auto& sizes = parameter_block_sizes();
+  cache_residuals_.assign(num_residuals(), 0.0);
+  cache_jacobians_.resize(sizes.size());
+  cache_jacobian_ptrs_.resize(sizes.size());
+  for (std::size_t b = 0; b < sizes.size(); ++b) {
+    cache_jacobians_[b].assign(static_cast<std::size_t>(num_residuals()) * sizes[b], 0.0);
+    cache_jacobian_ptrs_[b] = cache_jacobians_[b].data();
+  }
+}
+
+void AugmentedLagrangianResidual::FillCache(std::uint64_t generation, bool with_jacobians) {
+  const bool ok = Compute(constraint_->parameters().blocks().data(), cache_residuals_.data(),
+                          with_jacobians ? cache_jacobian_ptrs_.data() : nullptr);
+  // A failed evaluation is not cached: Evaluate then computes (and fails) itself.
+  cache_generation_ = ok ? generation : 0;
+  cache_has_jacobians_ = with_jacobians;
+}
+
 bool AugmentedLagrangianResidual::Evaluate(double const* const* parameters, double* residuals,
                                            double** jacobians) const {
+  if (evaluator_ != nullptr && evaluator_->valid() && cache_generation_ == evaluator_->generation() &&
+      (jacobians == nullptr || cache_has_jacobians_)) {
+    std::copy(cache_residuals_.begin(), cache_residuals_.end(), residuals);
+    if (jacobians != nullptr)
+      for (std::size_t b = 0; b < cache_jacobians_.size(); ++b)
+        if (jacobians[b] != nullptr) std::copy(cache_jacobians_[b].begin(), cache_jacobians_[b].end(), jacobians[b]);
+    return true;
+  }
+  return Compute(parameters, residuals, jacobians);
+}
+
+bool AugmentedLagrangianResidual::Compute(double const* const* parameters, double* residuals,
+                                          double** jacobians) const {
   if (!constraint_->Evaluate(parameters, residuals, jacobians)) return false;
   const double rho = rho_[static_cast<int>(constraint_->family())];
   const double sr = std::sqrt(rho);

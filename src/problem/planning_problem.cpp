@@ -24,7 +24,10 @@ namespace {
 
 
 constexpr double kInside = 1e-6;     // [s] sample offset into a phase
-constexpr double kWarmStartRhoMax = 100.0;  // penalty cap after a warm start
+// Penalty cap after a warm start. Measured on nine plans (spot_articulated bound 2.5/4 m,
+// trot, gallop, walk, pace, rigid bound; anymal_c trot and bound): 1e4 with the split rule of
+// plan_job.cpp takes 2144 inner iterations in all, 100 with halving 2610.
+constexpr double kWarmStartRhoMax = 1e4;
 
 }  // namespace
 
@@ -258,6 +261,7 @@ void PlanningProblem::AddConstraint(std::unique_ptr<Constraint> c) {
   if (c->family() == ConstraintFamily::kDynamics) dynamics_.push_back(static_cast<const DynamicsConstraint*>(c.get()));
   std::vector<double*> blocks = c->parameters().blocks();
   auto* al = new AugmentedLagrangianResidual(std::move(c), rho_.data());
+  al->AttachEvaluator(evaluator_.get());
   problem_->AddResidualBlock(al, nullptr, blocks);
   constraints_.push_back(al);
 }
@@ -265,6 +269,8 @@ void PlanningProblem::AddConstraint(std::unique_ptr<Constraint> c) {
 Status PlanningProblem::Assemble() {
   ceres::Problem::Options opts;
   opts.enable_fast_removal = false;
+  evaluator_ = std::make_unique<ParallelConstraintEvaluator>(&constraints_);
+  opts.evaluation_callback = evaluator_.get();
   problem_ = std::make_unique<ceres::Problem>(opts);
   Trajectory& tr = *trajectory_;
   const RobotModel& m = *model_;

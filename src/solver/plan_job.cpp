@@ -1,5 +1,8 @@
 #include "vertebra/solver/plan_job.h"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -125,7 +128,11 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
     }
     model = *loaded;
   }
+  using JobClock = std::chrono::steady_clock;
+  auto since = [](JobClock::time_point t0) { return std::chrono::duration<double>(JobClock::now() - t0).count(); };
+  auto t_build = JobClock::now();
   auto problem = PlanningProblem::Build(model, config);
+  job.build_s += since(t_build);
   if (!problem.ok()) {
     job.exit_code = problem.status().code() == StatusCode::kFailedPrecondition ? kExitInfeasible : kExitBadInput;
     job.message = problem.status().message();
@@ -138,7 +145,9 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
   so.cancel = options.cancel;
   so.on_outer_iteration = options.on_outer_iteration;
   job.solve = Solve(job.problem.get(), so);
+  auto t_dense = JobClock::now();
   job.dense = CheckDense(*job.problem);
+  job.dense_check_s += since(t_dense);
   // Mesh refinement: split every base piece that holds a failing dense sample, warm
   // start from the current plan and solve again.
   while (job.solve.status == SolveStatus::kSuccess && !job.dense.passed() &&
@@ -161,16 +170,25 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
       mesh.check_times.push_back(worst.second);
       const double a = knots[p], b = knots[p + 1];
       if (b - a < 4e-3) continue;  // [s] pieces are not split below 2 ms
-      added.push_back(CanonicalTime(TickTime(NearestTick(0.5 * (a + b)))));
+      // The interpolation error of a piece shrinks with the square of its length: a
+      // piece whose worst sample is `ratio` times its tolerance is cut into
+      // ceil(sqrt(ratio)) equal parts, at least 2 and at most 6.
+      const int n = std::clamp(static_cast<int>(std::ceil(std::sqrt(worst.first))), 2, 6);
+      for (int j = 1; j < n; ++j) {
+        const double tj = CanonicalTime(TickTime(NearestTick(a + (b - a) * j / n)));
+        if (tj > a && tj < b) added.push_back(tj);
+      }
     }
     if (pieces.empty()) break;
     knots.insert(knots.end(), added.begin(), added.end());
     std::sort(knots.begin(), knots.end());
     knots.erase(std::unique(knots.begin(), knots.end()), knots.end());
     mesh.node_times = knots;
+    t_build = JobClock::now();
     auto next = PlanningProblem::Build(model, config, mesh);
     if (!next.ok()) break;
     (*next)->WarmStartFrom(*job.problem);
+    job.build_s += since(t_build);
     SolverOptions round = so;
     round.max_time_s = std::max(1e-3, config.max_time - job.solve.solve_time_s);
     // Outer iterations are numbered on from the earlier rounds (progress and history).
@@ -187,10 +205,13 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
     r.outer_iterations += job.solve.outer_iterations;
     r.inner_iterations += job.solve.inner_iterations;
     r.solve_time_s += job.solve.solve_time_s;
+    r.timing.Add(job.solve.timing);
     r.history.insert(r.history.begin(), job.solve.history.begin(), job.solve.history.end());
     job.solve = std::move(r);
     job.problem = std::move(next).value();
+    t_dense = JobClock::now();
     job.dense = CheckDense(*job.problem);
+    job.dense_check_s += since(t_dense);
   }
   if (job.solve.status == SolveStatus::kSuccess && !job.dense.passed()) {
     job.solve.status = SolveStatus::kInfeasible;
@@ -216,6 +237,15 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
   rep["tolerance"] = config.tolerance;
   rep["iterations"] = {{"outer", r.outer_iterations}, {"inner", r.inner_iterations}};
   rep["solve_time_s"] = r.solve_time_s;
+  // Where the time went [s]; solve_time_s is the sum of the first five.
+  rep["timing"] = {{"evaluation_s", r.timing.evaluation_s},
+                   {"linear_solver_s", r.timing.linear_solver_s},
+                   {"preprocess_s", r.timing.preprocess_s},
+                   {"violation_check_s", r.timing.violation_check_s},
+                   {"other_s", r.timing.other_s},
+                   {"build_s", job.build_s},
+                   {"dense_check_s", job.dense_check_s},
+                   {"threads", r.threads}};
   rep["sizes"] = {{"variables", r.num_parameters}, {"residuals", r.num_residuals},
                   {"residual_blocks", r.num_residual_blocks}};
   rep["violations"] = ViolationsJson(r.violations);

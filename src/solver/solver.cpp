@@ -1,8 +1,10 @@
 #include "vertebra/solver/solver.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include <ceres/ceres.h>
@@ -23,6 +25,26 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
+// Natural-unit violation of one block (dynamics: the base-acceleration error).
+double BlockViolation(const Constraint& c) {
+  if (c.family() != ConstraintFamily::kDynamics) return c.CurrentViolation();
+  const auto& dc = static_cast<const DynamicsConstraint&>(c);
+  const double v = dc.BaseAccelerationErrorAt(c.parameters().blocks().data()).cwiseAbs().maxCoeff();
+  return std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
+}
+
+// Whether every block is within `tol`; stops at the first one that is not (the
+// answer does not depend on the order or the thread count).
+bool AllBlocksWithin(const PlanningProblem& problem, double tol) {
+  const std::vector<AugmentedLagrangianResidual*>& blocks = problem.constraints();
+  std::atomic<bool> violated{false};
+  problem.evaluator().ParallelFor(static_cast<int>(blocks.size()), [&](int i) {
+    if (violated.load(std::memory_order_relaxed)) return;
+    if (!(BlockViolation(blocks[i]->constraint()) <= tol)) violated.store(true, std::memory_order_relaxed);
+  });
+  return !violated.load();
+}
+
 // Stops an inner solve when every family is within tolerance, when the
 // budget is spent, or on cancellation.
 class StopCallback final : public ceres::IterationCallback {
@@ -38,13 +60,19 @@ class StopCallback final : public ceres::IterationCallback {
       reason_ = SolveStatus::kTimeLimit;
       return ceres::SOLVER_ABORT;
     }
-    if (s.iteration > 0 && s.step_is_successful && MeasureViolations(problem_).AllWithin(options_.tolerance)) {
-      reason_ = SolveStatus::kSuccess;
-      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    if (s.iteration > 0 && s.step_is_successful) {
+      const auto t0 = Clock::now();
+      const bool done = AllBlocksWithin(problem_, options_.tolerance);
+      check_s_ += Seconds(t0, Clock::now());
+      if (done) {
+        reason_ = SolveStatus::kSuccess;
+        return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+      }
     }
     return ceres::SOLVER_CONTINUE;
   }
   std::optional<SolveStatus> reason_;
+  double check_s_ = 0.0;  // [s] spent in MeasureViolations
 
  private:
   const PlanningProblem& problem_;
@@ -62,6 +90,14 @@ const char* SolveStatusName(SolveStatus s) {
     case SolveStatus::kCancelled: return "cancelled";
   }
   return "unknown";
+}
+
+void SolveTiming::Add(const SolveTiming& o) {
+  evaluation_s += o.evaluation_s;
+  linear_solver_s += o.linear_solver_s;
+  preprocess_s += o.preprocess_s;
+  violation_check_s += o.violation_check_s;
+  other_s += o.other_s;
 }
 
 double FamilyViolations::Worst() const { return *std::max_element(max.begin(), max.end()); }
@@ -84,20 +120,20 @@ SolverOptions SolverOptions::FromConfig(const ProblemConfig& c) {
 }
 
 FamilyViolations MeasureViolations(const PlanningProblem& problem) {
+  const std::vector<AugmentedLagrangianResidual*>& blocks = problem.constraints();
+  // Per block in parallel, reduced in block order (independent of the thread count).
+  thread_local std::vector<double> viol;
+  viol.resize(blocks.size());
+  double* out = viol.data();  // thread_local: the workers must write to this thread's copy
+  problem.evaluator().ParallelFor(static_cast<int>(blocks.size()), [&blocks, out](int i) {
+    out[i] = BlockViolation(blocks[i]->constraint());
+  });
   FamilyViolations v;
-  for (const AugmentedLagrangianResidual* al : problem.constraints()) {
-    const Constraint& c = al->constraint();
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const Constraint& c = blocks[i]->constraint();
     const int f = static_cast<int>(c.family());
-    double viol;
-    if (c.family() == ConstraintFamily::kDynamics) {
-      const auto& dc = static_cast<const DynamicsConstraint&>(c);
-      viol = dc.BaseAccelerationErrorAt(c.parameters().blocks().data()).cwiseAbs().maxCoeff();
-      if (!std::isfinite(viol)) viol = std::numeric_limits<double>::infinity();
-    } else {
-      viol = c.CurrentViolation();
-    }
-    if (viol > v.max[f] || v.count[f] == 0) {
-      v.max[f] = std::max(v.max[f], viol);
+    if (viol[i] > v.max[f] || v.count[f] == 0) {
+      v.max[f] = std::max(v.max[f], viol[i]);
       v.worst_time[f] = c.time();
     }
     ++v.count[f];
@@ -119,7 +155,13 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
   so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   so.sparse_linear_algebra_library_type = options.use_suite_sparse ? ceres::SUITE_SPARSE : ceres::EIGEN_SPARSE;
-  so.num_threads = options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  // Ceres evaluates on one thread; the constraint blocks are computed ahead on
+  // `threads` threads (parallel_evaluation.h), so the plan does not depend on it.
+  so.num_threads = 1;
+  ParallelConstraintEvaluator& evaluator = problem->evaluator();
+  evaluator.set_threads(options.threads > 0 ? options.threads
+                                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  evaluator.Invalidate();
   so.use_nonmonotonic_steps = true;
   so.max_num_iterations = options.max_inner_iterations;
   so.function_tolerance = 1e-14;
@@ -155,12 +197,18 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
     callback.reason_.reset();
     ceres::Solver::Summary summary;
     ceres::Solve(so, &cp, &summary);
+    result.timing.evaluation_s +=
+        summary.residual_evaluation_time_in_seconds + summary.jacobian_evaluation_time_in_seconds;
+    result.timing.linear_solver_s += summary.linear_solver_time_in_seconds;
+    result.timing.preprocess_s += summary.preprocessor_time_in_seconds;
     OuterIteration it;
     it.outer = outer;
     it.inner_iterations = static_cast<int>(summary.iterations.size()) - 1;
     it.cost = summary.final_cost;
-    it.elapsed_s = Seconds(start, Clock::now());
+    const auto check_start = Clock::now();
     it.violations = MeasureViolations(*problem);
+    result.timing.violation_check_s += Seconds(check_start, Clock::now());
+    it.elapsed_s = Seconds(start, Clock::now());
     result.history.push_back(it);
     result.outer_iterations = outer;
     result.inner_iterations += std::max(0, it.inner_iterations);
@@ -190,6 +238,7 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
       break;
     }
     // Multiplier and penalty updates.
+    evaluator.Invalidate();
     for (AugmentedLagrangianResidual* al : problem->constraints()) al->UpdateMultipliers();
     for (int f = 0; f < kNumConstraintFamilies; ++f) {
       const double v = it.violations.max[f];
@@ -198,6 +247,7 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
     prev = it.violations;
     result.status = SolveStatus::kInfeasible;
   }
+  evaluator.Invalidate();
   if (result.status != SolveStatus::kSuccess && result.violations.Worst() > best_worst) {
     std::size_t k = 0;
     for (double* b : blocks) {
@@ -208,6 +258,11 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
     result.violations = best_violations;
   }
   result.solve_time_s = Seconds(start, Clock::now());
+  result.threads = evaluator.threads();
+  result.timing.violation_check_s += callback.check_s_;
+  result.timing.other_s = std::max(0.0, result.solve_time_s - result.timing.evaluation_s -
+                                            result.timing.linear_solver_s - result.timing.preprocess_s -
+                                            result.timing.violation_check_s);
   if (result.message.empty()) {
     if (result.status == SolveStatus::kSuccess) {
       result.message = "every constraint family is within tolerance";

@@ -92,6 +92,13 @@ Run Solve(const vertebra::RobotModelPtr& model, const std::string& robot, const 
     r.solve_time_s = job.solve.solve_time_s;
     r.variables = job.solve.num_parameters;
     r.residuals = job.solve.num_residuals;
+    r.evaluation_s = job.solve.timing.evaluation_s;
+    r.linear_solver_s = job.solve.timing.linear_solver_s;
+    r.preprocess_s = job.solve.timing.preprocess_s;
+    r.check_s = job.solve.timing.violation_check_s;
+    r.build_s = job.build_s;
+    r.dense_check_s = job.dense_check_s;
+    r.refinement_rounds = static_cast<int>(job.refinements.size());
     int worst = -1;
     for (int f = 0; f < vertebra::kNumConstraintFamilies; ++f)
       if (job.solve.violations.count[f] > 0 && (worst < 0 || job.solve.violations.max[f] > job.solve.violations.max[worst]))
@@ -119,6 +126,13 @@ json ToJson(const Run& r) {
             {"wall_time_s", r.wall_s},
             {"variables", r.variables},
             {"residuals", r.residuals}};
+  if (std::isfinite(r.evaluation_s)) {
+    j["timing"] = {{"evaluation_s", r.evaluation_s}, {"linear_solver_s", r.linear_solver_s},
+                   {"preprocess_s", r.preprocess_s}, {"violation_check_s", r.check_s},
+                   {"build_s", r.build_s},           {"dense_check_s", r.dense_check_s},
+                   {"ms_per_inner_iteration", r.inner > 0 ? 1e3 * r.solve_time_s / r.inner : 0.0}};
+    j["refinement_rounds"] = r.refinement_rounds;
+  }
   if (std::isfinite(r.max_violation)) {
     j["max_violation"] = r.max_violation;
     j["worst_family"] = r.worst_family;
@@ -145,9 +159,13 @@ std::string LastColumns(const std::string& family, bool remote, const std::strin
   return buf;
 }
 
+// ms/it: solve time per inner iteration; eval% / LA% / pre%: shares of the solve time
+// in residual+Jacobian evaluation, linear algebra and Ceres' per-solve setup; ref: mesh
+// refinement rounds.
 void PrintHeader(bool remote = false) {
-  std::printf("%-7s %8s %6s %-12s %-20s %5s %6s %9s %9s %11s  %s\n", "gait", "dist[m]", "T[s]", "mode", "status",
-              "outer", "inner", "solve[s]", "wall[s]", "max_viol", LastColumns("worst family", remote, "server").c_str());
+  std::printf("%-7s %8s %6s %-12s %-20s %5s %6s %9s %9s %6s %5s %5s %5s %3s %11s  %s\n", "gait", "dist[m]", "T[s]",
+              "mode", "status", "outer", "inner", "solve[s]", "wall[s]", "ms/it", "eval%", "LA%", "pre%", "ref",
+              "max_viol", LastColumns("worst family", remote, "server").c_str());
   std::fflush(stdout);
 }
 
@@ -157,9 +175,15 @@ void PrintRow(const Run& r, bool remote = false) {
     std::snprintf(viol, sizeof viol, "%.3g", r.max_violation);
   else
     std::snprintf(viol, sizeof viol, "-");
-  std::printf("%-7s %8.2f %6.2f %-12s %-20s %5d %6d %9.3f %9.3f %11s  %s\n", r.gait.c_str(), r.distance, r.duration,
-              r.rigid ? "rigid" : "articulated", r.status.c_str(), r.outer, r.inner, r.solve_time_s, r.wall_s, viol,
-              LastColumns(r.worst_family, remote, r.server).c_str());
+  char split[64] = "     -     -     -     -   -";
+  if (std::isfinite(r.evaluation_s) && r.solve_time_s > 0.0 && r.inner > 0) {
+    const double pct = 100.0 / r.solve_time_s;
+    std::snprintf(split, sizeof split, "%6.2f %5.0f %5.0f %5.0f %3d", 1e3 * r.solve_time_s / r.inner,
+                  pct * r.evaluation_s, pct * r.linear_solver_s, pct * r.preprocess_s, r.refinement_rounds);
+  }
+  std::printf("%-7s %8.2f %6.2f %-12s %-20s %5d %6d %9.3f %9.3f %s %11s  %s\n", r.gait.c_str(), r.distance,
+              r.duration, r.rigid ? "rigid" : "articulated", r.status.c_str(), r.outer, r.inner, r.solve_time_s,
+              r.wall_s, split, viol, LastColumns(r.worst_family, remote, r.server).c_str());
   std::fflush(stdout);
 }
 
@@ -224,6 +248,10 @@ int RunSweep(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--horizon-scaling", horizon_scaling, "also run trot at 0.8 m/s for T = 1.5, 3, 6, 12 s");
   app.add_flag("--no-grid", no_grid, "skip the gait x distance grid");
+  bool profile = false;
+  app.add_flag("--profile", profile,
+               "print where the headline's time goes (evaluation, linear algebra, Ceres setup, violation checks, "
+               "problem builds, dense checks, per refinement round) for its median run");
   app.add_option("--robot", robot, "robot id; the rigid mode is the same robot with --rigid")->capture_default_str();
   app.add_option("--threads", threads, "Ceres threads per solve (0: number of cores; with --servers the server "
                  "caps it at its threads_per_job, and 0 means that)")
@@ -415,16 +443,39 @@ int RunSweep(int argc, char** argv) {
     PrintHeader();
     json runs = json::array();
     std::vector<double> solve_times, wall_times;
+    std::vector<Run> headline;
     int successes = 0;
     for (int i = 0; i < headline_runs; ++i) {
       const Run r = Solve(*model, robot, "bound", 4.0, 3.0, false, max_time, threads);
       PrintRow(r);
+      headline.push_back(r);
       runs.push_back(ToJson(r));
       solve_times.push_back(r.solve_time_s);
       wall_times.push_back(r.wall_s);
       successes += r.exit_code == vertebra::kExitSuccess ? 1 : 0;
     }
     const double med = Median(solve_times), med_wall = Median(wall_times);
+    if (profile && !headline.empty()) {
+      // The run whose solve time is closest to the median.
+      const Run* m = &headline[0];
+      for (const Run& r : headline)
+        if (std::abs(r.solve_time_s - med) < std::abs(m->solve_time_s - med)) m = &r;
+      const double other = m->solve_time_s - m->evaluation_s - m->linear_solver_s - m->preprocess_s - m->check_s;
+      auto line = [&](const char* what, double s) {
+        std::printf("  %-44s %8.3f s %6.1f %%\n", what, s, 100.0 * s / m->wall_s);
+      };
+      std::printf("profile of the median headline run (%d outer, %d inner iterations, %d refinement rounds, "
+                  "%.2f ms per inner iteration):\n",
+                  m->outer, m->inner, m->refinement_rounds, 1e3 * m->solve_time_s / std::max(1, m->inner));
+      line("residual + Jacobian evaluation", m->evaluation_s);
+      line("linear algebra (J^T J, Cholesky, solves)", m->linear_solver_s);
+      line("Ceres per-solve setup", m->preprocess_s);
+      line("violation checks of the outer loop", m->check_s);
+      line("rest of the solve (step logic, AL updates)", other);
+      line("problem assembly (all rounds)", m->build_s);
+      line("dense checks (all rounds)", m->dense_check_s);
+      line("job wall time", m->wall_s);
+    }
     std::printf("headline median solve time %.3f s (wall %.3f s; min %.3f, max %.3f), %d/%d successful\n", med,
                 med_wall, *std::min_element(solve_times.begin(), solve_times.end()),
                 *std::max_element(solve_times.begin(), solve_times.end()), successes, headline_runs);

@@ -30,6 +30,10 @@ struct SweepRun {
   double max_violation = NAN;  // worst family after the last outer iteration, natural units
   std::string worst_family;
   int variables = 0, residuals = 0;
+  // In-process runs: where the job's time went [s] (report.json "timing"); NaN remote.
+  double evaluation_s = NAN, linear_solver_s = NAN, preprocess_s = NAN, check_s = NAN;
+  double build_s = NAN, dense_check_s = NAN;
+  int refinement_rounds = 0;
 
   // Remote runs only (server empty for in-process runs).
   std::string server, server_instance;  // who answered (reply header)

@@ -9,6 +9,7 @@
 //   lambda <- lambda + rho c (equalities),  lambda <- max(0, lambda + rho c).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -17,6 +18,8 @@
 #include "vertebra/problem/constraint.h"
 
 namespace vertebra {
+
+class ParallelConstraintEvaluator;
 
 class AugmentedLagrangianResidual final : public ceres::CostFunction {
  public:
@@ -37,10 +40,24 @@ class AugmentedLagrangianResidual final : public ceres::CostFunction {
   }
   const std::vector<double>& multipliers() const { return lambda_; }
 
+  // Results computed ahead by a ParallelConstraintEvaluator (parallel_evaluation.h):
+  // Evaluate copies them while the evaluator's generation matches.
+  void AttachEvaluator(const ParallelConstraintEvaluator* evaluator);
+  // Evaluates at the values of the constraint's own parameter blocks into the cache.
+  void FillCache(std::uint64_t generation, bool with_jacobians);
+
  private:
+  bool Compute(double const* const* parameters, double* residuals, double** jacobians) const;
+
   std::unique_ptr<Constraint> constraint_;
   const double* rho_;
   std::vector<double> lambda_;
+  const ParallelConstraintEvaluator* evaluator_ = nullptr;
+  std::uint64_t cache_generation_ = 0;
+  bool cache_has_jacobians_ = false;
+  std::vector<double> cache_residuals_;
+  std::vector<std::vector<double>> cache_jacobians_;  // per parameter block, row-major
+  std::vector<double*> cache_jacobian_ptrs_;
 };
 
 }  // namespace vertebra

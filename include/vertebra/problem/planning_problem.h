@@ -29,6 +29,7 @@
 #include "vertebra/model/robot_model.h"
 #include "vertebra/problem/augmented_lagrangian.h"
 #include "vertebra/problem/gait.h"
+#include "vertebra/problem/parallel_evaluation.h"
 #include "vertebra/problem/problem_config.h"
 #include "vertebra/problem/trajectory.h"
 #include "vertebra/terrain/terrain.h"
@@ -84,6 +85,10 @@ class PlanningProblem {
   const std::vector<AugmentedLagrangianResidual*>& constraints() const { return constraints_; }
   const std::vector<const DynamicsConstraint*>& dynamics_constraints() const { return dynamics_; }
   double* rho() { return rho_.data(); }
+  // Evaluates the constraint blocks ahead of Ceres on a fixed number of threads
+  // (the plan does not depend on that number).
+  ParallelConstraintEvaluator& evaluator() { return *evaluator_; }
+  const ParallelConstraintEvaluator& evaluator() const { return *evaluator_; }
   int num_parameters() const;
   int num_residuals() const;
 
@@ -111,8 +116,10 @@ class PlanningProblem {
   std::unique_ptr<Terrain> terrain_;
   std::unique_ptr<GaitSchedule> schedule_;
   std::unique_ptr<Trajectory> trajectory_;
-  std::unique_ptr<ceres::Problem> problem_;
   std::vector<AugmentedLagrangianResidual*> constraints_;
+  // Declared before problem_, which refers to it: destroyed after it.
+  std::unique_ptr<ParallelConstraintEvaluator> evaluator_;
+  std::unique_ptr<ceres::Problem> problem_;
   std::vector<const DynamicsConstraint*> dynamics_;
   std::array<double, kNumConstraintFamilies> rho_{};
   double mu_ = 0.8;

@@ -42,6 +42,8 @@ struct PlanJobResult {
   SolveResult solve;
   DenseCheck dense;                           // of the final plan
   std::vector<RefinementRound> refinements;
+  double build_s = 0.0;                       // [s] problem assembly (every round)
+  double dense_check_s = 0.0;                 // [s] dense checks (every round)
   nlohmann::json report;                      // report.json
   nlohmann::json problem_json;                // the problem as solved
 };

@@ -39,6 +39,19 @@ struct OuterIteration {
   FamilyViolations violations;
 };
 
+// Where the solve time went [s], summed over outer iterations (and mesh-refinement
+// rounds in a plan job). From Ceres' summaries, plus the violation checks of the
+// outer loop; `other` is the rest of the wall time (Ceres' step logic, multiplier
+// updates, snapshots).
+struct SolveTiming {
+  double evaluation_s = 0.0;     // residuals and Jacobians (parallel_evaluation.h)
+  double linear_solver_s = 0.0;  // J^T J, sparse Cholesky, triangular solves
+  double preprocess_s = 0.0;     // Ceres' per-solve setup (ordering, structures)
+  double violation_check_s = 0.0;
+  double other_s = 0.0;
+  void Add(const SolveTiming& o);
+};
+
 struct SolveResult {
   SolveStatus status = SolveStatus::kInfeasible;
   std::string message;
@@ -50,6 +63,8 @@ struct SolveResult {
   int num_residual_blocks = 0;
   FamilyViolations violations;
   std::vector<OuterIteration> history;
+  SolveTiming timing;
+  int threads = 1;  // evaluation threads used (the plan does not depend on it)
 };
 
 struct SolverOptions {
