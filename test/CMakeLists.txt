@@ -45,6 +45,12 @@ if(TARGET vertebra_model_tests AND orocos_kdl_FOUND AND KDL_PARSER_LIBRARY AND K
   target_include_directories(vertebra_model_tests PRIVATE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
   target_compile_definitions(vertebra_model_tests PRIVATE VERTEBRA_HAVE_KDL=1)
 endif()
+# The full-body inverse dynamics of vertebra-ik against KDL's own Newton-Euler.
+if(TARGET vertebra_ik_tests AND orocos_kdl_FOUND AND KDL_PARSER_LIBRARY AND KDL_PARSER_INCLUDE_DIR)
+  target_link_libraries(vertebra_ik_tests PRIVATE ${KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
+  target_include_directories(vertebra_ik_tests PRIVATE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+  target_compile_definitions(vertebra_ik_tests PRIVATE VERTEBRA_HAVE_KDL=1)
+endif()
 
 # Service tests talk to real Fast DDS participants in other processes
 # (vertebra-echo-server, vertebra-server, vertebra-client), on loopback only,

@@ -6,8 +6,13 @@
 //
 // Whole plans write joints.csv and a summary JSON (schema:
 // include/vertebra/ik/joints_schema.md) and print the summary. Single queries
-// print the leg joint angles per foot as JSON. Exit codes: 0 success, 2 bad
-// input (the message names the flag or field), 1 internal error.
+// print the leg joint angles per foot as JSON. Whole plans are checked against
+// the URDF joint limits (positions, rates, full-body inverse-dynamics torques;
+// every foot reached): beyond any of them the files are still written and a
+// one-line message names the joint, the value, the limit and the time. Exit
+// codes: 0 success (whole plans: within every joint limit), 3 whole plan
+// beyond some joint limit (or a foot out of reach), 2 bad input (the message
+// names the flag or field), 1 internal error.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -35,6 +40,7 @@ namespace {
 using namespace vertebra;
 
 constexpr int kBadInput = 2;
+constexpr int kBeyondLimits = 3;
 
 struct BadInput {
   std::string message;
@@ -216,6 +222,11 @@ int WholePlan(std::string robot, const std::string& plan_path, const std::string
     if (!os) throw BadInput{"--summary: " + summary_path + ": write failed"};
   }
   if (!quiet) std::cout << summary.dump(2) << "\n";
+  const JointLimitVerdict verdict = JointLimitVerdictOf(summary);
+  if (!verdict.within) {
+    std::cerr << "vertebra-ik: " << verdict.message << "\n";
+    return kBeyondLimits;
+  }
   return 0;
 }
 
@@ -228,8 +239,9 @@ int main(int argc, char** argv) {
       "Whole plan: --plan plan.json (or --trajectory trajectory.csv with --robot) writes --out "
       "joints.csv and a summary JSON (default <out stem>.summary.json) and prints the summary.\n"
       "Single query: --robot R --base-pose x,y,z,roll,pitch,yaw [--torso q1,..] --foot LF=x,y,z "
-      "... prints JSON.\nExit codes: 0 success; 2 bad input (the flag or field is named); 1 "
-      "internal error."};
+      "... prints JSON.\nExit codes: 0 success (whole plan: within every joint position, velocity and "
+      "full-body torque limit); 3 whole plan beyond some joint limit or a foot out of reach (files written, "
+      "one-line message); 2 bad input (the flag or field is named); 1 internal error."};
   std::string robot, plan, trajectory, out, summary, base_pose, torso;
   std::vector<std::string> feet;
   double rate = 1000.0;

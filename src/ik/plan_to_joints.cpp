@@ -12,6 +12,7 @@
 #include "vertebra/common/euler.h"
 #include "vertebra/common/finite_json.h"
 #include "vertebra/common/limits.h"
+#include "vertebra/model/tree_kinematics.h"
 
 namespace vertebra {
 namespace {
@@ -87,6 +88,11 @@ struct SampleStats {
   int max_cond_foot = 0;
   double max_distance = 0.0, max_distance_t = 0.0;
   double max_vel_err = 0.0, max_acc_err = 0.0;
+  // The farthest unreachable target [m] (IK distance), its foot and time.
+  double unr_max_distance = -1.0, unr_max_t = 0.0;  // -1: none yet
+  int unr_max_foot = 0;
+  // Largest base residual of the full-body inverse dynamics: |moment| [N m], |force| [N].
+  double res_moment_max = 0.0, res_moment_t = 0.0, res_force_max = 0.0, res_force_t = 0.0;
 
   void Add(const JointSample& js, double sigma_eps, double cond_max) {
     bool sing = false, unr = false, clamp = false;
@@ -98,12 +104,19 @@ struct SampleStats {
       }
       if (d.sigma_min < min_sigma) min_sigma = d.sigma_min, min_sigma_t = js.t, min_sigma_foot = f;
       if (d.condition_number > max_cond) max_cond = d.condition_number, max_cond_t = js.t, max_cond_foot = f;
-      if (js.ik[f].unreachable) unr = true, ++unreachable_per_foot[f];
+      if (js.ik[f].unreachable) {
+        unr = true, ++unreachable_per_foot[f];
+        if (js.ik[f].distance > unr_max_distance)
+          unr_max_distance = js.ik[f].distance, unr_max_t = js.t, unr_max_foot = f;
+      }
       if (js.ik[f].limit_clamped) clamp = true, ++clamped_per_foot[f];
       if (js.ik[f].distance > max_distance) max_distance = js.ik[f].distance, max_distance_t = js.t;
       max_vel_err = std::max(max_vel_err, js.rates[f].velocity_error);
       max_acc_err = std::max(max_acc_err, js.rates[f].acceleration_error);
     }
+    const double rm = js.base_residual.head<3>().norm(), rf = js.base_residual.tail<3>().norm();
+    if (rm > res_moment_max) res_moment_max = rm, res_moment_t = js.t;
+    if (rf > res_force_max) res_force_max = rf, res_force_t = js.t;
     auto note = [&](bool flag, int* count, std::vector<double>* times) {
       if (!flag) return;
       ++*count;
@@ -135,6 +148,10 @@ struct SampleStats {
     if (o.max_cond > max_cond)
       max_cond = o.max_cond, max_cond_t = o.max_cond_t, max_cond_foot = o.max_cond_foot;
     if (o.max_distance > max_distance) max_distance = o.max_distance, max_distance_t = o.max_distance_t;
+    if (o.res_moment_max > res_moment_max) res_moment_max = o.res_moment_max, res_moment_t = o.res_moment_t;
+    if (o.res_force_max > res_force_max) res_force_max = o.res_force_max, res_force_t = o.res_force_t;
+    if (o.unr_max_distance > unr_max_distance)
+      unr_max_distance = o.unr_max_distance, unr_max_t = o.unr_max_t, unr_max_foot = o.unr_max_foot;
     max_vel_err = std::max(max_vel_err, o.max_vel_err);
     max_acc_err = std::max(max_acc_err, o.max_acc_err);
   }
@@ -144,6 +161,148 @@ nlohmann::json PerFoot(const std::array<int, kNumFeet>& a) {
   nlohmann::json j = nlohmann::json::object();
   for (int f = 0; f < kNumFeet; ++f) j[FootName(f)] = a[f];
   return j;
+}
+
+// Torques of `tau` (num_joints x N) against the URDF effort limits.
+nlohmann::json TorqueCheck(const RobotModel& model, const JointTrajectory& jt, const Eigen::MatrixXd& tau,
+                           bool legs_only) {
+  const int nj = model.num_joints();
+  const int N = jt.num_samples();
+  double worst_ratio = 0.0;
+  nlohmann::json worst = nullptr, per = nlohmann::json::object();
+  int violations = 0;
+  for (int j = 0; j < nj; ++j) {
+    if (legs_only && jt.leg_joint_feet[j] < 0) continue;
+    const double effort = model.joint(j).limits.effort;
+    double m = 0.0, mt = 0.0;
+    for (int k = 0; k < N; ++k) {
+      const double v = tau(j, k);
+      if (std::abs(v) > m) m = std::abs(v), mt = jt.t[k];
+      const double ratio = std::isfinite(effort) && effort > 0 ? std::abs(v) / effort : 0.0;
+      if (ratio > 1.0) ++violations;
+      if (ratio > worst_ratio) {
+        worst_ratio = ratio;
+        worst = {{"joint", jt.joint_names[j]}, {"t", jt.t[k]}, {"tau", v}, {"effort", effort}, {"ratio", ratio}};
+      }
+    }
+    per[jt.joint_names[j]] = {{"max_abs", m}, {"t", mt},
+                              {"effort", std::isfinite(effort) ? nlohmann::json(effort) : nlohmann::json(nullptr)}};
+  }
+  return {{"worst_ratio", worst_ratio}, {"worst", worst}, {"violations", violations}, {"per_joint", per}};
+}
+
+const char* Unit(JointType type, int derivative_or_torque) {
+  // 0 position, 1 velocity, 2 torque
+  const bool rev = type == JointType::kRevolute;
+  switch (derivative_or_torque) {
+    case 0: return rev ? "rad" : "m";
+    case 1: return rev ? "rad/s" : "m/s";
+    default: return rev ? "N m" : "N";
+  }
+}
+
+// The worst ratio to its limit over all joints and samples, per family
+// (joints_schema.md, "joint_limits"). family: 0 position (q_needed against
+// [lower, upper], ratio |q - mid| / half range; joints with a continuous or
+// one-sided range are skipped), 1 velocity (|qd| / velocity), 2 torque
+// (|tau| / effort, full-body or quasi-static).
+nlohmann::json WorstRatio(const RobotModel& model, const JointTrajectory& jt, int family,
+                          const Eigen::MatrixXd& values, bool legs_only) {
+  const int nj = model.num_joints(), N = jt.num_samples();
+  double worst = -1.0;
+  nlohmann::json out = nullptr;
+  int exceeded = 0;
+  for (int j = 0; j < nj; ++j) {
+    if (legs_only && jt.leg_joint_feet[j] < 0) continue;
+    const JointInfo& info = model.joint(j);
+    const JointLimits& l = info.limits;
+    double mid = 0.0, half = 0.0;
+    if (family == 0) {
+      if (info.continuous || !std::isfinite(l.lower) || !std::isfinite(l.upper) || !(l.upper > l.lower)) continue;
+      mid = 0.5 * (l.lower + l.upper), half = 0.5 * (l.upper - l.lower);
+    } else {
+      half = family == 1 ? l.velocity : l.effort;
+      if (!std::isfinite(half) || !(half > 0.0)) continue;
+    }
+    for (int k = 0; k < N; ++k) {
+      const double v = values(j, k);
+      const double ratio = std::abs(v - mid) / half;
+      const double excess = std::abs(v - mid) - half;
+      if (ratio > 1.0 && excess > kLimitSlack) ++exceeded;
+      if (ratio > worst) {
+        worst = ratio;
+        const double limit = family == 0 ? (v >= mid ? l.upper : l.lower) : half;
+        out = {{"joint", jt.joint_names[j]}, {"value", v}, {"limit", limit}, {"ratio", ratio}, {"t", jt.t[k]},
+               {"unit", Unit(info.type, family)}};
+        if (family == 0) out["bound"] = v >= mid ? "upper" : "lower";
+      }
+    }
+  }
+  if (out.is_object()) out["exceeded_samples"] = exceeded;
+  return out;
+}
+
+std::string Num4(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
+
+// The "joint_limits" block: worst ratios, verdict and one-line message.
+nlohmann::json JointLimitsBlock(const RobotModel& model, const JointTrajectory& jt, const SampleStats& reach) {
+  nlohmann::json b;
+  b["position"] = WorstRatio(model, jt, 0, jt.q_needed, false);
+  b["velocity"] = WorstRatio(model, jt, 1, jt.qd, false);
+  b["torque"] = WorstRatio(model, jt, 2, jt.tau, false);
+  b["torque_quasi_static"] = WorstRatio(model, jt, 2, jt.tau_qs, true);
+  b["torque_model"] = "full-body inverse dynamics (see torque.model); torque_quasi_static is -J^T f, not part of the verdict";
+  b["feet_out_of_reach"] = {{"samples", reach.unreachable_samples},
+                            {"worst", reach.unreachable_samples > 0
+                                          ? nlohmann::json{{"foot", FootName(reach.unr_max_foot)},
+                                                           {"distance", reach.unr_max_distance},
+                                                           {"t", reach.unr_max_t}}
+                                          : nlohmann::json(nullptr)}};
+  // Exceeded families, worst ratio first.
+  struct Hit {
+    const char* family;
+    const nlohmann::json* w;
+  };
+  std::vector<Hit> hits;
+  for (const char* f : {"position", "velocity", "torque"}) {
+    const nlohmann::json& w = b[f];
+    if (w.is_object() && w["exceeded_samples"].get<int>() > 0) hits.push_back({f, &w});
+  }
+  std::stable_sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& c) {
+    return (*a.w)["ratio"].get<double>() > (*c.w)["ratio"].get<double>();
+  });
+  std::string msg;
+  if (!hits.empty()) {
+    const nlohmann::json& w = *hits[0].w;
+    const std::string fam = hits[0].family;
+    const std::string unit = w["unit"].get<std::string>();
+    const std::string what = fam == "torque" ? "effort" : fam == "velocity" ? "velocity limit"
+                                                                              : w["bound"].get<std::string>() + " limit";
+    char t[32];
+    std::snprintf(t, sizeof(t), "%.3f", w["t"].get<double>());
+    msg = "joint limit exceeded: " + w["joint"].get<std::string>() + " " + fam + " " + Num4(w["value"].get<double>()) +
+          " " + unit + " beyond " + what + " " + Num4(w["limit"].get<double>()) + " " + unit + " at t = " + t + " s";
+    for (size_t i = 1; i < hits.size(); ++i) {
+      msg += i == 1 ? " (also " : ", ";
+      msg += std::string(hits[i].family) + " " + (*hits[i].w)["joint"].get<std::string>() + " " +
+             Num4((*hits[i].w)["ratio"].get<double>()) + "x its limit";
+    }
+    if (hits.size() > 1) msg += ")";
+  }
+  if (reach.unreachable_samples > 0) {
+    char t[32];
+    std::snprintf(t, sizeof(t), "%.3f", reach.unr_max_t);
+    const std::string r = std::string("foot ") + FootName(reach.unr_max_foot) + " out of reach by " +
+                          Num4(reach.unr_max_distance) + " m at t = " + t + " s";
+    msg = msg.empty() ? "plan not executable: " + r : msg + "; " + r;
+  }
+  b["within"] = msg.empty();
+  b["message"] = msg;
+  return b;
 }
 
 // Summary of the stored trajectory (limits, velocities, torques).
@@ -185,7 +344,7 @@ nlohmann::json TrajectoryChecks(const RobotModel& model, const JointTrajectory& 
       int jc = 0;
       for (int k = 0; k < N; ++k) {
         double excess = 0.0, limit = 0.0;
-        const double v = velocity ? jt.qd(j, k) : jt.q(j, k);
+        const double v = velocity ? jt.qd(j, k) : jt.q_needed(j, k);
         if (velocity) {
           limit = l.velocity;
           excess = std::abs(v) - l.velocity;
@@ -212,36 +371,12 @@ nlohmann::json TrajectoryChecks(const RobotModel& model, const JointTrajectory& 
   };
   out["position_limits"] = limit_check(false);
   out["velocity_limits"] = limit_check(true);
-  // Quasi-static torques against the URDF effort limits.
-  {
-    double worst_ratio = 0.0;
-    nlohmann::json worst = nullptr, per = nlohmann::json::object();
-    int violations = 0;
-    for (int j = 0; j < nj; ++j) {
-      if (jt.leg_joint_feet[j] < 0) continue;
-      const double effort = model.joint(j).limits.effort;
-      double m = 0.0, mt = 0.0;
-      for (int k = 0; k < N; ++k) {
-        const double tau = jt.tau(j, k);
-        if (std::abs(tau) > m) m = std::abs(tau), mt = jt.t[k];
-        const double ratio = std::isfinite(effort) && effort > 0 ? std::abs(tau) / effort : 0.0;
-        if (ratio > 1.0) ++violations;
-        if (ratio > worst_ratio) {
-          worst_ratio = ratio;
-          worst = {{"joint", jt.joint_names[j]}, {"t", jt.t[k]}, {"tau", tau}, {"effort", effort},
-                   {"ratio", ratio}};
-        }
-      }
-      per[jt.joint_names[j]] = {{"max_abs", m}, {"t", mt},
-                                {"effort", std::isfinite(effort) ? nlohmann::json(effort)
-                                                                 : nlohmann::json(nullptr)}};
-    }
-    out["torque"] = {{"model", "quasi-static tau = -J^T f, J = d r_IF / d q_leg in I"},
-                     {"worst_ratio", worst_ratio},
-                     {"worst", worst},
-                     {"violations", violations},
-                     {"per_joint", per}};
-  }
+  out["torque"] = TorqueCheck(model, jt, jt.tau, /*legs_only=*/false);
+  out["torque"]["model"] =
+      "full-body inverse dynamics: recursive Newton-Euler over every link of the URDF tree with the plan's base "
+      "motion, the converted joint motion and the planned contact forces at the feet";
+  out["torque_quasi_static"] = TorqueCheck(model, jt, jt.tau_qs, /*legs_only=*/true);
+  out["torque_quasi_static"]["model"] = "quasi-static legs: tau = -J^T f, J = d r_IF / d q_leg in I (legs massless, as TRBD)";
   return out;
 }
 
@@ -283,6 +418,8 @@ JointTrajectory MakeJointTrajectory(const RobotModel& model, int N) {
   jt.qd.resize(nj, N);
   jt.qdd.resize(nj, N);
   jt.tau.resize(nj, N);
+  jt.tau_qs.resize(nj, N);
+  jt.q_needed.resize(nj, N);
   jt.contact.resize(N);
   return jt;
 }
@@ -293,6 +430,8 @@ void Store(const JointSample& js, int k, JointTrajectory* jt) {
   jt->qd.col(k) = js.qd;
   jt->qdd.col(k) = js.qdd;
   jt->tau.col(k) = js.tau;
+  jt->tau_qs.col(k) = js.tau_qs;
+  jt->q_needed.col(k) = js.q_needed;
   jt->contact[k] = js.contact;
 }
 
@@ -310,8 +449,20 @@ nlohmann::json Summary(const RobotModel& model, const PlanToJointsOptions& o,
   s["t_begin"] = jt.t.empty() ? 0.0 : jt.t.front();
   s["t_end"] = jt.t.empty() ? 0.0 : jt.t.back();
   s["joints"] = jt.joint_names;
+  {
+    std::vector<std::string> torso;
+    for (int j = 0; j < model.num_torso_joints(); ++j) torso.push_back(model.joint(j).name);
+    s["torso_joints"] = torso;
+  }
   s.update(TrajectoryChecks(model, jt));
   s.update(SampleStatsJson(st, o));
+  s["joint_limits"] = JointLimitsBlock(model, jt, st);
+  s["torque"]["base_residual"] = {
+      {"description",
+       "wrench the full tree would still need at the base for the plan's base motion and contact forces (in B "
+       "about B's origin); nonzero because the plan's model (TRBD) lumps the legs"},
+      {"moment_max", st.res_moment_max}, {"moment_max_t", st.res_moment_t},
+      {"force_max", st.res_force_max}, {"force_max_t", st.res_force_t}};
   if (at != nullptr) {
     s["model_accuracy"] = {
         {"description",
@@ -329,14 +480,16 @@ nlohmann::json Summary(const RobotModel& model, const PlanToJointsOptions& o,
 
 // ---------------------------------------------------------------- converter
 
-JointTrajectoryConverter::JointTrajectoryConverter(RobotModelPtr model, RobotIk ik,
+JointTrajectoryConverter::JointTrajectoryConverter(RobotModelPtr model, RobotIk ik, RobotIk ik_unbounded,
                                                    const PlanToJointsOptions& options)
     : model_(std::move(model)),
       ik_(std::move(ik)),
+      ik_unbounded_(std::move(ik_unbounded)),
       options_(options),
       segments_(model_->trbd_tree()),
       cd_data_(model_->full_tree()),
       trbd_data_(model_->trbd_tree()),
+      id_data_(model_->full_tree()),
       torso_q_(model_->trbd_tree().num_joints()),
       torso_qd_(model_->trbd_tree().num_joints()),
       torso_qdd_(model_->trbd_tree().num_joints()) {}
@@ -353,9 +506,23 @@ Result<JointTrajectoryConverter> JointTrajectoryConverter::Create(RobotModelPtr 
     return InvalidArgument("singular thresholds: must be >= 0 and > 0");
   if (model->trbd_tree().num_joints() != model->num_torso_joints())
     return Internal("JointTrajectoryConverter: TRBD tree joints != torso joints");
+  if (model->full_tree().num_joints() != model->num_joints())
+    return Internal("JointTrajectoryConverter: full tree joints != robot joints");
   Result<RobotIk> ik = RobotIk::FromModel(*model, o.ik, o.dls);
   if (!ik.ok()) return ik.status();
-  return JointTrajectoryConverter(std::move(model), std::move(*ik), o);
+  // The same legs without position limits: the positions a clamped sample needs.
+  std::array<RobotIkLeg, kNumFeet> free_legs;
+  for (int f = 0; f < kNumFeet; ++f) {
+    const LegInfo& info = model->leg(f);
+    free_legs[f].chain = info.chain;
+    free_legs[f].nominal = info.nominal;
+    free_legs[f].joint_indices = info.joints;
+    free_legs[f].segment = info.segment;
+    free_legs[f].limits.assign(info.joints.size(), JointLimits{});
+  }
+  Result<RobotIk> ik_free = RobotIk::Create(free_legs, model->num_joints(), o.ik, o.dls);
+  if (!ik_free.ok()) return ik_free.status();
+  return JointTrajectoryConverter(std::move(model), std::move(*ik), std::move(*ik_free), o);
 }
 
 JointSample JointTrajectoryConverter::MakeSample() const {
@@ -365,6 +532,8 @@ JointSample JointTrajectoryConverter::MakeSample() const {
   s.qd = Eigen::VectorXd::Zero(nj);
   s.qdd = Eigen::VectorXd::Zero(nj);
   s.tau = Eigen::VectorXd::Zero(nj);
+  s.tau_qs = Eigen::VectorXd::Zero(nj);
+  s.q_needed = s.q;
   return s;
 }
 
@@ -391,7 +560,7 @@ Status SetTorso(const RobotModel& m, const TrajectorySample& s, Eigen::VectorXd*
 Status JointTrajectoryConverter::Calc(const TrajectorySample& s, JointSample* out) {
   const int nj = model_->num_joints();
   if (out->q.size() != nj || out->qd.size() != nj || out->qdd.size() != nj ||
-      out->tau.size() != nj)
+      out->tau.size() != nj || out->tau_qs.size() != nj || out->q_needed.size() != nj)
     return InvalidArgument("JointTrajectoryConverter::Calc: output not sized (use MakeSample)");
   VERTEBRA_RETURN_IF_ERROR(SetTorso(*model_, s, &torso_q_, &torso_qd_, &torso_qdd_));
   BaseState b;
@@ -420,7 +589,38 @@ Status JointTrajectoryConverter::Calc(const TrajectorySample& s, JointSample* ou
     const LegJacobian& J = jacobians_[f];  // at the IK positions, from the rates pass
     const Mat3 R_IS = segments_.segments()[ik_.segment(f)].X_IS.linear();
     const Vec3 f_S = R_IS.transpose() * s.f[f];  // J_I^T f_I = J_S^T R_IS^T f_I
-    for (int k = 0; k < n; ++k) out->tau[idx[k]] = -J.col(k).dot(f_S);
+    for (int k = 0; k < n; ++k) out->tau_qs[idx[k]] = -J.col(k).dot(f_S);
+  }
+  // Positions needed: legs held at a joint limit get the unbounded IK answer.
+  out->q_needed = out->q;
+  bool clamped = false;
+  for (int f = 0; f < kNumFeet; ++f) clamped = clamped || out->ik[f].limit_clamped;
+  if (clamped) {
+    VERTEBRA_RETURN_IF_ERROR(
+        ik_unbounded_.CalcLegJointPositions(segments_.segments(), s.p, &out->q_needed, &ik_unbounded_results_));
+    for (int f = 0; f < kNumFeet; ++f)
+      if (!out->ik[f].limit_clamped)
+        for (int idx : ik_.joint_indices(f)) out->q_needed[idx] = out->q[idx];
+  }
+  // Full-body inverse dynamics (inverse_dynamics.h) with the plan's base
+  // motion, gravity folded into the base acceleration (A0 = A - R_IB^T g_I),
+  // and the planned contact forces at the full tree's foot points.
+  {
+    const RigidBodyTree& tree = model_->full_tree();
+    CalcTreePositions(tree, out->q, &id_data_.tree);
+    Mat3 R_IB;
+    Vec6 V_B, A0;
+    CalcBaseTwistAndAcceleration(b, &R_IB, &V_B, &A0);
+    A0.tail<3>() += R_IB.transpose() * Vec3(0.0, 0.0, kGravity);
+    std::array<PointForce, kNumFeet> forces;
+    for (int f = 0; f < kNumFeet; ++f) {
+      const int body = model_->foot_body(f);
+      forces[f].body = body;
+      forces[f].r_BP_B = id_data_.tree.r_BS[body] + id_data_.tree.R_BS[body] * model_->foot_in_body(f);
+      forces[f].f_B = R_IB.transpose() * s.f[f];
+    }
+    out->base_residual =
+        CalcInverseDynamics(tree, &id_data_, V_B, A0, out->qd, out->qdd, forces.data(), kNumFeet, out->tau);
   }
   out->contact = s.contact;
   return Status::Ok();
@@ -820,7 +1020,6 @@ Status CheckJointsFinite(const std::string& path, const JointTrajectory& jt) {
     for (const auto& [prefix, m] : {std::pair<const char*, const Eigen::MatrixXd*>{"", &jt.q},
                                     {"d_", &jt.qd}, {"dd_", &jt.qdd}, {"tau_", &jt.tau}}) {
       for (int j = 0; j < nj && j < m->rows(); ++j) {
-        if (std::string(prefix) == "tau_" && jt.leg_joint_feet[j] < 0) continue;
         if (!std::isfinite((*m)(j, k)))
           return InvalidArgument(path + ": refusing to write column '" + prefix + jt.joint_names[j] + "' at t = " +
                                  ShortestDecimal(jt.t[k]) + " s: " + ShortestDecimal((*m)(j, k)) +
@@ -833,6 +1032,19 @@ Status CheckJointsFinite(const std::string& path, const JointTrajectory& jt) {
 
 }  // namespace
 
+JointLimitVerdict JointLimitVerdictOf(const nlohmann::json& summary) {
+  JointLimitVerdict v;
+  if (!summary.is_object() || !summary.contains("joint_limits") || !summary["joint_limits"].is_object()) {
+    v.within = false;
+    v.message = "summary has no joint_limits block";
+    return v;
+  }
+  const nlohmann::json& b = summary["joint_limits"];
+  v.within = b.value("within", false);
+  v.message = b.value("message", std::string());
+  return v;
+}
+
 Status WriteJointsCsv(const std::string& path, const JointTrajectory& jt) {
   VERTEBRA_RETURN_IF_ERROR(CheckJointsFinite(path, jt));
   std::ofstream os(path, std::ios::binary | std::ios::trunc);
@@ -842,8 +1054,7 @@ Status WriteJointsCsv(const std::string& path, const JointTrajectory& jt) {
   for (int j = 0; j < nj; ++j) line += "," + jt.joint_names[j];
   for (int j = 0; j < nj; ++j) line += ",d_" + jt.joint_names[j];
   for (int j = 0; j < nj; ++j) line += ",dd_" + jt.joint_names[j];
-  for (int j = 0; j < nj; ++j)
-    if (jt.leg_joint_feet[j] >= 0) line += ",tau_" + jt.joint_names[j];
+  for (int j = 0; j < nj; ++j) line += ",tau_" + jt.joint_names[j];
   for (int f = 0; f < kNumFeet; ++f) line += std::string(",") + FootName(f) + "_contact";
   os << line << "\n";
   char buf[64];
@@ -857,8 +1068,7 @@ Status WriteJointsCsv(const std::string& path, const JointTrajectory& jt) {
     put(jt.t[k]);
     for (const Eigen::MatrixXd* m : {&jt.q, &jt.qd, &jt.qdd})
       for (int j = 0; j < nj; ++j) row.push_back(','), put((*m)(j, k));
-    for (int j = 0; j < nj; ++j)
-      if (jt.leg_joint_feet[j] >= 0) row.push_back(','), put(jt.tau(j, k));
+    for (int j = 0; j < nj; ++j) row.push_back(','), put(jt.tau(j, k));
     for (int f = 0; f < kNumFeet; ++f) row += jt.contact[k][f] ? ",1" : ",0";
     row.push_back('\n');
     os << row;

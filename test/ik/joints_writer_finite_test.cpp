@@ -44,10 +44,13 @@ TEST(JointsCsvWriter, RefusesANaNAndWritesNothing) {
   s = WriteJointsCsv(path, torque);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("'tau_lf_knee'"), std::string::npos) << s.message();
-  // A torso joint has no torque column: its (unused) tau entry is not written.
+  // Torso joints have a (full-body) torque column too.
   JointTrajectory torso = TwoJoints();
   torso.tau(0, 0) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_TRUE(WriteJointsCsv(path, torso).ok());
+  s = WriteJointsCsv(path, torso);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("'tau_spine'"), std::string::npos) << s.message();
+  EXPECT_FALSE(std::ifstream(path).good());
   std::remove(path.c_str());
 }
 

@@ -107,6 +107,35 @@ TEST(PlanToJointsTest, ConversionIsFiniteWithSummary) {
                         "torque", "ik", "model_accuracy"})
     EXPECT_TRUE(s.contains(k)) << k;
   EXPECT_EQ(s["joints"].size(), 14u);
+  // joint_limits: the worst full-body torque ratio, recomputed here from jt->tau.
+  {
+    const RobotModelPtr m = SpotArticulated();
+    ASSERT_TRUE(s.contains("joint_limits"));
+    const nlohmann::json& b = s["joint_limits"];
+    double worst = 0.0;
+    int worst_j = -1, worst_k = -1, exceeded = 0;
+    for (int j = 0; j < m->num_joints(); ++j)
+      for (int k = 0; k < jt->num_samples(); ++k) {
+        const double r = std::abs(jt->tau(j, k)) / m->joint(j).limits.effort;
+        exceeded += r > 1.0;
+        if (r > worst) worst = r, worst_j = j, worst_k = k;
+      }
+    ASSERT_GE(worst_j, 0);
+    EXPECT_EQ(b["torque"]["joint"], m->joint(worst_j).name);
+    EXPECT_EQ(b["torque"]["t"].get<double>(), jt->t[worst_k]);
+    EXPECT_DOUBLE_EQ(b["torque"]["ratio"].get<double>(), worst);
+    EXPECT_EQ(b["torque"]["exceeded_samples"].get<int>(), exceeded);
+    EXPECT_EQ(b["torque"]["limit"].get<double>(), m->joint(worst_j).limits.effort);
+    // Torso joints get a torque (the spine carries the segments and the legs).
+    for (int j = 0; j < m->num_torso_joints(); ++j) EXPECT_GT(jt->tau.row(j).cwiseAbs().maxCoeff(), 1.0);
+    const JointLimitVerdict v = JointLimitVerdictOf(s);
+    EXPECT_EQ(v.within, v.message.empty());
+    if (exceeded > 0) {
+      EXPECT_FALSE(v.within);
+      EXPECT_NE(v.message.find("joint limit exceeded: "), std::string::npos) << v.message;
+    }
+    std::printf("joint_limits: %s\n", b.dump().c_str());
+  }
   EXPECT_EQ(s["model_accuracy"]["at_collocation"]["count"].get<int>(), 21);
   EXPECT_EQ(s["model_accuracy"]["between"]["count"].get<int>(), 1001 - 21);
   std::printf("summary: %s\n", s["model_accuracy"].dump().c_str());
@@ -133,7 +162,7 @@ TEST(PlanToJointsTest, ConversionIsFiniteWithSummary) {
   auto joints = ReadCsv(dir + "/joints.csv");
   ASSERT_TRUE(joints.ok()) << joints.status().message();
   EXPECT_EQ(joints->num_rows(), 1001);
-  EXPECT_EQ(joints->num_columns(), 1 + 3 * 14 + 12 + 4);
+  EXPECT_EQ(joints->num_columns(), 1 + 4 * 14 + 4);  // q, d_, dd_, tau_ (every joint), contacts
   auto col = joints->Column("dd_lf_kfe");
   ASSERT_TRUE(col.ok());
   EXPECT_EQ((*col)[500], jt->qdd(SpotArticulated()->FindJoint("lf_kfe"), 500));
@@ -236,6 +265,18 @@ TEST(PlanToJointsTest, MasslessLegsCdEqualsTrbd) {
       worst = std::max(worst, a[where]["cd_vs_trbd"][k].get<double>());
   std::printf("massless legs: max |CD - TRBD| base acceleration %.3e\n", worst);
   EXPECT_LT(worst, 1e-9);
+  // Massless legs: the full-body inverse dynamics leg torques are the
+  // quasi-static ones, -J^T f (no leg inertia), at every sample.
+  double worst_tau = 0.0, largest = 0.0;
+  for (int j = massless->num_torso_joints(); j < massless->num_joints(); ++j)
+    for (int k = 0; k < jt->num_samples(); ++k) {
+      worst_tau = std::max(worst_tau, std::abs(jt->tau(j, k) - jt->tau_qs(j, k)));
+      largest = std::max(largest, std::abs(jt->tau_qs(j, k)));
+    }
+  std::printf("massless legs: max |tau_full_body - tau_quasi_static| %.3e N m (largest %.1f N m)\n", worst_tau,
+              largest);
+  EXPECT_LT(worst_tau, 1e-9 * std::max(1.0, largest));
+  EXPECT_GT(largest, 10.0);
   // The shipped robot's legs have mass: there CD and TRBD differ.
   auto jt_real = PlanToJoints(SpotArticulated(), job->problem->trajectory(), opt);
   ASSERT_TRUE(jt_real.ok());
@@ -268,7 +309,7 @@ TEST(PlanToJointsTest, TorqueMatchesVirtualWork) {
       const Vec3 pp = FootPosition(*model, kin, f);
       CalcForwardKinematics(*model, s.theta, s.r, js.q - dq, &kin);
       const Vec3 pm = FootPosition(*model, kin, f);
-      const double work_tau = js.tau.dot(2 * dq);  // only leg f's entries of dq are nonzero
+      const double work_tau = js.tau_qs.dot(2 * dq);  // only leg f's entries of dq are nonzero
       const double work_f = -s.f[f].dot(pp - pm);
       const double scale = s.f[f].norm() * 2e-6;
       worst = std::max(worst, std::abs(work_tau - work_f) / scale);

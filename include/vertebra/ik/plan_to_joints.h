@@ -7,9 +7,24 @@
 //     motion (SegmentMotionCalculator),
 //  2. solves the leg IK (positions, Eq. 3-7) and the differential IK (rates and
 //     accelerations, Eq. 3-10 with DLS and singular filtering, Appendix A-4),
-//  3. computes the quasi-static leg torques tau = -J^T f from the planned
-//     contact forces (J = d r_IF / d q_leg, 3 x n in I),
-//  4. optionally, the base accelerations (omegad_IB_B; d/dt v_IB_B) that the
+//  3. computes every joint's torque by full-body inverse dynamics
+//     (CalcInverseDynamics, recursive Newton-Euler over model.full_tree(),
+//     every link's own inertia): the base moves as the plan says (twist and
+//     acceleration from its splines, gravity folded in), every joint moves as
+//     converted (torso q, qd, qdd from the plan's splines; leg q from the IK,
+//     qd and qdd from the first- and second-order differential IK on the
+//     plan's foot velocity and acceleration, i.e. the exact time derivatives
+//     of the IK answer wherever DLS does not damp, see ik.max_*_error), and
+//     the planned contact forces act at the feet (the full tree's foot points,
+//     forces rotated into B). The base's residual wrench (what the full tree
+//     would still need at the base for the plan's base motion) is reported;
+//  4. also computes the quasi-static leg torques tau_qs = -J^T f from the
+//     planned contact forces (J = d r_IF / d q_leg, 3 x n in I), the massless-
+//     leg figure of TRBD, kept as a second, labelled figure;
+//  5. checks joint positions (the leg positions the IK would need without
+//     joint limits where it had to hold a joint at a limit), rates and
+//     full-body torques against the URDF limits (JointLimitVerdict);
+//  6. optionally, the base accelerations (omegad_IB_B; d/dt v_IB_B) that the
 //     full centroidal model (CD, model.full_tree(), every link moving with the
 //     IK joint trajectory) and the TRBD model (model.trbd_tree()) give for the
 //     planned contact forces (SolveBaseAcceleration), compared with the plan's
@@ -29,6 +44,7 @@
 #include "vertebra/ik/robot_ik.h"
 #include "vertebra/ik/segment_motion.h"
 #include "vertebra/model/dynamics_residual.h"
+#include "vertebra/model/inverse_dynamics.h"
 #include "vertebra/model/robot_model.h"
 #include "vertebra/problem/trajectory.h"
 #include "vertebra/solver/trajectory_csv.h"
@@ -58,11 +74,16 @@ struct PlanToJointsOptions {
 };
 
 // One converted sample. Vectors have model.num_joints() entries (joint order
-// of RobotModel::joint_names()); tau is zero for torso joints.
+// of RobotModel::joint_names()).
 struct JointSample {
   double t = 0.0;
   Eigen::VectorXd q, qd, qdd;  // [rad], [rad/s], [rad/s^2] (or m)
-  Eigen::VectorXd tau;         // [N m] quasi-static leg torques -J^T f
+  Eigen::VectorXd tau;         // [N m] (or N) full-body inverse dynamics, every joint
+  Eigen::VectorXd tau_qs;      // [N m] quasi-static leg torques -J^T f (zero for torso joints)
+  // Positions the plan needs: q, except for a leg the IK held at a joint
+  // limit, which gets the answer of the same IK without joint limits.
+  Eigen::VectorXd q_needed;
+  Vec6 base_residual = Vec6::Zero();  // [N m; N] F_0 of CalcInverseDynamics, in B about B's origin
   std::array<LegIkResult, kNumFeet> ik{};
   std::array<DifferentialIkReport, kNumFeet> rates{};
   std::array<bool, kNumFeet> contact{};
@@ -96,14 +117,18 @@ class JointTrajectoryConverter {
   Vec6 TrbdBaseAcceleration(const TrajectorySample& s);
 
  private:
-  JointTrajectoryConverter(RobotModelPtr model, RobotIk ik, const PlanToJointsOptions& options);
+  JointTrajectoryConverter(RobotModelPtr model, RobotIk ik, RobotIk ik_unbounded,
+                           const PlanToJointsOptions& options);
   void FillDynamicsInput(const TrajectorySample& s, DynamicsInput* in) const;
 
   RobotModelPtr model_;
   RobotIk ik_;
+  RobotIk ik_unbounded_;  // the same legs without joint position limits
   PlanToJointsOptions options_;
   SegmentMotionCalculator segments_;
   DynamicsData cd_data_, trbd_data_;
+  InverseDynamicsData id_data_;
+  std::array<LegIkResult, kNumFeet> ik_unbounded_results_{};
   Eigen::VectorXd torso_q_, torso_qd_, torso_qdd_;  // TRBD tree joints
   std::array<LegJacobian, kNumFeet> jacobians_;  // per leg, in its segment frame
   std::array<LegFrames, kNumFeet> frames_;       // per leg at its IK answer, in its segment frame
@@ -114,7 +139,8 @@ struct JointTrajectory {
   std::vector<std::string> joint_names;
   std::vector<int> leg_joint_feet;  // per joint: foot index, or -1 for torso joints
   std::vector<double> t;
-  Eigen::MatrixXd q, qd, qdd, tau;  // num_joints x num_samples
+  Eigen::MatrixXd q, qd, qdd, tau;  // num_joints x num_samples; tau: full-body
+  Eigen::MatrixXd tau_qs, q_needed; // as JointSample (not in joints.csv, nor in the service reply)
   std::vector<std::array<bool, kNumFeet>> contact;
   nlohmann::json summary;           // see joints_schema.md
   int num_samples() const { return static_cast<int>(t.size()); }
@@ -154,6 +180,16 @@ Result<std::vector<TrajectorySample>> SamplesFromCsv(const CsvTable& table,
 // InvalidArgument naming "rate" or "samples".
 Result<std::vector<TrajectorySample>> ResampleSamples(const std::vector<TrajectorySample>& samples,
                                                       double rate_hz);
+
+// The verdict of a summary (its "joint_limits" block, joints_schema.md):
+// within every joint position, velocity and effort limit (full-body torques)
+// with every foot reached, and otherwise the one-line message, e.g.
+//   joint limit exceeded: lf_hfe torque -494.2 N m beyond effort 45 N m at t = 1.234 s
+struct JointLimitVerdict {
+  bool within = true;
+  std::string message;
+};
+JointLimitVerdict JointLimitVerdictOf(const nlohmann::json& summary);
 
 // joints.csv (schema: joints_schema.md). Errors name the path.
 Status WriteJointsCsv(const std::string& path, const JointTrajectory& joints);
