@@ -183,18 +183,22 @@ Rejection Convert(const std::map<std::string, RobotModelPtr>& robots, const Join
 
   const json& ik = jt->summary["ik"];
   const long unreachable = ik.value("unreachable_samples", 0L), clamped = ik.value("limit_clamped_samples", 0L);
+  // As vertebra-ik's exit 3: the joint-limit verdict (summary.joint_limits).
+  const JointLimitVerdict verdict = JointLimitVerdictOf(jt->summary);
   if (unreachable > 0 || clamped > 0) {
     return {kPlanInfeasible, "",
             std::to_string(N) + " samples converted; some foot was unreachable at " + std::to_string(unreachable) +
-                " and held at a joint limit at " + std::to_string(clamped) + " of them (see summary.ik)"};
+                " and held at a joint limit at " + std::to_string(clamped) + " of them (see summary.ik)" +
+                (verdict.within ? "" : "; " + verdict.message)};
   }
-  return {kPlanOk, "", std::to_string(N) + " samples converted; every foot reached"};
+  if (!verdict.within) return {kPlanInfeasible, "", std::to_string(N) + " samples converted; " + verdict.message};
+  return {kPlanOk, "", std::to_string(N) + " samples converted; every foot reached, within every joint limit"};
 }
 
 }  // namespace
 
 const char* JointTrajectoryCodeName(int32_t code) {
-  return code == kPlanInfeasible ? "foot_not_reached" : PlanCodeName(code);
+  return code == kPlanInfeasible ? "beyond_limits" : PlanCodeName(code);
 }
 
 JointTrajectoryService::Request MakeJointTrajectoryRequest(std::string plan_json, double rate_hz) {

@@ -92,7 +92,9 @@ std::string* JointTrajectoryServiceTest::dir_ = nullptr;
 
 // vertebra-ik and vertebra-client (and the library's WriteJointTrajectoryReply)
 // write the same bytes for the same plan and flags. Each writes to the same
-// paths in turn, so even the summary's "source" and "joints_csv" agree.
+// paths in turn, so even the summary's "source" and "joints_csv" agree, and
+// both exit alike: 0 within every joint limit, 3 beyond one (the files are
+// written either way).
 TEST_F(JointTrajectoryServiceTest, RoundTripWritesTheFilesVertebraIkWrites) {
   auto server = StartServer("jt");
   const std::string plan = PlanPath();
@@ -109,7 +111,8 @@ TEST_F(JointTrajectoryServiceTest, RoundTripWritesTheFilesVertebraIkWrites) {
     std::vector<std::string> argv = {VERTEBRA_IK_EXE, "--plan", plan, "--out", csv, "--quiet"};
     argv.insert(argv.end(), flags.begin(), flags.end());
     std::string out;
-    ASSERT_EQ(RunCommand(argv, &out), 0) << out;
+    const int ik_code = RunCommand(argv, &out);
+    ASSERT_TRUE(ik_code == 0 || ik_code == 3) << out;
     const std::string ik_csv = ReadFile(csv), ik_summary = ReadFile(summary);
     ASSERT_FALSE(ik_csv.empty());
     ASSERT_FALSE(ik_summary.empty());
@@ -117,7 +120,7 @@ TEST_F(JointTrajectoryServiceTest, RoundTripWritesTheFilesVertebraIkWrites) {
 
     std::vector<std::string> args = {"ik", "--plan", plan, "--out", csv, "--quiet"};
     args.insert(args.end(), flags.begin(), flags.end());
-    ASSERT_EQ(RunClientCli(args, &out), 0) << out;
+    ASSERT_EQ(RunClientCli(args, &out), ik_code) << out;
     EXPECT_TRUE(ReadFile(csv) == ik_csv) << "joints.csv differs from vertebra-ik's";
     EXPECT_EQ(ReadFile(summary), ik_summary);
   }
@@ -127,11 +130,16 @@ TEST_F(JointTrajectoryServiceTest, RoundTripWritesTheFilesVertebraIkWrites) {
   ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
   fs::remove(csv), fs::remove(summary);
   std::string out;
-  ASSERT_EQ(RunCommand({VERTEBRA_IK_EXE, "--plan", plan, "--out", csv, "--quiet"}, &out), 0) << out;
+  const int ik_code = RunCommand({VERTEBRA_IK_EXE, "--plan", plan, "--out", csv, "--quiet"}, &out);
+  ASSERT_TRUE(ik_code == 0 || ik_code == 3) << out;
   const std::string ik_csv = ReadFile(csv), ik_summary = ReadFile(summary);
   fs::remove(csv), fs::remove(summary);
   const JointTrajectoryService::Response reply = Call(*client, MakeJointTrajectoryRequest(ReadFile(plan)));
-  ASSERT_EQ(reply.code(), kPlanOk) << reply.message();
+  ASSERT_EQ(reply.code(), ik_code == 0 ? kPlanOk : kPlanInfeasible) << reply.message();
+  // The same verdict: vertebra-ik's one-line message is in the reply's.
+  const JointLimitVerdict verdict = JointLimitVerdictOf(nlohmann::json::parse(ik_summary));
+  EXPECT_EQ(verdict.within, ik_code == 0);
+  if (!verdict.within) EXPECT_NE(reply.message().find(verdict.message), std::string::npos) << reply.message();
   EXPECT_EQ(reply.info().server_name(), "jt");
   ASSERT_TRUE(WriteJointTrajectoryReply(reply, csv, summary, plan).ok());
   EXPECT_TRUE(ReadFile(csv) == ik_csv);
@@ -175,8 +183,8 @@ TEST_F(JointTrajectoryServiceTest, RoundTripWritesTheFilesVertebraIkWrites) {
 
 // A plan whose LF foot is 2 m away from where the body can reach: converted
 // (code 3, data and summary present, header status ok), vertebra-client exits
-// 3 and writes the files vertebra-ik writes (vertebra-ik itself exits 0 and
-// reports the counts in summary.ik).
+// 3 and writes the files vertebra-ik writes (vertebra-ik itself exits 3 too
+// and reports the counts in summary.ik).
 TEST_F(JointTrajectoryServiceTest, UnreachableFootIsCodeThreeWithTheFilesWritten) {
   auto server = StartServer("jtfar");
   const std::string d = Dir("far");
@@ -188,7 +196,7 @@ TEST_F(JointTrajectoryServiceTest, UnreachableFootIsCodeThreeWithTheFilesWritten
     std::ofstream(plan) << j.dump(2) << "\n";
   }
   std::string out;
-  ASSERT_EQ(RunCommand({VERTEBRA_IK_EXE, "--plan", plan, "--rate", "200", "--quiet"}, &out), 0) << out;
+  ASSERT_EQ(RunCommand({VERTEBRA_IK_EXE, "--plan", plan, "--rate", "200", "--quiet"}, &out), 3) << out;
   const std::string ik_csv = ReadFile(csv), ik_summary = ReadFile(summary);
   const auto s = nlohmann::json::parse(ik_summary);
   ASSERT_GT(s["ik"]["unreachable_samples"].get<int>(), 0) << "the test plan must have an unreachable foot";

@@ -23,8 +23,9 @@
 // Exit codes: 0 success; 2 bad request (the server's error names the field);
 // 3 infeasible (plan), or some foot not reached (ik: at some sample of the
 // plan, or in the single query, a foot was unreachable or held at a joint
-// limit; for --plan the files are still written — vertebra-ik exits 0 there
-// and reports the same counts in the summary's "ik"); 4 time budget or
+// limit), or (ik --plan) a joint beyond a position, velocity or full-body
+// torque limit; for --plan the files are still written, as vertebra-ik, which
+// exits 3 in the same cases with the same one-line message; 4 time budget or
 // deadline reached (best iterate written when there is one); 5 server busy;
 // 6 cancelled; 7 no server discovered; 8 no reply within --timeout;
 // 1 internal error. (ik never exits 4 or 6: conversions have no deadline and

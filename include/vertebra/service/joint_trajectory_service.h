@@ -29,9 +29,12 @@ struct JointTrajectoryService {
 };
 
 // JointTrajectory_Response_.code uses the PlanCode values (plan_service.h):
-// 0 ok, 1 internal, 2 bad request, 3 converted but some foot not reached at
-// some sample (unreachable or held at a joint limit), 5 busy (shutting down).
-// "success", "internal_error", "bad_request", "foot_not_reached", "busy".
+// 0 ok, 1 internal, 2 bad request, 3 converted but beyond the robot's limits
+// (some foot not reached at some sample: unreachable or held at a joint limit;
+// or a joint position, velocity or full-body torque beyond its URDF limit:
+// summary.joint_limits, the message is vertebra-ik's one-line verdict),
+// 5 busy (shutting down).
+// "success", "internal_error", "bad_request", "beyond_limits", "busy".
 const char* JointTrajectoryCodeName(int32_t code);
 
 // Defaults a 0 in the request selects (vertebra-ik's defaults).
