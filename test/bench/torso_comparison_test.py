@@ -179,11 +179,12 @@ def measures(out_dir):
         tds = [(tr[F + "_x"][k], tr[F + "_y"][k]) for k in range(1, n) if c_[k] > 0.5 and c_[k - 1] <= 0.5]
         strides += [math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(tds, tds[1:])]
     close(sum(strides) / len(strides) if strides else None, m["stride_length_m"], "stride length")
-    # Positive leg work: every joint with a tau_ column (legs), trapezoid of max(0, tau * qd).
+    # Positive leg work: every leg joint's tau_ column (torso joints have one too), trapezoid of max(0, tau * qd).
+    torso = set(json.load(open(os.path.join(c["dir"], "joints.summary.json")))["torso_joints"])
     t = jn["t"]
     work = 0.0
     for h in jn:
-        if not h.startswith("tau_"):
+        if not h.startswith("tau_") or h[4:] in torso:
             continue
         j = h[4:]
         p = [max(0.0, a * b) for a, b in zip(jn[h], jn["d_" + j])]

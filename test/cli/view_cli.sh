@@ -96,11 +96,11 @@ expect corrupt_dense 2 "dense.csv" "$d"
 d=$(fresh bad_joints); printf 't,foo\n0,1\n1,2\n' >"$d/joints.csv"
 expect joints_missing_column 2 "joints.csv" "$d"
 d=$(fresh short_joints)
-"$IK" --plan "$d/plan.json" --rate 200 --out "$d/joints.csv" --quiet --no-model-accuracy || fail "vertebra-ik failed"
+"$IK" --plan "$d/plan.json" --rate 200 --out "$d/joints.csv" --quiet --no-model-accuracy || [[ $? -eq 3 ]] || fail "vertebra-ik failed"
 head -n 50 "$d/joints.csv" >"$d/j.tmp" && mv "$d/j.tmp" "$d/joints.csv"
 expect joints_of_another_plan 2 "joints.csv" "$d"
 d=$(fresh bad_summary)
-"$IK" --plan "$d/plan.json" --rate 200 --out "$d/joints.csv" --quiet --no-model-accuracy || fail "vertebra-ik failed"
+"$IK" --plan "$d/plan.json" --rate 200 --out "$d/joints.csv" --quiet --no-model-accuracy || [[ $? -eq 3 ]] || fail "vertebra-ik failed"
 echo '[1,' >"$d/joints.summary.json"
 expect corrupt_joints_summary 2 "joints.summary.json" "$d"
 expect missing_joints_flag 2 "joints.csv" "$GOOD" --joints "$TMP/none.csv"
@@ -142,7 +142,7 @@ if ! "$VIEW" "$GOOD" >"$TMP/ok.out" 2>"$TMP/ok.err"; then
 fi
 check_html no_joints "$GOOD/view.html"
 grep -qF "in-process IK" "$GOOD/view.html" || fail "no_joints: the page does not say the IK ran in process"
-"$IK" --plan "$GOOD/plan.json" --rate 1000 --out "$GOOD/joints.csv" --quiet --no-model-accuracy || fail "vertebra-ik failed"
+"$IK" --plan "$GOOD/plan.json" --rate 1000 --out "$GOOD/joints.csv" --quiet --no-model-accuracy || [[ $? -eq 3 ]] || fail "vertebra-ik failed"
 if ! "$VIEW" "$GOOD" --out "$TMP/elsewhere.html" >"$TMP/ok2.out" 2>"$TMP/ok2.err"; then
   fail "good folder with joints.csv: exit $?: $(cat "$TMP/ok2.err")"
 fi

@@ -125,15 +125,18 @@ def test_default(bin_dir, src):
     work = tempfile.mkdtemp(prefix='view_default.')
     res = os.path.join(work, 'results')
     _, solve_s = run([os.path.join(bin_dir, 'vertebra-solve'), '--out', res], ok_codes=(0, 3, 4))
+    # Exit 3: beyond some joint limit (files written all the same).
     run([os.path.join(bin_dir, 'vertebra-ik'), '--plan', os.path.join(res, 'plan.json'), '--rate', '1000',
-         '--out', os.path.join(res, 'joints.csv'), '--quiet'])
+         '--out', os.path.join(res, 'joints.csv'), '--quiet'], ok_codes=(0, 3))
     p, gen_s = run([os.path.join(bin_dir, 'vertebra-view'), res])
     print('solve %.1f s, view generation %.2f s: %s' % (solve_s, gen_s, p.stdout.splitlines()[0]))
     html = os.path.join(res, 'view.html')
     with vvb.Browser(width=1400, height=1000) as b:
         a, plan, names = check_page(b, c, 'default', res, src, html)
         T = plan['layout']['duration']
-        legs = [h[4:] for h in csv_header(os.path.join(res, 'joints.csv')) if h.startswith('tau_')]
+        with open(os.path.join(res, 'joints.summary.json')) as f:
+            torso = set(json.load(f)['torso_joints'])
+        legs = [h[4:] for h in csv_header(os.path.join(res, 'joints.csv')) if h.startswith('tau_') and h[4:] not in torso]
         got = sum((names.get('q_' + f, []) for f in ('LF', 'RF', 'LH', 'RH')), [])
         c.check(got == legs, 'leg joint series %s, joints.csv has %s' % (got, legs))
         for kind in ('qd_', 'tau_'):

@@ -479,8 +479,8 @@ int RunTorsoComparison(int argc, char** argv) {
                         {"max_time_s", max_time},
                         {"threads", threads},
                         {"torso_torque_note",
-                         "joints.csv has quasi-static leg torques only (tau = -J^T f); torso joint torques are not "
-                         "computed, so torso_positive_work_J is null"},
+                         "joints.csv torques are full-body inverse dynamics for every joint (torso included); "
+                         "torso_positive_work_J is not computed from them here (null)"},
                         {"joint_limits_note",
                          "joint limits are checked on the IK conversion after the solve; they are not constraints "
                          "of the optimization"},

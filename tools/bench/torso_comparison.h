@@ -44,10 +44,10 @@ namespace vertebra::bench {
 //    row of each touch-down (a row in contact after a row in swing) [m]; NaN
 //    when no foot touches down twice;
 //  - leg_positive_work = sum over leg joints j of the trapezoid integral over
-//    the joints.csv rows of max(0, tau_j d_j) [J], with tau_j the quasi-static
-//    torque -J^T f of joints.csv;
-//  - torso_positive_work: NaN (joints.csv has no torso torques: the conversion
-//    gives quasi-static leg torques only);
+//    the joints.csv rows of max(0, tau_j d_j) [J], with tau_j the full-body
+//    inverse-dynamics torque of joints.csv;
+//  - torso_positive_work: NaN (not computed here, although joints.csv has
+//    full-body torso torques);
 //  - torso_range: per torso joint, max - min of its position over joints.csv
 //    rows [rad], and that as a fraction of the URDF range (NaN if unlimited).
 struct PlanMeasures {

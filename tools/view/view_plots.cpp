@@ -175,7 +175,7 @@ PlotsOut BuildPlots(const PlotInputs& in) {
     const std::string foot = FootName(f);
     Plot pq{"q_" + foot, "legs", foot + " leg joint positions (dashed: limits)", "angle [rad]"};
     Plot pv{"qd_" + foot, "legs", foot + " leg joint rates (dashed: ±limit)", "rate [rad/s]"};
-    Plot pt_{"tau_" + foot, "legs", foot + " leg joint torques −Jᵀf (dashed: ±effort)", "torque [N·m]"};
+    Plot pt_{"tau_" + foot, "legs", foot + " leg joint torques, full-body inverse dynamics (dashed: ±effort)", "torque [N·m]"};
     const auto& js = model->leg(f).joints;
     for (std::size_t i = 0; i < js.size(); ++i) {
       const JointInfo& ji = model->joint(js[i]);
