@@ -108,7 +108,7 @@
     <child link="lf_lower_leg"/>
     <origin xyz="0.025 0 -0.3205" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.793" upper="-0.255" effort="115" velocity="12"/>
+    <limit lower="-2.793" upper="-0.255" effort="113.2" velocity="12"/>
   </joint>
   <link name="lf_lower_leg">
     <inertial>
@@ -179,7 +179,7 @@
     <child link="rf_lower_leg"/>
     <origin xyz="0.025 0 -0.3205" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.793" upper="-0.255" effort="115" velocity="12"/>
+    <limit lower="-2.793" upper="-0.255" effort="113.2" velocity="12"/>
   </joint>
   <link name="rf_lower_leg">
     <inertial>
@@ -250,7 +250,7 @@
     <child link="lh_lower_leg"/>
     <origin xyz="0.025 0 -0.3205" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.793" upper="-0.255" effort="115" velocity="12"/>
+    <limit lower="-2.793" upper="-0.255" effort="113.2" velocity="12"/>
   </joint>
   <link name="lh_lower_leg">
     <inertial>
@@ -321,7 +321,7 @@
     <child link="rh_lower_leg"/>
     <origin xyz="0.025 0 -0.3205" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.793" upper="-0.255" effort="115" velocity="12"/>
+    <limit lower="-2.793" upper="-0.255" effort="113.2" velocity="12"/>
   </joint>
   <link name="rh_lower_leg">
     <inertial>
