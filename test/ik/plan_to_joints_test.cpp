@@ -11,6 +11,7 @@
 
 #include "support/plan_fixture.h"
 #include "vertebra/model/kinematics.h"
+#include "vertebra/model/tree_kinematics.h"
 #include "vertebra/solver/trajectory_csv.h"
 
 namespace vertebra {
@@ -320,6 +321,40 @@ TEST(PlanToJointsTest, TorqueMatchesVirtualWork) {
               checked, worst);
   EXPECT_GT(checked, 10);
   EXPECT_LT(worst, 1e-6);
+}
+
+// The full-body inverse dynamics of the converter against the CD base
+// acceleration (SolveBaseAcceleration on the full tree, dynamics_residual.h, a
+// separate code path with its own force and gravity handling): the base
+// residual is linear in the base acceleration and zero at the CD one, so
+// F_0 = I_c (A_plan - A_cd) with I_c the whole tree's composite inertia in B.
+TEST(PlanToJointsTest, FullBodyBaseResidualMatchesTheCdBaseAcceleration) {
+  const PlanJobResult* job = BoundPlan();
+  ASSERT_NE(job, nullptr);
+  const RobotModelPtr model = SpotArticulated();
+  auto conv = JointTrajectoryConverter::Create(model);
+  ASSERT_TRUE(conv.ok());
+  const Trajectory& tr = job->problem->trajectory();
+  TreeData td(model->full_tree());
+  double worst = 0.0, largest = 0.0;
+  int n = 0;
+  for (double t = 0.0; t <= tr.duration(); t += 0.037) {
+    TrajectorySample s;
+    tr.Sample(t, &s);
+    JointSample js = conv->MakeSample();
+    ASSERT_TRUE(conv->Calc(s, &js).ok());
+    const Vec6 a_plan = JointTrajectoryConverter::PlanBaseAcceleration(s);
+    const Vec6 a_cd = conv->CdBaseAcceleration(s, js);
+    CalcTreePositions(model->full_tree(), js.q, &td);
+    const Vec6 expected = td.I_sub[0] * (a_plan - a_cd);
+    worst = std::max(worst, (js.base_residual - expected).norm());
+    largest = std::max(largest, js.base_residual.norm());
+    ++n;
+  }
+  std::printf("base residual vs I_c (A_plan - A_cd): %d samples, worst %.3e (largest residual %.1f)\n", n, worst,
+              largest);
+  EXPECT_GT(largest, 1.0);
+  EXPECT_LT(worst, 1e-8 * std::max(1.0, largest));
 }
 
 }  // namespace
