@@ -209,9 +209,8 @@ const char* Unit(JointType type, int derivative_or_torque) {
 nlohmann::json WorstRatio(const RobotModel& model, const JointTrajectory& jt, int family,
                           const Eigen::MatrixXd& values, bool legs_only) {
   const int nj = model.num_joints(), N = jt.num_samples();
-  double worst = -1.0;
-  nlohmann::json out = nullptr;
-  int exceeded = 0;
+  double worst = -1.0, worst_mid = 0.0, worst_limit = 0.0;
+  int worst_j = -1, worst_k = -1, exceeded = 0;
   for (int j = 0; j < nj; ++j) {
     if (legs_only && jt.leg_joint_feet[j] < 0) continue;
     const JointInfo& info = model.joint(j);
@@ -230,15 +229,17 @@ nlohmann::json WorstRatio(const RobotModel& model, const JointTrajectory& jt, in
       const double excess = std::abs(v - mid) - half;
       if (ratio > 1.0 && excess > kLimitSlack) ++exceeded;
       if (ratio > worst) {
-        worst = ratio;
-        const double limit = family == 0 ? (v >= mid ? l.upper : l.lower) : half;
-        out = {{"joint", jt.joint_names[j]}, {"value", v}, {"limit", limit}, {"ratio", ratio}, {"t", jt.t[k]},
-               {"unit", Unit(info.type, family)}};
-        if (family == 0) out["bound"] = v >= mid ? "upper" : "lower";
+        worst = ratio, worst_j = j, worst_k = k, worst_mid = mid;
+        worst_limit = family == 0 ? (v >= mid ? l.upper : l.lower) : half;
       }
     }
   }
-  if (out.is_object()) out["exceeded_samples"] = exceeded;
+  if (worst_j < 0) return nullptr;
+  const double v = values(worst_j, worst_k);
+  nlohmann::json out = {{"joint", jt.joint_names[worst_j]}, {"value", v}, {"limit", worst_limit},
+                        {"ratio", worst}, {"t", jt.t[worst_k]}, {"unit", Unit(model.joint(worst_j).type, family)},
+                        {"exceeded_samples", exceeded}};
+  if (family == 0) out["bound"] = v >= worst_mid ? "upper" : "lower";
   return out;
 }
 
