@@ -245,6 +245,22 @@ TEST_P(KdlInverseDynamics, WholeTreeFloatingBaseMatchesKdlTreeRne) {
     KDL::TreeIdSolver_RNE solver(tree, Kdl(x.g));
     ASSERT_GE(solver.CartToJnt(q, qd, qdd, f_ext, tau), 0);
     const Eigen::VectorXd ours = OurTorques(*model, x, false);
+    // The comparison can fail: without the foot forces, or with the base at
+    // rest, our torques are far from KDL's.
+    {
+      State no_forces = x, base_still = x;
+      for (Vec3& f : no_forces.f) f.setZero();
+      base_still.V_virtual.setZero(), base_still.A_virtual.setZero();
+      double d_forces = 0.0, d_base = 0.0;
+      const Eigen::VectorXd a = OurTorques(*model, no_forces, false), b = OurTorques(*model, base_still, false);
+      for (int j = 0; j < model->num_joints(); ++j) {
+        const double kdl = tau(idx.at(model->joint(j).name));
+        d_forces = std::max(d_forces, std::abs(kdl - a[j]));
+        d_base = std::max(d_base, std::abs(kdl - b[j]));
+      }
+      EXPECT_GT(d_forces, 1e-3) << GetParam() << " sample " << k;
+      EXPECT_GT(d_base, 1e-3) << GetParam() << " sample " << k;
+    }
     for (int j = 0; j < model->num_joints(); ++j) {
       const double kdl = tau(idx.at(model->joint(j).name));
       const double e = std::abs(kdl - ours[j]);
