@@ -183,7 +183,7 @@ Result<std::vector<TrajectorySample>> ResampleSamples(const std::vector<Trajecto
 
 // The verdict of a summary (its "joint_limits" block, joints_schema.md):
 // within every joint position, velocity and effort limit (full-body torques)
-// with every foot reached, and otherwise the one-line message, e.g.
+// with every foot within its leg's reach, and otherwise the one-line message, e.g.
 //   joint limit exceeded: lf_hfe torque -494.2 N m beyond effort 45 N m at t = 1.234 s
 struct JointLimitVerdict {
   bool within = true;
