@@ -145,7 +145,8 @@ target_compile_definitions(vertebra_view PRIVATE
   VERTEBRA_SOURCE_VIEW_DIR="${VERTEBRA_SOURCE_VIEW_DIR}"
   VERTEBRA_INSTALL_VIEW_DIR="${VERTEBRA_INSTALL_VIEW_DIR}")
 target_compile_options(vertebra_view PRIVATE -Wall -Wextra -Wno-unused-parameter)
-install(FILES tools/view/viewer.js tools/view/viewer.css tools/view/template.html
+file(GLOB VERTEBRA_VIEW_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/view/viewer-*.js)
+install(FILES ${VERTEBRA_VIEW_SCRIPTS} tools/view/viewer.css tools/view/template.html
   tools/view/vertebra-view-browser.py DESTINATION ${CMAKE_INSTALL_DATADIR}/vertebra/view)
 
 # ---------------------------------------------------------------------- tools

@@ -2,7 +2,8 @@
 // time slider, the report at a glance) from a plan's results folder, and
 // optionally PNG renderings of it through headless Chromium.
 //
-//   vertebra-view RESULTS_DIR [--out view.html] [--joints joints.csv] [--png [--png-dir D]]
+//   vertebra-view RESULTS_DIR [--out view.html] [--joints joints.csv] [--mesh-path DIR]...
+//                 [--mesh-max-mb MB] [--png [--png-dir D]]
 //
 // Exit codes: 0 written; 2 bad input (the missing or corrupt file is named,
 // nothing is written); 1 environment (a library, asset or chromium missing).
@@ -68,6 +69,14 @@ int main(int argc, char** argv) {
   app.add_option("--max-points", opt.max_plot_points, "samples per plot series before min/max thinning "
                                                       "(default 1500)")
       ->check(CLI::Range(10, 1000000));
+  app.add_option("--mesh-path", opt.mesh_paths,
+                 "folder searched for the URDF's mesh files (repeatable; package://PKG/REST is looked for as "
+                 "DIR/PKG/REST and DIR/REST, a relative name as DIR/NAME; then $VERTEBRA_MESH_PATH, then the "
+                 "URDF's own folders). STL, OBJ and DAE files found are inlined; links whose file is not found "
+                 "are drawn as their collision shape or a bone line, named in the legend");
+  app.add_option("--mesh-max-mb", opt.max_mesh_mb, "inlined mesh files in all [MB] (default 25); meshes past "
+                                                   "the cap fall back, named in the legend")
+      ->check(CLI::Range(0.0, 1000.0));
   app.add_flag("--quiet", quiet, "print only errors");
   try {
     app.parse(argc, argv);
@@ -87,6 +96,13 @@ int main(int argc, char** argv) {
                 r.html_path.c_str(), r.html_bytes / 1e6, r.generation_s, r.counts["links"].get<int>(),
                 r.counts["frames"].get<int>(), r.counts["plots"].get<int>(), r.counts["series"].get<int>());
     for (const std::string& f : r.inlined_files) std::printf("  inlined %s\n", f.c_str());
+    if (!r.mesh_files.empty())
+      std::printf("  meshes: %zu files inlined (%.2f MB)\n", r.mesh_files.size(), r.mesh_bytes / 1e6);
+    if (!r.mesh_fallbacks.empty()) {
+      std::printf("  meshes not drawn (%zu links, drawn as collision shape or bone line; --mesh-path DIR):\n",
+                  r.mesh_fallbacks.size());
+      for (const std::string& f : r.mesh_fallbacks) std::printf("    %s\n", f.c_str());
+    }
   }
   if (!png) return 0;
   std::string assets, err;

@@ -117,7 +117,7 @@ fi
 checks=$((checks + 1))
 VERTEBRA_VIEW_DIR="$TMP/noassets" "$VIEW" "$GOOD" >/dev/null 2>"$TMP/noassets.err"
 rc=$?
-if [[ $rc -ne 1 ]] || ! grep -qF "viewer.js" "$TMP/noassets.err"; then
+if [[ $rc -ne 1 ]] || ! grep -qF "viewer-core.js" "$TMP/noassets.err"; then
   fail "missing assets: exit $rc, stderr: $(cat "$TMP/noassets.err")"
 fi
 
@@ -184,13 +184,14 @@ fi
 # pointing VERTEBRA_VIEW_DIR at the installed folder, as a relocated install would).
 checks=$((checks + 1))
 if cmake --install "$BIN_DIR" --prefix "$TMP/prefix" >"$TMP/install.log" 2>&1; then
-  for f in viewer.js viewer.css template.html vertebra-view-browser.py; do
+  for f in viewer-core.js viewer-meshes.js viewer-scene.js viewer-plots.js viewer-report.js viewer-playback.js \
+    viewer.css template.html vertebra-view-browser.py; do
     [[ -s "$TMP/prefix/share/vertebra/view/$f" ]] || fail "install: share/vertebra/view/$f missing"
   done
   VERTEBRA_VIEW_DIR="$TMP/prefix/share/vertebra/view" LD_LIBRARY_PATH="$TMP/prefix/lib" \
     "$TMP/prefix/bin/vertebra-view" "$GOOD" --out "$TMP/installed.html" >"$TMP/inst.out" 2>&1 \
     || fail "installed vertebra-view: $(cat "$TMP/inst.out")"
-  grep -qF "$TMP/prefix/share/vertebra/view/viewer.js" "$TMP/inst.out" \
+  grep -qF "$TMP/prefix/share/vertebra/view/viewer-core.js" "$TMP/inst.out" \
     || fail "installed vertebra-view did not use the installed assets: $(cat "$TMP/inst.out")"
   check_html installed "$TMP/installed.html"
 else

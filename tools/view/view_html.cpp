@@ -27,6 +27,10 @@ namespace {
 
 using namespace internal;
 
+// The page's own scripts in tools/view/, inlined in this order.
+constexpr const char* kViewerModules[] = {"viewer-core.js", "viewer-meshes.js", "viewer-scene.js",
+                                          "viewer-plots.js", "viewer-report.js", "viewer-playback.js"};
+
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
@@ -184,7 +188,7 @@ ViewOutcome Generate(const std::string& dir, const ViewOptions& options) {
     mu = plan->problem["friction_coefficient"].get<double>();
   }
 
-  Visuals visuals = BuildVisuals(*model);
+  Visuals visuals = BuildVisuals(*model, options);
 
   // 3-D frames: poses of the drawn bodies, feet, forces, CoM.
   const int nt = model->num_torso_joints();
@@ -284,7 +288,9 @@ ViewOutcome Generate(const std::string& dir, const ViewOptions& options) {
       {"meta", meta},
       {"report", report},
       {"jointsSummary", joints_summary.is_null() ? json::object() : joints_summary},
-      {"visuals", {{"shapes", visuals.shapes}, {"legend", visuals.legend}, {"linksDrawn", visuals.links_drawn}}},
+      {"visuals", {{"shapes", visuals.shapes}, {"legend", visuals.legend}, {"linksDrawn", visuals.links_drawn},
+                   {"fallbacks", visuals.fallbacks}}},
+      {"meshes", visuals.meshes},
       {"frames", {{"t", ftimes}, {"poses", poses}, {"feet", feet}, {"forces", forces}, {"contact", contact}, {"com", com}}},
       {"schedule", schedule},
       {"footholds", footholds},
@@ -298,8 +304,22 @@ ViewOutcome Generate(const std::string& dir, const ViewOptions& options) {
   auto script = [](const std::string& text, const std::string& origin) {
     return "<script data-origin=\"" + HtmlEscape(origin) + "\">\n" + EscapeScriptText(text) + "\n</script>\n";
   };
-  std::string scripts = script(ReadText(three), three) + script(ReadText(orbit), orbit) + script(ReadText(chart), chart);
-  const std::string viewer_js = (fs::path(asset_dir) / "viewer.js").string();
+  std::string scripts = script(ReadText(three), three) + script(ReadText(orbit), orbit);
+  std::vector<std::string> inlined = {three, orbit};
+  for (const std::string& format : visuals.loaders) {
+    const std::string file = format == "stl" ? "STLLoader.js" : format == "obj" ? "OBJLoader.js" : "ColladaLoader.js";
+    const std::string path = LibraryFile("three/examples/js/loaders/" + file, "libjs-three");
+    scripts += script(ReadText(path), path);
+    inlined.push_back(path);
+  }
+  scripts += script(ReadText(chart), chart);
+  inlined.push_back(chart);
+  // The viewer's own modules, in order (viewer-core.js says what each adds).
+  for (const char* module : kViewerModules) {
+    const std::string path = (fs::path(asset_dir) / module).string();
+    scripts += script(ReadText(path), path);
+    inlined.push_back(path);
+  }
   const std::string viewer_css = (fs::path(asset_dir) / "viewer.css").string();
   std::string gait = "?";
   if (plan->problem.is_object() && plan->problem.contains("gait") && plan->problem["gait"].is_string())
@@ -310,7 +330,7 @@ ViewOutcome Generate(const std::string& dir, const ViewOptions& options) {
   // Data first (the viewer reads it on load), then libraries, then the viewer.
   ReplaceOnce(&html, "<!--@VERTEBRA_SCRIPTS@-->",
               "<script type=\"application/json\" id=\"vertebra-data\">" + EscapeJsonText(data_json.dump()) +
-                  "</script>\n" + scripts + script(ReadText(viewer_js), viewer_js),
+                  "</script>\n" + scripts,
               template_path);
 
   const std::string out = options.out.empty() ? (fs::path(dir) / "view.html").string() : options.out;
@@ -333,7 +353,14 @@ ViewOutcome Generate(const std::string& dir, const ViewOptions& options) {
   outcome.exit_code = kViewOk;
   outcome.html_path = out;
   outcome.html_bytes = html.size();
-  outcome.inlined_files = {three, orbit, chart, viewer_js, viewer_css, template_path};
+  inlined.push_back(viewer_css);
+  inlined.push_back(template_path);
+  outcome.inlined_files = inlined;
+  outcome.mesh_files = visuals.mesh_files;
+  outcome.mesh_bytes = visuals.mesh_bytes;
+  for (const auto& f : visuals.fallbacks)
+    outcome.mesh_fallbacks.push_back(f["link"].get<std::string>() + ": " + f["file"].get<std::string>() + " (" +
+                                     f["reason"].get<std::string>() + ")");
   outcome.counts = {{"links", visuals.links_drawn}, {"frames", nframes}, {"plots", plots.charts}, {"series", plots.series}};
   outcome.generation_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return outcome;
@@ -356,14 +383,14 @@ bool FindViewAssetDir(std::string* dir, std::string* error) {
 #endif
   }
   for (const std::string& c : candidates) {
-    if (fs::is_regular_file(fs::path(c) / "viewer.js")) {
+    if (fs::is_regular_file(fs::path(c) / kViewerModules[0])) {
       *dir = c;
       return true;
     }
   }
   std::string tried;
   for (const std::string& c : candidates) tried += (tried.empty() ? "" : ", ") + c;
-  *error = "viewer assets (viewer.js, viewer.css, template.html) not found in: " + tried +
+  *error = std::string("viewer assets (") + kViewerModules[0] + " and the other viewer-*.js, viewer.css, template.html) not found in: " + tried +
            " (set VERTEBRA_VIEW_DIR, or cmake --install the project)";
   return false;
 }

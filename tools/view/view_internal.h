@@ -56,13 +56,21 @@ double Interp(const std::vector<double>& ts, const std::vector<double>& v, doubl
 json PoseJson(const Eigen::Isometry3d& X);
 
 struct Visuals {
-  json shapes = json::array();  // {link, body (index into bodies), pose (in the body), shape, color, kind}
+  // {link, body (index into bodies), pose (in the body), shape, color, hasColor, kind
+  // (visual, mesh, collision, bone); a mesh also has its fallback {shape, pose, kind}}
+  json shapes = json::array();
   std::vector<int> bodies;      // full-tree body indices whose poses the page needs
   json legend;                  // counts per kind
   int links_drawn = 0;
+  json meshes = json::array();  // inlined files {name, format, bytes, base64 | text}
+  std::vector<std::string> mesh_files;  // their paths
+  double mesh_bytes = 0;        // inlined size (STL counted as base64) [bytes]
+  std::vector<std::string> loaders;     // formats present: stl, obj, dae
+  json fallbacks = json::array();       // {link, file, reason, as} for meshes not drawn
 };
-// Every URDF link with a visual, attached to the full-tree body it is fixed to.
-Visuals BuildVisuals(const RobotModel& model);
+// Every URDF link with a visual, attached to the full-tree body it is fixed to;
+// mesh files found by the rule in view_robot.cpp are inlined.
+Visuals BuildVisuals(const RobotModel& model, const ViewOptions& options);
 
 // The plan's terrain (problem.terrain of plan.json); flat with a note if it cannot be rebuilt.
 std::unique_ptr<Terrain> TerrainFromProblem(const json& problem, const std::string& dir, std::string* note);
