@@ -5,7 +5,8 @@
  *
  * Render cost on software WebGL (SwiftShader, measured with
  * vertebra-view-browser.py probe --play) grows with draw calls and line
- * triangles, so: flat terrain cells are merged, the terrain grid is a texture
+ * triangles, so: the robot is one skinned mesh (one draw call), flat terrain
+ * cells are merged, the terrain grid is a texture
  * (no line objects), all footholds are one mesh, no MSAA, no shadows, at most
  * 1.5 device pixels per CSS pixel.
  */
@@ -38,11 +39,15 @@
   }
 
   // ------------------------------------------------------------ robot links
+  // One bone per drawn body, posed each frame. All solid link geometry
+  // (primitives and meshes, baked into their body frame, colour per vertex)
+  // is one skinned mesh, each vertex bound to its body's bone with weight 1:
+  // one draw call for the whole robot (translucent collision shapes a second).
   var shapes = data.visuals.shapes;
-  var bodyGroups = frames.poses.map(function () {
-    var g = tag(new THREE.Group(), 'robot');
-    scene.add(g);
-    return g;
+  var bones = frames.poses.map(function () {
+    var bone = tag(new THREE.Bone(), 'robot');
+    scene.add(bone);
+    return bone;
   });
 
   function colorOf(rgba) {
@@ -75,29 +80,90 @@
     obj.quaternion.set(pose[3], pose[4], pose[5], pose[6]);
   }
 
+  // Triangles (non-indexed) gathered for one skinned mesh.
+  function Part() {
+    this.pos = [];
+    this.nor = [];
+    this.col = [];
+    this.bone = [];
+  }
+  // Adds every mesh under obj (placed in body frame `body`) to the part.
+  Part.prototype.add = function (obj, body) {
+    var self = this;
+    obj.updateMatrixWorld(true);
+    obj.traverse(function (o) {
+      if (!o.isMesh) {
+        return;
+      }
+      var g = o.geometry.index ? o.geometry.toNonIndexed() : o.geometry.clone();
+      g.applyMatrix(o.matrixWorld);
+      if (!g.getAttribute('normal')) {
+        g.computeVertexNormals();
+      }
+      var p = g.getAttribute('position');
+      var n = g.getAttribute('normal');
+      var c = o.material && o.material.color ? o.material.color : new THREE.Color(0.7, 0.7, 0.7);
+      for (var i = 0; i < p.count; i++) {
+        self.pos.push(p.getX(i), p.getY(i), p.getZ(i));
+        self.nor.push(n.getX(i), n.getY(i), n.getZ(i));
+        self.col.push(c.r, c.g, c.b);
+        self.bone.push(body, 0, 0, 0);
+      }
+    });
+  };
+  Part.prototype.build = function (material) {
+    if (!this.pos.length) {
+      return null;
+    }
+    var nv = this.pos.length / 3;
+    var geo = new THREE.BufferGeometry();
+    geo.setAttribute('position', new THREE.Float32BufferAttribute(this.pos, 3));
+    geo.setAttribute('normal', new THREE.Float32BufferAttribute(this.nor, 3));
+    geo.setAttribute('color', new THREE.Float32BufferAttribute(this.col, 3));
+    geo.setAttribute('skinIndex', new THREE.Uint16BufferAttribute(this.bone, 4));
+    var w = new Float32Array(4 * nv);
+    for (var i = 0; i < nv; i++) {
+      w[4 * i] = 1;
+    }
+    geo.setAttribute('skinWeight', new THREE.BufferAttribute(w, 4));
+    var mesh = tag(new THREE.SkinnedMesh(geo, material), 'robot');
+    mesh.bind(new THREE.Skeleton(bones), new THREE.Matrix4());
+    mesh.frustumCulled = false;  // its bounds are those of the bind pose, at the origin
+    scene.add(mesh);
+    VV.robotTriangles = (VV.robotTriangles || 0) + nv / 3;
+    return mesh;
+  };
+
+  var solid = new Part();
+  var translucent = new Part();
   shapes.forEach(function (s) {
     var g = s.shape;
-    var translucent = s.kind === 'collision';
-    var mat = new THREE.MeshLambertMaterial({ color: colorOf(s.color), transparent: translucent,
-      opacity: translucent ? 0.6 : 1 });
+    var kind = s.kind;
+    var mat = new THREE.MeshLambertMaterial({ color: colorOf(s.color) });
     var obj = null;
     if (g.type === 'mesh') {
       obj = VV.meshes.build(s, mat);
-      if (!obj) {
-        // The browser could not read the file: its fallback, as for a missing file.
-        var fb = s.fallback;
-        obj = primitive(fb.shape, fb.kind === 'collision' ? new THREE.MeshLambertMaterial({
-          color: colorOf(s.color), transparent: true, opacity: 0.6 }) : mat);
-        place(obj, fb.pose);
-      } else {
+      if (obj) {
         place(obj, s.pose);
+      } else {
+        // The browser could not read the file: its fallback, as for a missing file.
+        obj = primitive(s.fallback.shape, mat);
+        place(obj, s.fallback.pose);
+        kind = s.fallback.kind;
       }
     } else {
       obj = primitive(g, mat);
       place(obj, s.pose);
     }
-    bodyGroups[s.body].add(obj);
+    if (obj.isLineSegments) {
+      bones[s.body].add(obj);
+    } else {
+      (kind === 'collision' ? translucent : solid).add(obj, s.body);
+    }
   });
+  solid.build(new THREE.MeshLambertMaterial({ vertexColors: THREE.VertexColors, skinning: true }));
+  translucent.build(new THREE.MeshLambertMaterial({ vertexColors: THREE.VertexColors, skinning: true,
+    transparent: true, opacity: 0.6 }));
 
   // --------------------------------------------------------------- terrain
   // The height grid as one surface. Flat cells of equal height are merged
@@ -286,28 +352,70 @@
   shaftGeo.translate(0, 0.5, 0);
   var headGeo = new THREE.ConeBufferGeometry(0.025, 1, 14);
   headGeo.translate(0, 0.5, 0);
-  // An arrow along +y of its group: shaft then head, both scaled to length [m].
-  function makeArrow(color) {
-    var g = tag(new THREE.Group(), 'arrows');
-    // Drawn over everything: a force on the robot points up the leg that would hide it.
-    var mat = new THREE.MeshBasicMaterial({ color: color, depthTest: false, transparent: true,
-      opacity: 0.9 });
-    g.renderOrder = 10;
-    g.shaft = new THREE.Mesh(shaftGeo, mat);
-    g.head = new THREE.Mesh(headGeo, mat);
-    g.shaft.renderOrder = 10;
-    g.head.renderOrder = 10;
-    g.add(g.shaft, g.head);
-    g.setLength = function (len) {
-      var head = Math.min(0.06, 0.35 * len);
-      g.shaft.scale.set(1, len - head, 1);
-      g.head.scale.set(1, head, 1);
-      g.head.position.y = len - head;
-    };
-    scene.add(g);
-    return g;
-  }
-  var arrows = VV.FOOT_COLORS.map(makeArrow);
+  // The four arrows are one skinned mesh (one draw call): per foot a root
+  // bone at the foot, pointing +y along the force, with a shaft bone and a
+  // head bone that scale to the length; a hidden arrow is scaled to zero.
+  // Drawn over everything: a force on the robot points up the leg that would hide it.
+  var arrows = (function buildArrows() {
+    var arrowBones = [];
+    var part = { pos: [], col: [], bone: [] };
+    function addGeometry(geo, boneIndex, color) {
+      var g = geo.index ? geo.toNonIndexed() : geo;
+      var p = g.getAttribute('position');
+      for (var i = 0; i < p.count; i++) {
+        part.pos.push(p.getX(i), p.getY(i), p.getZ(i));
+        part.col.push(color.r, color.g, color.b);
+        part.bone.push(boneIndex, 0, 0, 0);
+      }
+    }
+    var list = VV.FOOT_COLORS.map(function (hex, f) {
+      var root = tag(new THREE.Bone(), 'arrows');
+      var shaft = new THREE.Bone();
+      var head = new THREE.Bone();
+      root.add(shaft, head);
+      scene.add(root);
+      arrowBones.push(shaft, head);
+      var color = new THREE.Color(hex);
+      addGeometry(shaftGeo, 2 * f, color);
+      addGeometry(headGeo, 2 * f + 1, color);
+      return {
+        position: root.position,
+        quaternion: root.quaternion,
+        visible: false,
+        // Shaft then head along +y, [m] in all.
+        setLength: function (len) {
+          var hl = Math.min(0.06, 0.35 * len);
+          shaft.scale.set(1, len - hl, 1);
+          head.scale.set(1, hl, 1);
+          head.position.y = len - hl;
+        },
+        hide: function () {
+          shaft.scale.set(0, 0, 0);
+          head.scale.set(0, 0, 0);
+        }
+      };
+    });
+    var geo = new THREE.BufferGeometry();
+    var nv = part.pos.length / 3;
+    geo.setAttribute('position', new THREE.Float32BufferAttribute(part.pos, 3));
+    geo.setAttribute('color', new THREE.Float32BufferAttribute(part.col, 3));
+    geo.setAttribute('skinIndex', new THREE.Uint16BufferAttribute(part.bone, 4));
+    var w = new Float32Array(4 * nv);
+    for (var i = 0; i < nv; i++) {
+      w[4 * i] = 1;
+    }
+    geo.setAttribute('skinWeight', new THREE.BufferAttribute(w, 4));
+    var mesh = tag(new THREE.SkinnedMesh(geo, new THREE.MeshBasicMaterial({ vertexColors: THREE.VertexColors,
+      skinning: true, depthTest: false, transparent: true, opacity: 0.9 })), 'arrows');
+    mesh.bind(new THREE.Skeleton(arrowBones), new THREE.Matrix4());
+    mesh.frustumCulled = false;
+    mesh.renderOrder = 10;
+    scene.add(mesh);
+    list.forEach(function (a) {
+      a.hide();
+    });
+    return list;
+  }());
 
   // ------------------------------------------------------- posing at time t
   var tmpA = new THREE.Quaternion();
@@ -339,8 +447,8 @@
     var u = Math.max(0, Math.min(1, t / T)) * (nFrames - 1);
     var i0 = Math.min(Math.floor(u), nFrames - 2);
     var a = u - i0;
-    for (var b = 0; b < bodyGroups.length; b++) {
-      var g = bodyGroups[b];
+    for (var b = 0; b < bones.length; b++) {
+      var g = bones[b];
       var p = frames.poses[b];
       lerpArray(p, 7, i0, a, 0, g.position);
       var o0 = i0 * 7 + 3;
@@ -361,6 +469,8 @@
         lerpArray(frames.feet, 12, i0, a, 3 * f, arrows[f].position);
         arrows[f].quaternion.setFromUnitVectors(UP, tmpV.divideScalar(len));
         arrows[f].setLength(Math.max(len * forceScale, 0.03));
+      } else {
+        arrows[f].hide();
       }
     }
     lerpArray(frames.poses[0], 7, i0, a, 0, basePos);
