@@ -59,6 +59,20 @@ def urdf_links_with_visual(src, robot):
     return sum(1 for link in root.findall('link') if link.find('visual') is not None)
 
 
+def urdf_position_limited_joints(src, robot):
+    """Names of the URDF's joints with a position range (not continuous, lower < upper)."""
+    role = os.path.join(src, 'config', 'robots', robot + '.yaml')
+    with open(role) as f:
+        urdf = [l.split(':', 1)[1].split('#')[0].strip() for l in f if l.startswith('urdf:')][0]
+    out = set()
+    for j in ET.parse(os.path.join(src, 'config', 'robots', urdf)).getroot().findall('joint'):
+        lim = j.find('limit')
+        if j.get('type') in ('revolute', 'prismatic') and lim is not None and \
+                float(lim.get('lower', 0)) < float(lim.get('upper', 0)):
+            out.add(j.get('name'))
+    return out
+
+
 def csv_header(path):
     with open(path) as f:
         return next(csv.reader(f))
@@ -98,11 +112,15 @@ def check_page(b, c, name, results, src, html):
         note = b.evaluate('document.getElementById("plot-dense").textContent')
         c.check('dense check not available' in note, '%s: dense panel says %r' % (name, note))
     lines = json.loads(a.get('limitLines', '{}'))
+    bounded = urdf_position_limited_joints(src, plan['robot']['id'])
     for foot in ('LF', 'RF', 'LH', 'RH'):
-        # Position limits (2 per joint), rate and effort limits (+-, 2 per joint) from the URDF.
+        # Position limits (2 per joint that has them: not continuous joints), rate and
+        # effort limits (+-, 2 per joint) from the URDF.
         for kind in ('q_', 'qd_', 'tau_'):
-            c.check(lines.get(kind + foot) == 2 * len(names.get(kind + foot, [])), '%s: %s%s limit lines %s' % (
-                name, kind, foot, lines.get(kind + foot)))
+            joints = names.get(kind + foot, [])
+            want = 2 * (sum(1 for j in joints if j in bounded) if kind == 'q_' else len(joints))
+            c.check(lines.get(kind + foot) == want, '%s: %s%s limit lines %s, expected %d' % (
+                name, kind, foot, lines.get(kind + foot), want))
     n_series = sum(len(v) for v in names.values())
     c.check(a.get('series') == str(n_series), '%s: data-series %s, names give %d' % (name, a.get('series'), n_series))
     n_plots = sum(1 for v in names.values() if v)
@@ -220,6 +238,158 @@ def test_default(bin_dir, src):
     return c.finish()
 
 
+# One robot per mesh format: anymal_c (COLLADA, package://), solo12 (STL, package://),
+# mini_cheetah (OBJ, names relative to the URDF).
+MESH_ROBOTS = ('anymal_c', 'solo12', 'mini_cheetah')
+
+
+def urdf_visual_meshes(src, robot):
+    """[(link, mesh filename)] for every <visual> whose geometry is a mesh."""
+    role = os.path.join(src, 'config', 'robots', robot + '.yaml')
+    with open(role) as f:
+        urdf = [l.split(':', 1)[1].split('#')[0].strip() for l in f if l.startswith('urdf:')][0]
+    root = ET.parse(os.path.join(src, 'config', 'robots', urdf)).getroot()
+    out = []
+    for link in root.findall('link'):
+        for vis in link.findall('visual'):
+            m = vis.find('geometry/mesh')
+            if m is not None:
+                out.append((link.get('name'), m.get('filename')))
+    return out
+
+
+# A box of size (sx, sy, sz) [m] centred at the origin: 8 corners, 12 triangles
+# (counter-clockwise seen from outside).
+BOX_FACES = [(0, 2, 1), (0, 3, 2), (4, 5, 6), (4, 6, 7), (0, 1, 5), (0, 5, 4),
+             (1, 2, 6), (1, 6, 5), (2, 3, 7), (2, 7, 6), (3, 0, 4), (3, 4, 7)]
+
+
+def box_corners(sx, sy, sz):
+    return [(x * sx / 2, y * sy / 2, z * sz / 2) for z in (-1, 1) for (x, y) in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+
+
+def write_mesh(path, size, ascii_stl=False):
+    """A box mesh file in the format of path's extension; returns its triangle count."""
+    import struct
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    v = box_corners(*size)
+    ext = os.path.splitext(path)[1].lower()
+    if ext == '.stl' and ascii_stl:
+        with open(path, 'w') as f:
+            f.write('solid box\n')
+            for a, b_, c_ in BOX_FACES:
+                f.write(' facet normal 0 0 0\n  outer loop\n')
+                for k in (a, b_, c_):
+                    f.write('   vertex %r %r %r\n' % v[k])
+                f.write('  endloop\n endfacet\n')
+            f.write('endsolid box\n')
+        return 12
+    if ext == '.stl':
+        with open(path, 'wb') as f:
+            f.write(b'vertebra test box'.ljust(80, b' ') + struct.pack('<I', 12))
+            for a, b_, c_ in BOX_FACES:
+                f.write(struct.pack('<12fH', 0, 0, 0, *v[a], *v[b_], *v[c_], 0))
+        return 12
+    if ext == '.obj':
+        # Quads: the loader splits each face into two triangles.
+        with open(path, 'w') as f:
+            f.write('o box\n' + ''.join('v %r %r %r\n' % p for p in v))
+            for q in ((1, 4, 3, 2), (5, 6, 7, 8), (1, 2, 6, 5), (2, 3, 7, 6), (3, 4, 8, 7), (4, 1, 5, 8)):
+                f.write('f %d %d %d %d\n' % q)
+        return 12
+    if ext == '.dae':
+        floats = ' '.join('%r %r %r' % p for p in v)
+        idx = ' '.join('%d %d %d' % t for t in BOX_FACES)
+        with open(path, 'w') as f:
+            f.write('<?xml version="1.0" encoding="utf-8"?>\n'
+                    '<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">\n'
+                    '<asset><unit name="meter" meter="1"/><up_axis>Z_UP</up_axis></asset>\n'
+                    '<library_effects><effect id="e"><profile_COMMON><technique sid="common"><lambert>'
+                    '<diffuse><color sid="diffuse">0.8 0.35 0.2 1</color></diffuse></lambert></technique>'
+                    '</profile_COMMON></effect></library_effects>\n'
+                    '<library_materials><material id="m"><instance_effect url="#e"/></material></library_materials>\n'
+                    '<library_geometries><geometry id="g"><mesh>\n'
+                    '<source id="g-p"><float_array id="g-pa" count="24">%s</float_array><technique_common>'
+                    '<accessor source="#g-pa" count="8" stride="3"><param name="X" type="float"/>'
+                    '<param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common>'
+                    '</source>\n<vertices id="g-v"><input semantic="POSITION" source="#g-p"/></vertices>\n'
+                    '<triangles material="mat" count="12"><input semantic="VERTEX" source="#g-v" offset="0"/>'
+                    '<p>%s</p></triangles>\n</mesh></geometry></library_geometries>\n'
+                    '<library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#g">'
+                    '<bind_material><technique_common><instance_material symbol="mat" target="#m"/>'
+                    '</technique_common></bind_material></instance_geometry></node></visual_scene>'
+                    '</library_visual_scenes>\n<scene><instance_visual_scene url="#s"/></scene>\n</COLLADA>\n'
+                    % (floats, idx))
+        return 12
+    raise ValueError(path)
+
+
+def mesh_target(mesh_dir, filename):
+    """Where --mesh-path mesh_dir makes the viewer find `filename` (package://PKG/REST -> PKG/REST)."""
+    if filename.startswith('package://'):
+        return os.path.join(mesh_dir, filename[len('package://'):])
+    return os.path.join(mesh_dir, filename)
+
+
+def check_meshes(b, c, vvb, bin_dir, src, res, robot, a_fallback, shot_fallback):
+    """The page of a robot with URDF meshes: fallbacks named without files; with mesh files
+    (boxes written here) found through --mesh-path, every mesh drawn and its triangles counted;
+    one file removed, that link named as fallen back; past --mesh-max-mb, all fall back."""
+    name = robot + '_meshes'
+    visuals = urdf_visual_meshes(src, robot)
+    links = sorted(set(l for l, _ in visuals))
+    fb = json.loads(a_fallback.get('meshFallbacks', '[]'))
+    c.check(a_fallback.get('meshes') == '0' and len(fb) == len(visuals),
+            '%s without mesh files: %s meshes, %d fallbacks for %d mesh visuals' % (
+                name, a_fallback.get('meshes'), len(fb), len(visuals)))
+    legend = b.evaluate('document.getElementById("legend").textContent')
+    c.check('file not found' in legend and links[0] in legend, '%s: legend does not name the fallbacks: %r' % (
+        name, legend[:300]))
+    mesh_dir = os.path.join(res, 'mesh_files')
+    triangles, files = 0, {}
+    for k, (link, fname) in enumerate(visuals):
+        path = mesh_target(mesh_dir, fname)
+        if path not in files:
+            files[path] = write_mesh(path, (0.06 + 0.01 * (k % 5), 0.05, 0.04), ascii_stl=(k == 0))
+        triangles += files[path]
+    html = os.path.join(res, 'view_meshes.html')
+    p, gen_s = run([os.path.join(bin_dir, 'vertebra-view'), res, '--mesh-path', mesh_dir, '--out', html])
+    c.check('meshes: %d files inlined' % len(files) in p.stdout, '%s: vertebra-view output: %s' % (name, p.stdout))
+    b.open(html, 'follow=0')
+    a = b.attributes()
+    c.check(not b.console_errors and a.get('errors') == '0', '%s with meshes: errors %s %s' % (
+        name, b.console_errors, a.get('errorList')))
+    c.check(a.get('meshes') == str(len(visuals)), '%s: %s meshes drawn, URDF has %d mesh visuals' % (
+        name, a.get('meshes'), len(visuals)))
+    c.check(a.get('meshTriangles') == str(triangles), '%s: %s mesh triangles, the files have %d' % (
+        name, a.get('meshTriangles'), triangles))
+    c.check(json.loads(a.get('meshFallbacks', '[]')) == [], '%s: fallbacks with every file present: %s' % (
+        name, a.get('meshFallbacks')))
+    shot = b.screenshot(None, '#scene', 0.5)
+    c.check(vvb.png_difference(shot_fallback, shot) > 0.002, '%s: meshes look like the fallbacks' % name)
+    # One file gone: only the links using it fall back, named in the legend.
+    gone = sorted(files)[0]
+    os.remove(gone)
+    users = [l for l, f in visuals if mesh_target(mesh_dir, f) == gone]
+    run([os.path.join(bin_dir, 'vertebra-view'), res, '--mesh-path', mesh_dir, '--out', html, '--quiet'])
+    b.open(html, 'follow=0')
+    a = b.attributes()
+    fb = json.loads(a.get('meshFallbacks', '[]'))
+    c.check(len(fb) == len(users) and all(any(u in f for f in fb) for u in users) and
+            a.get('meshes') == str(len(visuals) - len(users)),
+            '%s: %s removed, fallbacks %s (users %s)' % (name, gone, fb, users))
+    # Past the size cap every mesh falls back, and says why.
+    run([os.path.join(bin_dir, 'vertebra-view'), res, '--mesh-path', mesh_dir, '--out', html, '--quiet',
+         '--mesh-max-mb', '0.0001'])
+    b.open(html, 'follow=0')
+    a = b.attributes()
+    fb = json.loads(a.get('meshFallbacks', '[]'))
+    c.check(a.get('meshes') == '0' and len(fb) == len(visuals) and
+            sum('mesh cap' in f for f in fb) == len(visuals) - len(users),
+            '%s: past the cap: %s meshes, fallbacks %s' % (name, a.get('meshes'), fb[:3]))
+    print('%-22s meshes: %d files, %d triangles, generation %.2f s' % (name, len(files), triangles, gen_s))
+
+
 def test_terrains(bin_dir, src):
     import importlib.util
     spec = importlib.util.spec_from_file_location(
@@ -237,9 +407,11 @@ def test_terrains(bin_dir, src):
                                    '--distance', '0.5']))
     cases.append(('rigid_trot', ['--rigid', '--gait', 'trot', '--duration', '1.0', '--distance', '0.4']))
     cases.append(('articulated_trot', ['--gait', 'trot', '--duration', '1.0', '--distance', '0.4']))
-    # A robot whose URDF has meshes (not shipped): collision shapes and bone lines instead.
-    cases.append(('anymal_c_meshes', ['--robot', 'anymal_c', '--gait', 'trot', '--duration', '1.0',
-                                      '--distance', '0.3']))
+    # Robots whose URDFs name mesh files (not shipped): first drawn from their fallbacks
+    # (collision shape or bone line), then from mesh files written here (see check_meshes).
+    for robot in MESH_ROBOTS:
+        cases.append((robot + '_meshes', ['--robot', robot, '--gait', 'trot', '--duration', '1.0',
+                                          '--distance', '0.3']))
     # Solve (and write view.html) two at a time, then check every page in one browser.
     def solve(case):
         name, flags = case
@@ -264,6 +436,8 @@ def test_terrains(bin_dir, src):
             c.check(colours > 50, '%s: 3-D view looks blank (%d colours)' % (name, colours))
             print('%-22s page %4.1f s  links %s frames %s plots %s series %s' % (
                 name, time.time() - t0, a['links'], a['frames'], a['plots'], a['series']))
+            if name.endswith('_meshes'):
+                check_meshes(b, c, vvb, bin_dir, src, out, plan['robot']['id'], a, s)
     if not c.failures:
         shutil.rmtree(work, ignore_errors=True)
     else:

@@ -5,8 +5,10 @@ Talks the DevTools protocol over --remote-debugging-pipe (file descriptors 3 and
 NUL-terminated JSON messages), so no server, port or extra package is needed.
 
   vertebra-view-browser.py png VIEW.html OUT_DIR     plots and 3-D stills as PNG files
-  vertebra-view-browser.py probe VIEW.html [--play]  load, report the page's data attributes,
-                                                     console errors (and frame rate) as JSON
+  vertebra-view-browser.py probe VIEW.html [--play [--rounds N]]
+        load, report the page's data attributes and console errors as JSON; with --play, the
+        playback frame rate and browser CPU time per frame, against a bare requestAnimationFrame
+        page (the ceiling) in the same browser, alternating N times (default 3), medians
 
 Also imported by the browser tests (test/view/), which use Browser and read_png.
 Exit codes: 0 done; 1 chromium missing or the page failed (console errors, not ready).
@@ -328,26 +330,101 @@ def command_png(html, out_dir):
     return 0
 
 
-def command_probe(html, play):
+BARE_RAF_PAGE = """<!DOCTYPE html><html><body data-ready="1" data-plots-ready="1"><script>
+function spin() { window.requestAnimationFrame(spin); }
+window.requestAnimationFrame(spin);
+</script></body></html>"""
+
+
+def process_tree_cpu_ms(root):
+    """CPU time [ms] used so far by process `root` and all its descendants (Linux /proc)."""
+    parent, cpu = {}, {}
+    tick = os.sysconf('SC_CLK_TCK')
+    for name in os.listdir('/proc'):
+        if not name.isdigit():
+            continue
+        try:
+            with open('/proc/%s/stat' % name) as f:
+                fields = f.read().rsplit(')', 1)[1].split()
+        except OSError:
+            continue
+        parent[int(name)] = int(fields[1])
+        cpu[int(name)] = (int(fields[11]) + int(fields[12])) * 1000.0 / tick
+    total, todo = cpu.get(root, 0.0), [root]
+    while todo:
+        p = todo.pop()
+        for child, par in parent.items():
+            if par == p:
+                total += cpu.get(child, 0.0)
+                todo.append(child)
+    return total
+
+
+def measure_frames(b, seconds):
+    """(frames per second from requestAnimationFrame, browser CPU time per frame [ms]) over `seconds`."""
+    c0 = process_tree_cpu_ms(b.pid)
+    fps, frames = b.evaluate(
+        'new Promise(function (done) { var n = 0, t0 = null; function f(now) { if (t0 === null) t0 = now; n++;'
+        ' if (now - t0 < %d) window.requestAnimationFrame(f); else done([1000 * (n - 1) / (now - t0), n - 1]); }'
+        ' window.requestAnimationFrame(f); })' % int(seconds * 1000), timeout=seconds + 60)
+    c1 = process_tree_cpu_ms(b.pid)
+    return round(fps, 1), round((c1 - c0) / max(frames, 1), 2)
+
+
+def median(values):
+    v = sorted(values)
+    n = len(v)
+    return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
+
+
+def command_probe(html, play, rounds=3, seconds=3.0):
+    """Loads the page; with play, measures playback against a bare requestAnimationFrame page
+    (the ceiling: what the same browser, display and machine give a page that draws nothing),
+    alternating the two `rounds` times, `seconds` each, and reports medians and their ratio."""
     with Browser() as b:
         wall = b.open(html)
         result = {'wall_load_s': round(wall, 3)}
-        if play:
-            # Quarter speed, so playback lasts longer than the 4 s of measurement.
-            b.evaluate('window.vertebraView.state.speed = 0.25; window.vertebraView.setTime(0); '
-                       'window.vertebraView.play()')
-            time.sleep(4.0)
         result['attributes'] = b.attributes()
-        result['console_errors'] = b.console_errors
+        errors = list(b.console_errors)
+        if play:
+            bare = os.path.join(b.profile, 'bare-raf.html')
+            with open(bare, 'w') as f:
+                f.write(BARE_RAF_PAGE)
+            page, ceiling = [], []
+            for _ in range(rounds):
+                b.open(bare, plots=False)
+                ceiling.append(measure_frames(b, seconds))
+                b.open(html)
+                errors += b.console_errors
+                # Quarter speed from t = 0, so playback outlasts the measurement.
+                b.evaluate('window.vertebraView.state.speed = 0.25; window.vertebraView.setTime(0); '
+                           'window.vertebraView.play(); 0')
+                time.sleep(0.5)
+                page.append(measure_frames(b, seconds))
+                errors += b.console_errors
+            result['attributes'] = b.attributes()
+            fps = median([p[0] for p in page])
+            top = median([c[0] for c in ceiling])
+            result['playback'] = {
+                'fps_median': fps, 'fps_runs': [p[0] for p in page],
+                'cpu_ms_per_frame_median': median([p[1] for p in page]),
+                'ceiling_fps_median': top, 'ceiling_fps_runs': [c[0] for c in ceiling],
+                'ceiling_cpu_ms_per_frame_median': median([c[1] for c in ceiling]),
+                'fps_over_ceiling': round(fps / top, 3) if top else None,
+                'seconds_per_run': seconds, 'draw_calls': result['attributes'].get('drawCalls'),
+                'render_scale_at_end': result['attributes'].get('renderScale')}
+        result['console_errors'] = errors
         print(json.dumps(result, indent=1))
-        return 1 if b.console_errors or result['attributes'].get('errors') not in (None, '0') else 0
+        return 1 if errors or result['attributes'].get('errors') not in (None, '0') else 0
 
 
 def main(argv):
     if len(argv) >= 3 and argv[0] == 'png':
         return command_png(argv[1], argv[2])
     if len(argv) >= 2 and argv[0] == 'probe':
-        return command_probe(argv[1], '--play' in argv[2:])
+        opts = argv[2:]
+        rounds = int(opts[opts.index('--rounds') + 1]) if '--rounds' in opts else 3
+        return command_probe(argv[1], '--play' in opts, rounds=rounds)
     sys.stderr.write(__doc__)
     return 2
 

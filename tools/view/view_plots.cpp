@@ -198,7 +198,7 @@ PlotsOut BuildPlots(const PlotInputs& in) {
   }
   {
     Plot p{"dense", "dense", "Dense check: worst violation per family between constraint points (dashed: tolerance)",
-           "violation [natural units, see legend]"};
+           "violation [unit of each family]"};
     if (!dense) {
       p.note = "dense check not available (no dense.csv in the results folder)";
     } else {

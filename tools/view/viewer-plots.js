@@ -54,9 +54,12 @@
 
   function makeChart(plot, cv, cursor, chartBox) {
     var isGait = plot.id === 'gait';
+    var many = plot.series.length > VV.SERIES_COLORS.length;
     var datasets = plot.series.map(function (s, i) {
+      // Feet in their colours; more series than colours: evenly spaced hues, alternately dark.
       var color = isGait || plot.group === 'forces' ? VV.FOOT_COLORS[i]
-        : VV.SERIES_COLORS[i % VV.SERIES_COLORS.length];
+        : many ? 'hsl(' + Math.round(360 * i / plot.series.length) + ', 70%, ' + (i % 2 ? 35 : 50) + '%)'
+          : VV.SERIES_COLORS[i % VV.SERIES_COLORS.length];
       var pts = s.x.map(function (x, k) {
         return { x: x, y: s.y[k] };
       });
@@ -94,9 +97,10 @@
           y: yScale
         },
         plugins: {
-          legend: { display: !isGait, labels: { boxWidth: 12, filter: function (item, cd) {
-            return !cd.datasets[item.datasetIndex].isLimit;
-          } } },
+          legend: { display: !isGait, position: many ? 'right' : 'top', labels: { boxWidth: 12,
+            filter: function (item, cd) {
+              return !cd.datasets[item.datasetIndex].isLimit;
+            } } },
           tooltip: { enabled: true }
         },
         onClick: function (evt, elements, c) {
@@ -114,9 +118,14 @@
     charts.push(chart);
   }
 
+  // Each group is its own grid: two plots a row, the legs three (one leg a row:
+  // angles, rates, torques), the dense check across the page.
+  var groupEl = null;
   data.plots.forEach(function (plot) {
     if (plot.group !== lastGroup) {
       plotsEl.appendChild(el('h2', { 'class': 'group-title' }, groupTitles[plot.group] || plot.group));
+      groupEl = el('div', { 'class': 'plot-group group-' + plot.group });
+      plotsEl.appendChild(groupEl);
       lastGroup = plot.group;
     }
     var box = el('div', { 'class': 'plot', id: 'plot-' + plot.id });
@@ -124,7 +133,7 @@
     if (plot.note && plot.series.length > 0) {
       box.appendChild(el('div', { 'class': 'note' }, plot.note));
     }
-    plotsEl.appendChild(box);
+    groupEl.appendChild(box);
     seriesNames[plot.id] = plot.series.map(function (s) {
       return s.name;
     });
