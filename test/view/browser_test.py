@@ -158,6 +158,13 @@ def test_default(bin_dir, src):
             got2 = sum((names.get(kind + f, []) for f in ('LF', 'RF', 'LH', 'RH')), [])
             c.check(got2 == legs, '%s series %s' % (kind, got2))
 
+        # Render cost (software WebGL pays per draw call and per triangle): the robot is one
+        # skinned mesh, the arrows another, flat ground a few merged rectangles.
+        c.check(0 < int(a.get('drawCalls', '0')) <= 8, 'draw calls per frame: %s (robot, terrain, arrows, '
+                'footholds, CoM path and marker: at most 8)' % a.get('drawCalls'))
+        c.check(0 < int(a.get('terrainTriangles', '0')) <= 200, 'flat terrain drawn with %s triangles' %
+                a.get('terrainTriangles'))
+
         # Screenshots of the 3-D view at t = 0 and t = 1.5 s (camera fixed: follow off).
         b.set_time(0.0)
         s0 = b.screenshot(os.path.join(work, 't0.png'), '#scene', 0.5)

@@ -13,7 +13,8 @@
  * data-series, data-series-names, data-limit-lines, data-load-ms, data-plots-ready,
  * data-plots-ready-ms, data-fps, data-frame-work-ms, data-render-scale,
  * data-time, data-cursor-x, data-dense, data-meshes, data-mesh-triangles,
- * data-mesh-fallbacks, data-errors, data-error-list.
+ * data-mesh-fallbacks, data-draw-calls, data-terrain-triangles,
+ * data-robot-triangles, data-errors, data-error-list.
  */
 (function () {
   'use strict';

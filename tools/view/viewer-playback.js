@@ -213,6 +213,8 @@
   body.dataset.dense = VV.data.dense ? 'available' : 'absent';
   body.dataset.duration = String(T);
   body.dataset.drawCalls = String(scene3d.drawCalls());
+  body.dataset.terrainTriangles = String(VV.terrainTriangles);
+  body.dataset.robotTriangles = String(VV.robotTriangles || 0);
   phases.ready = performance.now();
   Object.keys(phases).forEach(function (k) {
     phases[k] = Math.round(phases[k]);

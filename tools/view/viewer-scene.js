@@ -483,11 +483,25 @@
     lastBase.copy(basePos);
   }
 
+  // The canvas size is read only when it changed (ResizeObserver), not every
+  // frame: a read after a DOM change would force a layout in the frame.
+  var sizeKnown = false;
+  if (window.ResizeObserver) {
+    new window.ResizeObserver(function () {
+      sizeKnown = false;
+      state.dirty = true;
+    }).observe(canvas);
+  }
+  var lastRatio = null;
   function resize() {
+    if (sizeKnown && lastRatio === renderer.getPixelRatio()) {
+      return;
+    }
     var w = canvas.clientWidth;
     var h = canvas.clientHeight;
-    if (canvas.width !== Math.floor(w * renderer.getPixelRatio()) ||
-        canvas.height !== Math.floor(h * renderer.getPixelRatio())) {
+    lastRatio = renderer.getPixelRatio();
+    sizeKnown = !!window.ResizeObserver;
+    if (canvas.width !== Math.floor(w * lastRatio) || canvas.height !== Math.floor(h * lastRatio)) {
       renderer.setSize(w, h, false);
       camera.aspect = w / Math.max(h, 1);
       camera.updateProjectionMatrix();
