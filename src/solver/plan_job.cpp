@@ -1,5 +1,6 @@
 #include "vertebra/solver/plan_job.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -42,29 +43,40 @@ std::string ProgressLine(const OuterIteration& it) {
 
 }  // namespace
 
+// Every option of the table (problem_options.h) at its problem-file path, then
+// the structured keys; absent optionals and an empty gaits_file are left out.
 nlohmann::json ProblemConfigToJson(const ProblemConfig& c) {
-  nlohmann::json j;
-  j["robot"] = c.robot;
-  j["rigid"] = c.rigid;
-  j["gait"] = c.gait;
-  j["duration"] = c.duration;
-  j["gait_cycle"] = {{"rule", c.cycle_rule}, {"box_fraction", c.cycle_box_fraction}};
-  j["distance"] = c.distance;
-  j["initial"] = {{"position", {c.initial_position.x(), c.initial_position.y(), c.initial_position.z()}},
-                  {"yaw", c.initial_yaw},
-                  {"velocity", {c.initial_velocity.x(), c.initial_velocity.y(), c.initial_velocity.z()}}};
-  if (c.goal_xy) j["goal"]["x"] = c.goal_xy->x(), j["goal"]["y"] = c.goal_xy->y();
-  if (c.goal_yaw) j["goal"]["yaw"] = *c.goal_yaw;
-  j["final_at_rest"] = c.final_at_rest;
+  nlohmann::json j = nlohmann::json::object();
+  auto at = [&j](const std::string& path) -> nlohmann::json& {
+    std::string pointer = "/" + path;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    return j[nlohmann::json::json_pointer(pointer)];
+  };
+  struct Echo {
+    decltype(at)& set;
+    void operator()(const OptionInfo& o, bool v) const { set(o.path) = v; }
+    void operator()(const OptionInfo& o, int v) const { set(o.path) = v; }
+    void operator()(const OptionInfo& o, double v) const { set(o.path) = v; }
+    void operator()(const OptionInfo& o, const std::optional<double>& v) const {
+      if (v) set(o.path) = *v;
+    }
+    void operator()(const OptionInfo& o, const Vec3& v) const { set(o.path) = {v.x(), v.y(), v.z()}; }
+    void operator()(const OptionInfo& o, const std::string& v) const {
+      if (o.bounds.kind != OptionBounds::Kind::kPath || !v.empty()) set(o.path) = v;
+    }
+  };
+  VisitOptions(c, Echo{at});
+  // Structured keys (StructuredProblemKeys).
+  if (c.goal_xy) at("goal.x") = c.goal_xy->x(), at("goal.y") = c.goal_xy->y();
   nlohmann::json terrain = {{"name", c.terrain}};
   for (const auto& [k, v] : c.terrain_params.values) terrain[k] = v;
   if (!c.terrain_params.file.empty()) terrain["file"] = c.terrain_params.file;
   if (const auto& g = c.terrain_params.grid) {
     nlohmann::json rows = nlohmann::json::array();
-    for (int j = 0; j < g->rows; ++j) {
+    for (int r = 0; r < g->rows; ++r) {
       nlohmann::json row = nlohmann::json::array();
       for (int i = 0; i < g->cols; ++i) {
-        const std::size_t k = static_cast<std::size_t>(j) * g->cols + i;
+        const std::size_t k = static_cast<std::size_t>(r) * g->cols + i;
         row.push_back(k < g->heights.size() ? g->heights[k] : 0.0);
       }
       rows.push_back(row);
@@ -72,42 +84,17 @@ nlohmann::json ProblemConfigToJson(const ProblemConfig& c) {
     terrain["grid"] = {{"origin", {g->origin_x, g->origin_y}}, {"resolution", g->resolution}, {"heights", rows}};
   }
   j["terrain"] = terrain;
-  if (c.friction_coefficient) j["friction_coefficient"] = *c.friction_coefficient;
-  j["discretization"] = {{"base_node_dt", c.base_node_dt}, {"dynamics_dt", c.dynamics_dt},
-                         {"dynamics_both_sides", c.dynamics_both_sides},
-                         {"collocation_midpoints", c.collocation_midpoints},
-                         {"continuous_forces", c.continuous_forces}, {"rom_dt", c.rom_dt},
-                         {"contact_dt", c.contact_dt}, {"swing_pieces", c.swing_pieces},
-                         {"stance_force_pieces", c.stance_force_pieces}};
-  j["bounds"] = {{"base_height_min", c.base_height_min}, {"base_height_max", c.base_height_max},
-                 {"roll_max", c.roll_max}, {"pitch_max", c.pitch_max},
-                 {"foot_separation_min", c.foot_separation_min}, {"swing_clearance", c.swing_clearance},
-                 {"max_stance_slope", c.max_stance_slope}};
-  j["costs"] = {{"force_smoothness", c.force_smoothness}, {"base_smoothness", c.base_smoothness},
-                {"acceleration_jump", c.acceleration_jump}, {"swing_smoothness", c.swing_smoothness}};
-  j["solver"] = {{"tolerance", c.tolerance}, {"max_outer_iterations", c.max_outer_iterations},
-                 {"max_inner_iterations", c.max_inner_iterations}, {"max_time", c.max_time},
-                 {"threads", c.threads}, {"sparse_library", c.sparse_library},
-                 {"max_refinements", c.max_refinements}};
-  j["output"] = {{"rate", c.output_rate}};
-  j["dense_check"] = {{"rate", c.dense_rate},
-                      {"tolerance",
-                       {{"dynamics_linear", c.dense_tol_dynamics_linear},
-                        {"dynamics_angular", c.dense_tol_dynamics_angular},
-                        {"force", c.dense_tol_force},
-                        {"position", c.dense_tol_position},
-                        {"angle", c.dense_tol_angle},
-                        {"torso_velocity", c.dense_tol_torso_velocity},
-                        {"torso_acceleration", c.dense_tol_torso_acceleration}}}};
-  if (!c.reference.empty()) {
+  // The reference block (weights included) only with points, as plan.json always had it.
+  if (c.reference.empty()) {
+    j.erase("reference");
+  } else {
     nlohmann::json pts = nlohmann::json::array();
     for (const auto& p : c.reference) {
       nlohmann::json q = {{"t", p.t}, {"position", {p.position.x(), p.position.y(), p.position.z()}}};
       if (p.euler) q["euler"] = {p.euler->x(), p.euler->y(), p.euler->z()};
       pts.push_back(q);
     }
-    j["reference"] = {{"position_weight", c.reference_position_weight},
-                      {"orientation_weight", c.reference_orientation_weight}, {"points", pts}};
+    j["reference"]["points"] = pts;
   }
   return j;
 }

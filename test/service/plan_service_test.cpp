@@ -169,48 +169,42 @@ struct Malformed {
 };
 
 std::vector<Malformed> MalformedKinds() {
-  using vertebra_msgs::msg::ReferencePoint;
-  using vertebra_msgs::msg::TerrainParam;
+  // The problem travels as problem_yaml (the problem-file schema); a bad
+  // option is named "problem_yaml.<file key>".
+  auto yaml = [](const std::string& field, const std::string& text) {
+    return Malformed{field, [text](PlanService::Request& r) { r.problem_yaml(text); }};
+  };
+  std::string many_points = "{reference: {points: [";
+  for (size_t i = 0; i <= limits::kMaxReferencePoints; ++i)
+    many_points += (i ? ", " : "") + std::string("{t: 0, position: [0, 0, 0]}");
+  many_points += "]}}";
   std::vector<Malformed> kinds = {
-      {"duration", [](auto& r) { r.duration(std::nan("")); }},
-      {"initial_yaw", [](auto& r) { r.initial_yaw(INFINITY); }},
-      {"initial_position.y", [](auto& r) { r.initial_position().y(-INFINITY); }},
+      yaml("problem_yaml.duration", "{gait: stand, duration: .nan}"),
+      yaml("problem_yaml.initial.yaw", "{gait: stand, initial: {yaw: .inf}}"),
+      yaml("problem_yaml.initial.position[1]", "{gait: stand, initial: {position: [0, -.inf, 0]}}"),
       {"robot", [](auto& r) { r.robot("no_such_robot"); }},
       {"robot", [](auto& r) { r.robot("../../etc/passwd"); }},
-      {"gait", [](auto& r) { r.gait("moonwalk"); }},
-      {"terrain.name", [](auto& r) { r.terrain().name("lava"); }},
-      {"terrain.params[0]", [](auto& r) {
-         TerrainParam p;
-         p.key("bogus");
-         p.value(1.0);
-         r.terrain().params().push_back(p);
-       }},
-      {"terrain.params", [](auto& r) {
-         TerrainParam p;
-         p.key("height");
-         for (int i = 0; i < 100; ++i) r.terrain().params().push_back(p);
-       }},
-      {"terrain.height_map", [](auto& r) { r.terrain().name("height_map"); }},
-      {"terrain.height_map.heights", [](auto& r) {
-         r.terrain().name("height_map");
-         r.terrain().has_height_map(true);
-         r.terrain().height_map().rows(3);
-         r.terrain().height_map().cols(3);
-         r.terrain().height_map().resolution(0.1);
-         r.terrain().height_map().heights(std::vector<double>(5, 0.0));
-       }},
-      {"options.tolerance", [](auto& r) { r.options().tolerance(-1.0); }},
-      {"options.max_outer_iterations", [](auto& r) { r.options().max_outer_iterations(0); }},
-      {"options.sparse_library", [](auto& r) { r.options().sparse_library("magic"); }},
-      {"options.base_node_dt", [](auto& r) { r.options().base_node_dt(1e-9); }},
-      {"options.output_rate", [](auto& r) { r.options().output_rate(1e9); }},
-      {"reference", [](auto& r) { r.reference(std::vector<ReferencePoint>(kMaxReferencePoints + 1)); }},
-      {"reference[1].t", [](auto& r) {
-         ReferencePoint a, b;
-         a.t(0.5);
-         b.t(std::nan(""));
-         r.reference({a, b});
-       }},
+      {"robot", [](auto& r) { r.robot(""), r.problem_yaml("{robot: no_such_robot}"); }},
+      yaml("problem_yaml.gait", "{gait: moonwalk}"),
+      yaml("problem_yaml.terrain", "{gait: stand, terrain: lava}"),
+      yaml("problem_yaml.terrain.bogus", "{gait: stand, terrain: {name: flat, bogus: 1}}"),
+      yaml("problem_yaml.terrain.file", "{gait: stand, terrain: height_map}"),
+      yaml("problem_yaml.terrain.file", "{gait: stand, terrain: {name: height_map, file: /etc/passwd}}"),
+      yaml("problem_yaml.terrain.grid.heights[1]",
+           "{gait: stand, terrain: {name: height_map, grid: {origin: [0, 0], resolution: 0.1, "
+           "heights: [[0, 0, 0], [0, 0]]}}}"),
+      yaml("problem_yaml.solver.tolerance", "{solver: {tolerance: -1}}"),
+      yaml("problem_yaml.solver.max_outer_iterations", "{solver: {max_outer_iterations: 0}}"),
+      yaml("problem_yaml.solver.sparse_library", "{solver: {sparse_library: magic}}"),
+      yaml("problem_yaml.discretization.base_node_dt", "{discretization: {base_node_dt: 1e-9}}"),
+      yaml("problem_yaml.output.rate", "{output: {rate: 1e9}}"),
+      yaml("problem_yaml.speed", "{speed: 3}"),
+      yaml("problem_yaml.gaits_file", "{gaits_file: /etc/passwd}"),
+      yaml("problem_yaml", "{gait: [stand"),
+      yaml("problem_yaml", "[1, 2]"),
+      yaml("problem_yaml.reference.points", many_points),
+      yaml("problem_yaml.reference.points[1].t",
+           "{reference: {points: [{t: 0.5, position: [0, 0, 0]}, {t: .nan, position: [0, 0, 0]}]}}"),
       {"request_id", [](auto& r) { r.request_id(std::string(kMaxIdLength + 1, 'x')); }},
       {"deadline_s", [](auto& r) { r.deadline_s(-3); }},
   };
@@ -258,6 +252,8 @@ TEST_F(PlanServiceTest, EightClientsMixedRequestsEachAnsweredOnce) {
   for (auto& c : clients) ASSERT_TRUE(c->WaitForServers(1, milliseconds(20000)));
   auto stand = MakePlanRequest(Stand());
   ASSERT_TRUE(stand.ok());
+  auto trot = MakePlanRequest(SmallTrot());
+  ASSERT_TRUE(trot.ok());
   const auto kinds = MalformedKinds();
   const IkService::Request ik_request = NominalIkRequest();
   constexpr int kIkPerClient = 10;
@@ -278,7 +274,7 @@ TEST_F(PlanServiceTest, EightClientsMixedRequestsEachAnsweredOnce) {
         PlanService::Request request = *stand;
         const bool bad = k % 3 == 1;
         if (bad) kinds[(i + k) % kinds.size()].mutate(request);
-        if (k % 3 == 2) request.gait("trot"), request.distance(0.3);
+        if (k % 3 == 2) request = *trot;
         PlanCallOptions call;
         call.request_id = "c" + std::to_string(i) + "-" + std::to_string(k);
         if (bad && kinds[(i + k) % kinds.size()].field == "request_id") call.request_id.clear();

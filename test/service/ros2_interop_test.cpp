@@ -65,24 +65,7 @@ vertebra_msgs::action::Plan_Goal GoalFrom(const vertebra_msgs::srv::Plan_Request
   vertebra_msgs::action::Plan_Goal g;
   g.target(r.target());
   g.robot(r.robot());
-  g.rigid(r.rigid());
-  g.initial_position(r.initial_position());
-  g.initial_yaw(r.initial_yaw());
-  g.initial_velocity(r.initial_velocity());
-  g.distance(r.distance());
-  g.has_goal_xy(r.has_goal_xy());
-  g.goal_x(r.goal_x());
-  g.goal_y(r.goal_y());
-  g.has_goal_yaw(r.has_goal_yaw());
-  g.goal_yaw(r.goal_yaw());
-  g.final_at_rest(r.final_at_rest());
-  g.gait(r.gait());
-  g.duration(r.duration());
-  g.terrain(r.terrain());
-  g.options(r.options());
-  g.reference(r.reference());
-  g.reference_position_weight(r.reference_position_weight());
-  g.reference_orientation_weight(r.reference_orientation_weight());
+  g.problem_yaml(r.problem_yaml());
   g.deadline_s(r.deadline_s());
   return g;
 }

@@ -16,6 +16,7 @@
 #include "vertebra_msgs/action/PlanPubSubTypes.h"
 #include "action_msgs/srv/CancelGoalPubSubTypes.h"
 #include "action_msgs/msg/GoalStatusArrayPubSubTypes.h"
+#include "vertebra/common/limits.h"
 #include "vertebra/problem/problem_config.h"
 #include "vertebra/service/client.h"
 #include "vertebra/service/server.h"
@@ -92,25 +93,24 @@ enum PlanState : uint32_t { kPlanQueued = 1, kPlanRunning = 2, kPlanDone = 3 };
 
 // Limits a server enforces (a request beyond them gets kPlanBadRequest naming the field).
 inline constexpr size_t kMaxIdLength = 256;             // request_id, robot, gait, terrain name, keys
-inline constexpr size_t kMaxTerrainParams = 32;
-inline constexpr size_t kMaxHeightMapSamples = 1 << 20; // rows * cols
-inline constexpr size_t kMaxReferencePoints = 10000;
 inline constexpr double kMaxDeadlineS = 3600.0;
-inline constexpr size_t kMaxProblemYamlBytes = 1 << 20;  // Plan request's problem_yaml
+inline constexpr size_t kMaxProblemYamlBytes = limits::kMaxProblemFileBytes;  // Plan request's problem_yaml (as a problem file)
 
-// A request for `config` (every field explicit). Fails naming the field for
-// what the wire cannot carry: a height map given by file that cannot be read
-// (the file is read here and sent inline), or a gaits_file (servers use their
-// built-in gait durations).
+// A request for `config`: robot = config.robot, problem_yaml =
+// ProblemConfigToYaml(config) (every option explicit). Fails naming the field
+// for what the wire cannot carry: a height map given by file that cannot be
+// read (the file is read here and sent inline as terrain.grid), a gaits_file
+// (servers use their built-in gait durations), a problem over
+// kMaxProblemYamlBytes.
 Result<PlanService::Request> MakePlanRequest(const ProblemConfig& config, double deadline_s = 0.0,
                                              const std::string& request_id = "");
 
-// The server side: a ProblemConfig from a request, every field checked
-// (with problem_yaml set: parsed by ParseProblemYaml, the loader of
-// `vertebra-solve --config`, fields named "problem_yaml.<file key>")
-// (finiteness, sizes, ranges, names, then ProblemConfig::Validate()).
-// On failure, `*field` (if not null) gets the offending field's name as in
-// the IDL ("options.tolerance", "reference[3].t", "terrain.params[0].key").
+// The server side: a ProblemConfig from a request. problem_yaml (empty: "{}")
+// is parsed by ParseProblemYaml, the loader of `vertebra-solve --config`, on
+// top of the defaults (robot = the request's robot when given); then the gait
+// and terrain are checked. On failure, `*field` (if not null) gets the
+// offending field: "problem_yaml.<file key>" ("problem_yaml.solver.tolerance",
+// "problem_yaml.reference.points[3].t"), "robot", "request_id", "deadline_s".
 Result<ProblemConfig> PlanRequestToConfig(const PlanService::Request& request, std::string* field = nullptr);
 
 }  // namespace vertebra::service
