@@ -14,12 +14,8 @@ if(NOT VERTEBRA_HAVE_SERVICE)
 endif()
 foreach(layer ${VERTEBRA_TEST_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
-  # AddressSanitizer replaces malloc itself: the test that interposes malloc
-  # to count allocations cannot run in the sanitizer build
-  # (tools/fuzz-and-sanitize.sh); the operator-new counters can.
-  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
-    list(FILTER layer_sources EXCLUDE REGEX "/ik/no_alloc_test\\.cpp$")
-  endif()
+  # The allocation counter (test/support/allocation_counter.h) interposes
+  # malloc, or under AddressSanitizer (tools/fuzz-and-sanitize.sh) operator new.
   if(layer_sources)
     set(target vertebra_${layer}_tests)
     add_executable(${target} ${layer_sources})

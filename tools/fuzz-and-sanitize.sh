@@ -12,9 +12,9 @@
 #   bash tools/fuzz-and-sanitize.sh [BUILD_DIR (default build-asan)]
 # Environment: FUZZ_SECONDS, SANITIZE_TESTS=0 to skip step 2, FUZZ=0 to skip 3.
 # Prints executions, executions per second and the time of each step;
-# crashing inputs are kept in BUILD_DIR/fuzz/<harness>/artifacts. Not run under
-# the sanitizers: test/ik/no_alloc_test.cpp (it interposes malloc, which ASan
-# owns), cli.sweep_servers and cli.install_downstream (see below).
+# crashing inputs are kept in BUILD_DIR/fuzz/<harness>/artifacts (the
+# allocation tests count operator new there: ASan owns malloc). Not run under
+# the sanitizers: cli.sweep_servers and cli.install_downstream (see below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SRC=$(pwd)

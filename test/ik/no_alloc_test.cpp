@@ -1,7 +1,6 @@
-// The per-sample IK calls do not allocate after construction. This binary
-// interposes malloc/calloc/realloc (glibc: forwarding to __libc_*), so every
-// heap allocation in the process - operator new, Eigen, std containers - is
-// counted while a test window is open.
+// The per-sample IK calls do not allocate after construction. Every heap
+// allocation of the test thread is counted while a window is open
+// (test/support/allocation_counter.h).
 #include <atomic>
 #include <cstddef>
 #include <cstdlib>
@@ -15,47 +14,12 @@
 #include "vertebra/ik/robot_ik.h"
 #include "vertebra/ik/plan_to_joints.h"
 #include "support/plan_fixture.h"
-
-extern "C" {
-void* __libc_malloc(size_t size);
-void* __libc_calloc(size_t n, size_t size);
-void* __libc_realloc(void* p, size_t size);
-}
-
-namespace {
-// Only the thread that opened the window counts: idle worker threads of
-// libraries (Ceres' pool, the allocator itself) are not per-sample work.
-thread_local bool t_counting = false;
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" {
-void* malloc(size_t size) {
-  if (t_counting) g_allocations.fetch_add(1);
-  return __libc_malloc(size);
-}
-void* calloc(size_t n, size_t size) {
-  if (t_counting) g_allocations.fetch_add(1);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, size_t size) {
-  if (t_counting) g_allocations.fetch_add(1);
-  return __libc_realloc(p, size);
-}
-}
+#include "support/allocation_counter.h"
 
 namespace vertebra {
 namespace {
 
-class AllocationCounter {
- public:
-  AllocationCounter() {
-    g_allocations = 0;
-    t_counting = true;
-  }
-  ~AllocationCounter() { t_counting = false; }
-  long count() const { return g_allocations.load(); }
-};
+using test::AllocationCounter;
 
 // The counter sees allocations (so the zero below means something).
 TEST(NoAllocationTest, CounterSeesAllocations) {

@@ -294,5 +294,8 @@ TEST(KdlCrossCheck, KdlReversedChainKeepsJointSign) {
 }  // namespace vertebra
 
 #else
-TEST(KdlCrossCheck, DISABLED_KdlNotAvailable) {}
+// Built without orocos-kdl / kdl_parser: say so in the test report instead of passing silently.
+TEST(KdlCrossCheck, KdlNotAvailable) {
+  GTEST_SKIP() << "built without KDL (orocos-kdl and kdl_parser not found): the URDF cross-check did not run";
+}
 #endif  // VERTEBRA_HAVE_KDL

@@ -9,6 +9,7 @@
 #include <ceres/sized_cost_function.h>
 
 #include "vertebra/problem/augmented_lagrangian.h"
+#include "vertebra/problem/costs.h"
 #include "vertebra/problem/planning_problem.h"
 
 namespace vertebra {
@@ -78,6 +79,8 @@ TEST_P(ConstraintJacobians, MatchCentralDifferences) {
   config.rigid = c.rigid;
   config.duration = 1.6;
   config.distance = 0.8;
+  // A reference path, so that the reference-tracking cost is present too.
+  config.reference = {{0.5, Vec3(0.2, 0.0, 0.5), std::nullopt}, {1.2, Vec3(0.6, 0.02, 0.5), Vec3(0.0, 0.05, 0.1)}};
   auto problem = PlanningProblem::Build(*model, config);
   ASSERT_TRUE(problem.ok()) << problem.status().message();
   std::mt19937 rng(17);
@@ -107,9 +110,15 @@ TEST_P(ConstraintJacobians, MatchCentralDifferences) {
   std::vector<ceres::ResidualBlockId> ids;
   (*problem)->ceres_problem().GetResidualBlocks(&ids);
   int costs = 0;
+  std::map<std::string, int> cost_kinds;  // every class of costs.h must be checked
   for (ceres::ResidualBlockId id : ids) {
     const ceres::CostFunction* f = (*problem)->ceres_problem().GetCostFunctionForResidualBlock(id);
     if (dynamic_cast<const AugmentedLagrangianResidual*>(f)) continue;
+    if (dynamic_cast<const ForceRateCost*>(f)) ++cost_kinds["ForceRateCost"];
+    if (dynamic_cast<const BaseAccelerationCost*>(f)) ++cost_kinds["BaseAccelerationCost"];
+    if (dynamic_cast<const ReferenceTrackingCost*>(f)) ++cost_kinds["ReferenceTrackingCost"];
+    if (dynamic_cast<const AccelerationJumpCost*>(f)) ++cost_kinds["AccelerationJumpCost"];
+    if (dynamic_cast<const SwingFootAccelerationCost*>(f)) ++cost_kinds["SwingFootAccelerationCost"];
     std::vector<double*> blocks;
     (*problem)->ceres_problem().GetParameterBlocksForResidualBlock(id, &blocks);
     std::vector<std::vector<double>> x;
@@ -123,6 +132,9 @@ TEST_P(ConstraintJacobians, MatchCentralDifferences) {
     ++costs;
   }
   EXPECT_GT(costs, 0);
+  for (const char* kind : {"ForceRateCost", "BaseAccelerationCost", "ReferenceTrackingCost", "AccelerationJumpCost",
+                           "SwingFootAccelerationCost"})
+    EXPECT_GT(cost_kinds[kind], 0) << c.name << ": no " << kind << " was checked";
 }
 
 INSTANTIATE_TEST_SUITE_P(

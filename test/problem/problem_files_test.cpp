@@ -8,8 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include "vertebra/problem/gait.h"
 #include "vertebra/problem/planning_problem.h"
 #include "vertebra/problem/problem_config.h"
+#include "vertebra/terrain/terrain_factory.h"
 
 namespace vertebra {
 namespace {
@@ -27,10 +29,13 @@ std::vector<std::string> ProblemFiles() {
 
 TEST(ProblemFiles, EveryGaitAndTerrainHasAFile) {
   const std::filesystem::path dir = std::filesystem::path(VERTEBRA_CONFIG_DIR_FOR_TESTS) / "problems";
-  for (const char* g : {"stand", "walk", "trot", "pace", "bound", "gallop", "pronk"})
-    EXPECT_TRUE(std::filesystem::exists(dir / (std::string(g) + ".yaml"))) << g;
-  for (const char* t : {"flat", "block", "stairs", "gap", "slope", "chimney", "height_map"})
-    EXPECT_TRUE(std::filesystem::exists(dir / ("terrain_" + std::string(t) + ".yaml"))) << t;
+  // The names the planner accepts, not a copy of them: a new gait or terrain needs a file.
+  ASSERT_GE(AllGaits().size(), 7u);
+  for (GaitType g : AllGaits())
+    EXPECT_TRUE(std::filesystem::exists(dir / (std::string(GaitName(g)) + ".yaml"))) << GaitName(g);
+  ASSERT_GE(TerrainNames().size(), 7u);
+  for (const std::string& t : TerrainNames())
+    EXPECT_TRUE(std::filesystem::exists(dir / ("terrain_" + t + ".yaml"))) << t;
   EXPECT_TRUE(std::filesystem::exists(dir / "README.md"));
 }
 

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "splines/allocation_counter.h"
+#include "support/allocation_counter.h"
 #include "vertebra/splines/node_spline.h"
 #include "vertebra/splines/phase_spline.h"
 

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "splines/allocation_counter.h"
+#include "support/allocation_counter.h"
 #include "vertebra/terrain/terrain_factory.h"
 
 namespace vertebra {

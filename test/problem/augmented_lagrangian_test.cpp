@@ -1,0 +1,238 @@
+// The augmented-Lagrangian wrapper (augmented_lagrangian.h): residual values
+// and Jacobians of active and inactive rows against central differences, the
+// multiplier update with its clamping, and the PHR property
+// 1/2 |e|^2 = psi(c, lambda, rho) + const. First on a small constraint with
+// known rows (so both sides of every kink are reached on purpose), then on
+// every constraint of a real problem (Spot, URDF from config/robots).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "vertebra/problem/augmented_lagrangian.h"
+#include "vertebra/problem/planning_problem.h"
+
+namespace vertebra {
+namespace {
+
+// Rows: c0 = x0 x1 - 0.3 (equality), c1 = x0^2 + sin(x1) - 0.5 (inequality),
+// c2 = 2 x1 - x0 (inequality). One parameter block of size 2.
+class TestConstraint final : public Constraint {
+ public:
+  explicit TestConstraint(double* x) : Constraint(ConstraintFamily::kBaseHeight, 0.0, 1.0) {
+    params_.Add(x, 2);
+    Finalize({RowType::kEquality, RowType::kInequality, RowType::kInequality});
+  }
+  bool Evaluate(double const* const* p, double* r, double** J) const override {
+    const double a = p[0][0], b = p[0][1];
+    r[0] = a * b - 0.3;
+    r[1] = a * a + std::sin(b) - 0.5;
+    r[2] = 2 * b - a;
+    if (J && J[0]) {
+      const double j[6] = {b, a, 2 * a, std::cos(b), -1.0, 2.0};
+      std::copy(j, j + 6, J[0]);
+    }
+    return true;
+  }
+};
+
+std::array<double, kNumConstraintFamilies> Rho(double value) {
+  std::array<double, kNumConstraintFamilies> rho;
+  rho.fill(value);
+  return rho;
+}
+
+// Residuals and Jacobian (rows x 2) of `f` at x.
+void Eval(const ceres::CostFunction& f, const double* x, Eigen::Vector3d* r, Eigen::Matrix<double, 3, 2>* J) {
+  const double* p[] = {x};
+  Eigen::Matrix<double, 3, 2, Eigen::RowMajor> Jr;
+  double* jp[] = {Jr.data()};
+  ASSERT_TRUE(f.Evaluate(p, r->data(), J ? jp : nullptr));
+  if (J) *J = Jr;
+}
+
+TEST(AugmentedLagrangian, ActiveAndInactiveRowsValuesAndJacobians) {
+  double x[2] = {0.7, 0.2};
+  const auto rho = Rho(4.0);
+  AugmentedLagrangianResidual al(std::make_unique<TestConstraint>(x), rho.data());
+  const double sr = 2.0;  // sqrt(rho)
+  // lambda / rho chosen so row 1 is active (s > 0) and row 2 inactive (s < 0) at x.
+  al.SetMultipliers({1.0, 2.0, 0.4});
+  Eigen::Vector3d c, e;
+  Eigen::Matrix<double, 3, 2> Jc, Je;
+  Eval(al.constraint(), x, &c, &Jc);
+  Eval(al, x, &e, &Je);
+  const double s1 = c[1] + 2.0 / 4.0, s2 = c[2] + 0.4 / 4.0;
+  ASSERT_GT(s1, 0.0);
+  ASSERT_LT(s2, 0.0);
+  EXPECT_NEAR(e[0], sr * (c[0] + 1.0 / 4.0), 1e-15);
+  EXPECT_NEAR(e[1], sr * s1, 1e-15);
+  EXPECT_EQ(e[2], 0.0);
+  EXPECT_TRUE(Je.row(0).isApprox(sr * Jc.row(0)));
+  EXPECT_TRUE(Je.row(1).isApprox(sr * Jc.row(1)));
+  EXPECT_TRUE(Je.row(2).isZero(0.0));
+  // Central differences on both sides of the kinks (away from s = 0).
+  for (const auto& point : {std::array<double, 2>{0.7, 0.2}, {0.1, 0.4}, {-0.9, -0.3}, {1.2, 0.9}}) {
+    double y[2] = {point[0], point[1]};
+    Eval(al, y, &e, &Je);
+    Eigen::Matrix<double, 3, 2> fd;
+    for (int k = 0; k < 2; ++k) {
+      const double h = 1e-6, keep = y[k];
+      Eigen::Vector3d rp, rm;
+      y[k] = keep + h;
+      Eval(al, y, &rp, nullptr);
+      y[k] = keep - h;
+      Eval(al, y, &rm, nullptr);
+      y[k] = keep;
+      fd.col(k) = (rp - rm) / (2 * h);
+    }
+    EXPECT_LT((fd - Je).norm(), 1e-8) << point[0] << ", " << point[1] << "\n" << fd << "\n" << Je;
+  }
+}
+
+TEST(AugmentedLagrangian, MultiplierUpdateAndClamping) {
+  double x[2] = {0.7, 0.2};
+  const auto rho = Rho(10.0);
+  AugmentedLagrangianResidual al(std::make_unique<TestConstraint>(x), rho.data());
+  Eigen::Vector3d c;
+  Eval(al.constraint(), x, &c, nullptr);
+  ASSERT_LT(c[0], 0.0);  // 0.14 - 0.3
+  ASSERT_GT(c[1], 0.0);  // violated inequality
+  ASSERT_LT(c[2], 0.0);  // satisfied inequality
+  al.SetMultipliers({0.5, 0.5, 0.5});
+  al.UpdateMultipliers();
+  std::vector<double> lambda = al.multipliers();
+  EXPECT_NEAR(lambda[0], 0.5 + 10.0 * c[0], 1e-14);  // equality: any sign
+  EXPECT_LT(lambda[0], 0.0);
+  EXPECT_NEAR(lambda[1], 0.5 + 10.0 * c[1], 1e-14);
+  EXPECT_EQ(lambda[2], 0.0);  // 0.5 + 10 c2 < 0: clamped at zero
+  ASSERT_LT(0.5 + 10.0 * c[2], 0.0);
+  // A satisfied inequality with a large multiplier only shrinks it.
+  al.SetMultipliers({0.0, 0.0, 50.0});
+  al.UpdateMultipliers();
+  EXPECT_NEAR(al.multipliers()[2], 50.0 + 10.0 * c[2], 1e-12);
+  EXPECT_GT(al.multipliers()[2], 0.0);
+  // The penalty comes from the caller's array at each evaluation.
+  al.ResetMultipliers();
+  EXPECT_EQ(al.multipliers(), std::vector<double>(3, 0.0));
+  al.SetMultipliers({1.0, 2.0});  // wrong size: ignored
+  EXPECT_EQ(al.multipliers(), std::vector<double>(3, 0.0));
+}
+
+// 1/2 |e|^2 is the PHR augmented Lagrangian up to a constant in x:
+//   equality   lambda c + rho/2 c^2
+//   inequality (max(0, lambda + rho c)^2 - lambda^2) / (2 rho)
+TEST(AugmentedLagrangian, HalfSquaredResidualIsThePhrTerm) {
+  double x[2] = {0.0, 0.0};
+  auto rho = Rho(3.0);
+  AugmentedLagrangianResidual al(std::make_unique<TestConstraint>(x), rho.data());
+  const std::vector<double> lambda = {-0.7, 0.9, 0.2};
+  al.SetMultipliers(lambda);
+  auto phr = [&](const double* y) {
+    Eigen::Vector3d c;
+    Eval(al.constraint(), y, &c, nullptr);
+    const double r = rho[0];
+    double psi = lambda[0] * c[0] + 0.5 * r * c[0] * c[0];
+    for (int i = 1; i < 3; ++i) {
+      const double m = std::max(0.0, lambda[i] + r * c[i]);
+      psi += (m * m - lambda[i] * lambda[i]) / (2 * r);
+    }
+    return psi;
+  };
+  auto half_sq = [&](const double* y) {
+    Eigen::Vector3d e;
+    Eval(al, y, &e, nullptr);
+    return 0.5 * e.squaredNorm();
+  };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  double y0[2] = {0.3, -0.2};
+  const double offset = half_sq(y0) - phr(y0);
+  for (int k = 0; k < 50; ++k) {
+    double y[2] = {u(rng), u(rng)};
+    EXPECT_NEAR(half_sq(y) - phr(y), offset, 1e-12);
+  }
+  // Doubling rho in the caller's array changes the residual without rebuilding.
+  Eigen::Vector3d before, after;
+  Eval(al, y0, &before, nullptr);
+  rho.fill(12.0);
+  Eval(al, y0, &after, nullptr);
+  EXPECT_NE(before[0], after[0]);
+}
+
+// Every constraint of a real problem, wrapped: with multipliers large enough
+// to make every inequality row active, and with zero multipliers at points
+// where the rows are clearly on one side of their kink, the wrapper's
+// Jacobian matches central differences.
+TEST(AugmentedLagrangian, RealProblemJacobiansMatchCentralDifferences) {
+  auto model = LoadRobot(std::string(VERTEBRA_CONFIG_DIR_FOR_TESTS) + "/robots/spot_articulated.yaml");
+  ASSERT_TRUE(model.ok()) << model.status().message();
+  ProblemConfig config;
+  config.gait = "trot";
+  config.terrain = "slope";
+  config.duration = 1.2;
+  config.distance = 0.4;
+  auto problem = PlanningProblem::Build(*model, config);
+  ASSERT_TRUE(problem.ok()) << problem.status().message();
+  double* rho = (*problem)->rho();
+  for (int f = 0; f < kNumConstraintFamilies; ++f) rho[f] = 2.0 + f;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  int checked = 0, rows_active = 0, rows_inactive = 0;
+  for (AugmentedLagrangianResidual* al : (*problem)->constraints()) {
+    const Constraint& con = al->constraint();
+    const int nr = con.num_residuals();
+    const auto& sizes = con.parameter_block_sizes();
+    std::vector<double*> ptr = con.parameters().blocks();
+    // Pure constraint values decide which side of the kink each row is on.
+    std::vector<double> c(nr);
+    ASSERT_TRUE(con.Evaluate(ptr.data(), c.data(), nullptr));
+    const double r = rho[static_cast<int>(con.family())];
+    std::vector<double> lambda(nr);
+    for (int i = 0; i < nr; ++i) {
+      const bool ineq = con.row_types()[i] == RowType::kInequality;
+      // Inequalities alternate: far inside (active) or far outside (inactive).
+      lambda[i] = ineq ? ((checked + i) % 2 == 0 ? std::max(0.0, r * (1.0 - c[i])) : 0.0) : noise(rng);
+      if (ineq && lambda[i] == 0.0 && c[i] > -1e-3) lambda[i] = r * (1.0 - c[i]);  // too close to the kink
+      const double s = c[i] + lambda[i] / r;
+      (ineq && s <= 0.0 ? rows_inactive : rows_active)++;
+    }
+    al->SetMultipliers(lambda);
+    std::vector<double> e(nr), ep(nr), em(nr);
+    std::vector<std::vector<double>> J(sizes.size());
+    std::vector<double*> jp;
+    for (std::size_t b = 0; b < sizes.size(); ++b) {
+      J[b].assign(nr * sizes[b], 0.0);
+      jp.push_back(J[b].data());
+    }
+    ASSERT_TRUE(al->Evaluate(ptr.data(), e.data(), jp.data()));
+    for (int i = 0; i < nr; ++i) {
+      const double s = c[i] + lambda[i] / r;
+      const bool active = con.row_types()[i] == RowType::kEquality || s > 0.0;
+      EXPECT_NEAR(e[i], active ? std::sqrt(r) * s : 0.0, 1e-12 * std::max(1.0, std::abs(e[i])));
+    }
+    double worst = 0.0;
+    for (std::size_t b = 0; b < sizes.size(); ++b) {
+      Eigen::MatrixXd fd(nr, sizes[b]), an(nr, sizes[b]);
+      for (int k = 0; k < sizes[b]; ++k) {
+        double& v = ptr[b][k];
+        const double keep = v, h = 1e-7 * std::max(1.0, std::abs(keep));
+        v = keep + h;
+        al->Evaluate(ptr.data(), ep.data(), nullptr);
+        v = keep - h;
+        al->Evaluate(ptr.data(), em.data(), nullptr);
+        v = keep;
+        for (int i = 0; i < nr; ++i) fd(i, k) = (ep[i] - em[i]) / (2 * h), an(i, k) = J[b][i * sizes[b] + k];
+      }
+      worst = std::max(worst, (fd - an).norm() / std::max(1.0, fd.norm()));
+    }
+    EXPECT_LT(worst, 1e-6) << FamilyName(con.family()) << " at t = " << con.time();
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(rows_active, 100);
+  EXPECT_GT(rows_inactive, 100);
+}
+
+}  // namespace
+}  // namespace vertebra
