@@ -44,11 +44,16 @@ target_include_directories(vertebra PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(vertebra
   PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp tinyxml2::tinyxml2 ${urdfdom_LIBRARIES})
+  PRIVATE yaml-cpp tinyxml2::tinyxml2 ${urdfdom_LIBRARIES} ${CMAKE_DL_LIBS})
 target_include_directories(vertebra PRIVATE ${urdfdom_INCLUDE_DIRS})
+# DefaultConfigDir (robot_model_builder.cpp) finds the installed config from
+# the library's own location: <libdir>/<this relative path>.
+file(RELATIVE_PATH VERTEBRA_LIB_TO_CONFIG_DIR "${CMAKE_INSTALL_FULL_LIBDIR}" "${VERTEBRA_INSTALL_CONFIG_DIR}")
 target_compile_definitions(vertebra PRIVATE
   VERTEBRA_SOURCE_CONFIG_DIR="${VERTEBRA_SOURCE_CONFIG_DIR}"
-  VERTEBRA_INSTALL_CONFIG_DIR="${VERTEBRA_INSTALL_CONFIG_DIR}")
+  VERTEBRA_INSTALL_CONFIG_DIR="${VERTEBRA_INSTALL_CONFIG_DIR}"
+  VERTEBRA_LIB_TO_CONFIG_DIR="${VERTEBRA_LIB_TO_CONFIG_DIR}"
+  VERTEBRA_BUILD_LIBRARY_DIR="$<TARGET_FILE_DIR:vertebra>")
 target_compile_options(vertebra PRIVATE -Wall -Wextra -Wno-unused-parameter)
 set_target_properties(vertebra PROPERTIES EXPORT_NAME vertebra)
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <dlfcn.h>
+
 #include <filesystem>
 #include <map>
 #include <set>
@@ -425,17 +427,44 @@ int RobotModel::FindJoint(const std::string& name) const {
   return -1;
 }
 
+namespace {
+// The directory of the libvertebra this code runs in (empty if unknown).
+std::filesystem::path LibraryDir() {
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&DefaultConfigDir), &info) == 0 || info.dli_fname == nullptr) return {};
+  std::error_code ec;
+  const std::filesystem::path lib = std::filesystem::canonical(info.dli_fname, ec);
+  return ec ? std::filesystem::path() : lib.parent_path();
+}
+
+bool SameDir(const std::filesystem::path& a, const std::filesystem::path& b) {
+  std::error_code ec;
+  return !a.empty() && std::filesystem::equivalent(a, b, ec) && !ec;
+}
+}  // namespace
+
+// $VERTEBRA_CONFIG_DIR; else, for the library in its build tree, the source
+// tree's config/; else the config installed with the library
+// (<libdir>/VERTEBRA_LIB_TO_CONFIG_DIR, so a relocated prefix works); else the
+// configured install path; else the source tree's.
 std::string DefaultConfigDir() {
   if (const char* env = std::getenv("VERTEBRA_CONFIG_DIR"); env && *env) return env;
-  if (std::filesystem::exists(VERTEBRA_SOURCE_CONFIG_DIR "/robots")) return VERTEBRA_SOURCE_CONFIG_DIR;
-  return VERTEBRA_INSTALL_CONFIG_DIR;
+  const std::filesystem::path lib = LibraryDir();
+  const bool in_build_tree = SameDir(lib, VERTEBRA_BUILD_LIBRARY_DIR);
+  if (in_build_tree && std::filesystem::exists(VERTEBRA_SOURCE_CONFIG_DIR "/robots")) return VERTEBRA_SOURCE_CONFIG_DIR;
+  if (!lib.empty()) {
+    const std::filesystem::path installed = (lib / VERTEBRA_LIB_TO_CONFIG_DIR).lexically_normal();
+    if (std::filesystem::exists(installed / "robots")) return installed.string();
+  }
+  if (std::filesystem::exists(VERTEBRA_INSTALL_CONFIG_DIR "/robots")) return VERTEBRA_INSTALL_CONFIG_DIR;
+  return VERTEBRA_SOURCE_CONFIG_DIR;
 }
 
 Result<std::string> ResolveRobotRoleFile(const std::string& id_or_path) {
   if (id_or_path.empty()) return InvalidArgument("robot: empty robot id");
   const bool is_path = id_or_path.find('/') != std::string::npos ||
-                       id_or_path.size() > 5 && (id_or_path.substr(id_or_path.size() - 5) == ".yaml" ||
-                                                 id_or_path.substr(id_or_path.size() - 4) == ".yml");
+                       (id_or_path.size() > 5 && (id_or_path.substr(id_or_path.size() - 5) == ".yaml" ||
+                                                  id_or_path.substr(id_or_path.size() - 4) == ".yml"));
   if (is_path) {
     if (!std::filesystem::exists(id_or_path)) return NotFound("robot: role file '" + id_or_path + "' does not exist");
     return id_or_path;

@@ -1,5 +1,7 @@
 #include "vertebra/service/node.h"
 
+#include "vertebra/model/robot_model.h"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -121,19 +123,9 @@ Result<std::vector<std::pair<std::string, std::string>>> SecurityProperties(cons
 }
 
 std::string DefaultProfilesFile() {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("VERTEBRA_CONFIG_DIR")) dirs.emplace_back(env);
-#ifdef VERTEBRA_SOURCE_CONFIG_DIR
-  dirs.emplace_back(VERTEBRA_SOURCE_CONFIG_DIR);
-#endif
-#ifdef VERTEBRA_INSTALL_CONFIG_DIR
-  dirs.emplace_back(VERTEBRA_INSTALL_CONFIG_DIR);
-#endif
-  for (const auto& dir : dirs) {
-    std::string path = dir + "/fastdds_profiles.xml";
-    if (FileExists(path)) return path;
-  }
-  return "";
+  // The config directory the robots come from (installed binaries: the installed one).
+  const std::string path = DefaultConfigDir() + "/fastdds_profiles.xml";
+  return FileExists(path) ? path : "";
 }
 
 Result<std::shared_ptr<Node>> Node::Create(const NodeOptions& options) {

@@ -135,9 +135,11 @@ class RobotModel {
 using RobotModelPtr = std::shared_ptr<const RobotModel>;
 
 // Resolves a robot given by id (a role file name in <config>/robots/, e.g.
-// "spot_articulated") or by a path to a role file. The config directory is
-// $VERTEBRA_CONFIG_DIR if set, else the source tree's config/, else the
-// installed share/vertebra/config.
+// "spot_articulated") or by a path to a role file. The config directory
+// (DefaultConfigDir) is $VERTEBRA_CONFIG_DIR if set; else the source tree's
+// config/ when libvertebra runs from its build tree; else the
+// share/vertebra/config installed next to the library (found from the
+// library's own location, so an installed binary never reads the source tree).
 Result<std::string> ResolveRobotRoleFile(const std::string& id_or_path);
 std::string DefaultConfigDir();
 
