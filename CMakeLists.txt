@@ -13,6 +13,7 @@ option(VERTEBRA_BUILD_TESTS "Build the unit and integration tests" ON)
 option(VERTEBRA_BUILD_BENCH "Build vertebra-bench (Google Benchmark)" ON)
 option(VERTEBRA_BUILD_SERVICE "Build the Fast DDS service layer (needs fastddsgen and fastrtps)" ON)
 option(VERTEBRA_BUILD_FUZZERS "Build the libFuzzer harnesses in test/fuzz (needs clang)" OFF)
+option(VERTEBRA_BUILD_SERVICE_TESTS "Build the service tests (with VERTEBRA_BUILD_SERVICE)" ON)
 
 include(GNUInstallDirs)
 

@@ -51,12 +51,16 @@
             </locator>
           </initialPeersList>
           <discovery_config>
-            <!-- A crashed peer is forgotten after 4 s (default 20 s). -->
+            <!-- A crashed peer is forgotten after 1.5 s (default 20 s), so a
+                 server cancels a dead client's plan and frees its worker
+                 within 2 s; liveliness is announced every 0.25 s (6 per lease:
+                 a peer is dropped only if 6 announcements in a row are late). -->
             <leaseDuration>
-              <sec>4</sec>
+              <sec>1</sec>
+              <nanosec>500000000</nanosec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>1</sec>
+              <nanosec>250000000</nanosec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>5</count>
@@ -91,12 +95,16 @@
             </locator>
           </initialPeersList>
           <discovery_config>
-            <!-- A crashed peer is forgotten after 4 s (default 20 s). -->
+            <!-- A crashed peer is forgotten after 1.5 s (default 20 s), so a
+                 server cancels a dead client's plan and frees its worker
+                 within 2 s; liveliness is announced every 0.25 s (6 per lease:
+                 a peer is dropped only if 6 announcements in a row are late). -->
             <leaseDuration>
-              <sec>4</sec>
+              <sec>1</sec>
+              <nanosec>500000000</nanosec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>1</sec>
+              <nanosec>250000000</nanosec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>5</count>

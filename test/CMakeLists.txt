@@ -9,7 +9,7 @@ find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp)
 
 # One gtest binary per layer folder: test/<layer>/*_test.cpp -> vertebra_<layer>_tests.
 set(VERTEBRA_TEST_LAYERS common model splines terrain problem solver ik service tools)
-if(NOT VERTEBRA_HAVE_SERVICE)
+if(NOT VERTEBRA_HAVE_SERVICE OR NOT VERTEBRA_BUILD_SERVICE_TESTS)
   list(REMOVE_ITEM VERTEBRA_TEST_LAYERS service)
 endif()
 foreach(layer ${VERTEBRA_TEST_LAYERS})

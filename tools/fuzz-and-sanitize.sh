@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
 # Sanitizer and fuzzing stage of CI (.ci/run runs it after setup-and-test.sh):
 #  1. a clang build with AddressSanitizer + UndefinedBehaviorSanitizer at -O1,
-#     service layer and benchmarks off, every library source also instrumented
-#     for libFuzzer coverage (-fsanitize=fuzzer-no-link);
+#     benchmarks and service tests off (the service library is built for the
+#     DDS request harness), every library source also instrumented for
+#     libFuzzer coverage (-fsanitize=fuzzer-no-link);
 #  2. the non-service tests under the sanitizers (ctest; any report fails);
-#  3. each libFuzzer harness of test/fuzz for FUZZ_SECONDS (default 45) seeded
-#     from the shipped files (config/robots, config/problems) and from a short
-#     plan made with config/problems/trot.yaml; any crash, leak, sanitizer
-#     report, timeout (> 10 s per input) or RSS above 2 GB fails the run.
+#  3. each libFuzzer harness of test/fuzz for FUZZ_SECONDS (default 36; five
+#     harnesses, three minutes in all) seeded from the shipped files
+#     (config/robots, config/problems), from a short plan made with
+#     config/problems/trot.yaml, and (fuzz_dds_request) from serialized valid
+#     plan, IK, whole-plan IK and cancel requests the harness writes itself;
+#     any crash, leak, sanitizer report, timeout (> 10 s per input) or RSS
+#     above 2 GB fails the run.
 #
 #   bash tools/fuzz-and-sanitize.sh [BUILD_DIR (default build-asan)]
 # Environment: FUZZ_SECONDS, SANITIZE_TESTS=0 to skip step 2, FUZZ=0 to skip 3.
@@ -19,7 +23,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 SRC=$(pwd)
 BUILD_DIR="${1:-build-asan}"
-FUZZ_SECONDS="${FUZZ_SECONDS:-45}"
+FUZZ_SECONDS="${FUZZ_SECONDS:-36}"
 JOBS="$(nproc)"
 
 if ! command -v clang++ >/dev/null; then
@@ -36,7 +40,8 @@ CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInf
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
   -DCMAKE_CXX_FLAGS="$SAN -fsanitize=fuzzer-no-link" \
   -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" \
-  -DVERTEBRA_BUILD_SERVICE=OFF -DVERTEBRA_BUILD_BENCH=OFF -DVERTEBRA_BUILD_FUZZERS=ON \
+  -DVERTEBRA_BUILD_SERVICE=ON -DVERTEBRA_BUILD_SERVICE_TESTS=OFF -DVERTEBRA_BUILD_BENCH=OFF \
+  -DVERTEBRA_BUILD_FUZZERS=ON \
   "${launcher[@]}" >"$BUILD_DIR.configure.log" 2>&1 || { cat "$BUILD_DIR.configure.log"; exit 1; }
 mv "$BUILD_DIR.configure.log" "$BUILD_DIR/configure.log"
 cmake --build "$BUILD_DIR" -j "$JOBS"
@@ -70,7 +75,7 @@ echo "fuzz-and-sanitize: sanitizer tests $((t2 - t1)) s"
 if [[ "${FUZZ:-1}" != 0 ]]; then
   F="$BUILD_DIR/fuzz"
   rm -rf "$F"
-  mkdir -p "$F"/{robot,problem,plan_json,trajectory_csv}/{seeds,corpus,artifacts}
+  mkdir -p "$F"/{robot,problem,plan_json,trajectory_csv,dds_request}/{seeds,corpus,artifacts}
   for role in config/robots/*.yaml; do
     urdf=$(sed -n 's/^urdf: *//p' "$role")
     [[ -f "config/robots/$urdf" ]] || continue
@@ -92,8 +97,19 @@ if [[ "${FUZZ:-1}" != 0 ]]; then
   cp "$F/seed_plan/plan.json" "$F/plan_json/seeds/"
   cp "$F/seed_plan/trajectory.csv" "$F/trajectory_csv/seeds/"
   export VERTEBRA_FUZZ_SCRATCH="$F"
+  harnesses=(robot problem plan_json trajectory_csv)
+  if [[ -x "$BUILD_DIR/test/fuzz/fuzz_dds_request" ]]; then
+    # Seeds: one serialized valid request per service, written by the harness.
+    VERTEBRA_FUZZ_WRITE_SEEDS="$F/dds_request/seeds" VERTEBRA_FUZZ_SEED_PLAN="$F/seed_plan/plan.json" \
+      "$BUILD_DIR/test/fuzz/fuzz_dds_request" -runs=0 >"$F/dds_request/seed.log" 2>&1 ||
+      { echo "fuzz-and-sanitize: fuzz_dds_request could not write its seeds:" >&2; tail -20 "$F/dds_request/seed.log" >&2; exit 1; }
+    harnesses+=(dds_request)
+  else
+    echo "fuzz-and-sanitize: fuzz_dds_request not built (no service layer in $BUILD_DIR)" >&2
+    exit 1
+  fi
   status=0
-  for h in robot problem plan_json trajectory_csv; do
+  for h in "${harnesses[@]}"; do
     d="$F/$h"
     set +e
     "$BUILD_DIR/test/fuzz/fuzz_$h" -max_total_time="$FUZZ_SECONDS" -timeout=10 -rss_limit_mb=2048 \

@@ -19,8 +19,11 @@
 //  reply reader receives every reply of the service; replies to other
 //  writers' requests are dropped (ClientStats::replies_foreign).
 //  4. No ready server within the discovery timeout -> kUnavailable. A server
-//     dying after it got the request -> kDeadlineExceeded at the call's
-//     timeout; calls are not retried (requests need not be idempotent).
+//     lost after it got the request (ServerLost: about 2.5 s after a crash)
+//     -> kUnavailable "server lost:", unless the call allows resends
+//     (CallOptions::max_resends, target "any" only: requests need not be
+//     idempotent, so the caller opts in): then the same request goes to
+//     another ready server not lost before, with a new sample identity.
 #include "vertebra/service/detail/client_core.h"
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -56,6 +59,9 @@ struct PendingCall {
   Clock::time_point discovery_deadline, deadline;
   milliseconds timeout{0};
   ClientCore::Completion done;
+  int max_resends = 0, resends = 0;
+  std::set<std::string> lost;  // instances lost with this call in flight
+  std::function<void(const std::string&, const std::string&, int, int)> on_resend;
 };
 
 struct KnownServer {
@@ -119,9 +125,11 @@ class ClientCoreImpl final : public ClientCore {
   bool IsReady(const KnownServer& s, Clock::time_point now) const;
   bool UnannouncedServerMatched(Clock::time_point now) const;  // needs mu_
   bool ServerLost(const PendingCall& call, Clock::time_point now);  // needs mu_
-  // Picks an instance for `target` (advancing round-robin if `advance`); needs mu_.
+  // Picks an instance for `target` (advancing round-robin if `advance`), never
+  // one in `exclude`; needs mu_.
   std::optional<std::pair<std::string, std::string>> Resolve(const std::string& target, Clock::time_point now,
-                                                             bool advance);
+                                                             bool advance,
+                                                             const std::set<std::string>* exclude = nullptr);
   void RememberCompleted(const SampleIdentity& id, bool timed_out);
   void Shutdown();
 
@@ -292,7 +300,7 @@ bool ClientCoreImpl::UnannouncedServerMatched(Clock::time_point now) const {
 }
 
 // A call's server is lost when its instance withdrew, its request reader
-// left our request writer (DDS lease: a dead process after about 4 s), or it
+// left our request writer (DDS lease: a dead process after about 1.5 s), or it
 // has not announced itself for max(2 s, 10 periods) (a killed server: about
 // 2.5 s); the first two only after 2 s (replies written before a shutdown). An untargeted call (a server that does not announce) is lost when
 // no request reader is matched any more.
@@ -322,12 +330,15 @@ bool ClientCoreImpl::IsReady(const KnownServer& s, Clock::time_point now) const 
 }
 
 std::optional<std::pair<std::string, std::string>> ClientCoreImpl::Resolve(const std::string& target,
-                                                                           Clock::time_point now, bool advance) {
+                                                                           Clock::time_point now, bool advance,
+                                                                           const std::set<std::string>* exclude) {
   std::vector<const std::pair<const std::string, KnownServer>*> ready;
   for (const auto& entry : servers_) {
+    if (exclude != nullptr && exclude->count(entry.first)) continue;
     if ((target == kAnyServer || entry.second.name == target) && IsReady(entry.second, now)) ready.push_back(&entry);
   }
   if (ready.empty()) {
+    if (exclude != nullptr) return std::nullopt;  // a resend goes to an announced server only
     if (target == kAnyServer && UnannouncedServerMatched(now)) return std::make_pair(std::string(), std::string());
     return std::nullopt;
   }
@@ -342,6 +353,8 @@ void ClientCoreImpl::Call(std::shared_ptr<void> request, const CallOptions& opti
   call->target = options.target;
   call->timeout = options.timeout;
   call->done = std::move(done);
+  call->max_resends = options.target == kAnyServer ? std::max(0, options.max_resends) : 0;
+  call->on_resend = options.on_resend;
   if (call->target != kAnyServer) {
     Status valid = ValidateServerName(call->target).WithContext("CallOptions.target");
     if (!valid.ok()) return Complete(call, valid, nullptr);
@@ -413,6 +426,12 @@ void ClientCoreImpl::WorkerLoop() {
     const auto now = Clock::now();
     std::vector<std::pair<std::shared_ptr<PendingCall>, Status>> failed;
     std::vector<std::pair<std::shared_ptr<PendingCall>, std::pair<std::string, std::string>>> to_send;
+    struct Resend {
+      std::shared_ptr<PendingCall> call;
+      std::string lost_name;
+      std::pair<std::string, std::string> next;  // name, instance
+    };
+    std::vector<Resend> resent;
     auto wake = now + milliseconds(500);
     for (auto it = pending_.begin(); it != pending_.end();) {
       if (it->second->deadline <= now) {
@@ -424,12 +443,28 @@ void ClientCoreImpl::WorkerLoop() {
         it = pending_.erase(it);
       } else if (ServerLost(*it->second, now)) {
         ++stats_.calls_server_lost;
-        failed.emplace_back(it->second, Unavailable(std::string(kServerLostPrefix) + " server '" + it->second->server +
-                                                    "' (" + it->second->instance +
-                                                    ") stopped announcing itself or left the domain while the call "
-                                                    "was in flight; the call was not retried"));
+        std::shared_ptr<PendingCall> call = it->second;
         RememberCompleted(it->first, true);
         it = pending_.erase(it);
+        std::optional<std::pair<std::string, std::string>> next;
+        if (call->resends < call->max_resends && !call->instance.empty()) {
+          call->lost.insert(call->instance);
+          next = Resolve(call->target, now, true, &call->lost);
+        }
+        if (next) {
+          ++stats_.calls_resent;
+          ++call->resends;
+          resent.push_back({call, call->server, *next});
+        } else {
+          const std::string retried =
+              call->resends > 0 ? "; resent " + std::to_string(call->resends) + " time(s) already"
+              : call->max_resends > 0 ? "; no other live server to resend it to"
+                                      : "; the call was not retried";
+          failed.emplace_back(call, Unavailable(std::string(kServerLostPrefix) + " server '" + call->server + "' (" +
+                                                call->instance +
+                                                ") stopped announcing itself or left the domain while the call "
+                                                "was in flight" + retried));
+        }
       } else {
         wake = std::min(wake, it->second->deadline);
         ++it;
@@ -466,6 +501,15 @@ void ClientCoreImpl::WorkerLoop() {
     lock.unlock();
     for (auto& f : failed) Complete(f.first, f.second, nullptr);
     for (auto& s : to_send) Send(s.first, s.second.first, s.second.second);
+    for (auto& r : resent) {
+      if (r.call->on_resend) {
+        try {
+          r.call->on_resend(r.lost_name, r.next.first, r.call->resends, r.call->max_resends);
+        } catch (...) {
+        }
+      }
+      Send(r.call, r.next.first, r.next.second);
+    }
     lock.lock();
     worker_wake_ = wake;
     cv_.wait_until(lock, wake, [this] { return stop_ || kicked_; });

@@ -51,9 +51,12 @@ inline std::string HandleToGuidString(const eprosima::fastrtps::rtps::InstanceHa
 // Request and reply endpoints: reliable, volatile (ROS 2's default service
 // profile, so they match rmw_fastrtps endpoints: history is not part of
 // request/offered matching), but keep-all (with Fast DDS's default resource
-// limits) instead of ROS 2's keep-last 10: a client with more than 10
-// requests in flight, or a burst of requests to a busy server, must not lose
-// one silently (interfaces/README.md, "QoS").
+// limits) instead of ROS 2's keep-last 10, because keep-last 10 loses
+// requests and replies under bursts (measured, interfaces/README.md "QoS"):
+// with depth 10, service.RobustnessTest.ManyConcurrentRequestsAreAllAnswered
+// got 53 of 300 simultaneous plan requests answered (247 timed out) and
+// service.PlanServiceTest.EightClientsMixedRequestsEachAnsweredOnce 176 of
+// 200; with keep-all, every one.
 inline eprosima::fastdds::dds::DataWriterQos ServiceWriterQos() {
   eprosima::fastdds::dds::DataWriterQos qos = eprosima::fastdds::dds::DATAWRITER_QOS_DEFAULT;
   qos.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;

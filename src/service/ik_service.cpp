@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "vertebra/common/euler.h"
+#include "vertebra/common/limits.h"
 #include "vertebra/model/kinematics.h"
 
 namespace vertebra::service {
@@ -13,7 +14,10 @@ Status Bad(std::string* out, const std::string& field, const std::string& what) 
   return InvalidArgument("field '" + field + "': " + what);
 }
 
-bool Sane(double v) { return std::isfinite(v) && std::abs(v) <= 1e3; }
+// The bounds vertebra-ik applies to the same values (limits.h).
+bool SanePosition(double v) { return std::isfinite(v) && std::abs(v) <= limits::kMaxCoordinate; }
+bool SaneAngle(double v) { return std::isfinite(v) && std::abs(v) <= limits::kMaxAngle; }
+std::string Bound(double b) { return std::to_string(static_cast<int>(b)); }
 
 }  // namespace
 
@@ -22,8 +26,10 @@ Status SolveIkRequest(const RobotModel& model, const RobotIk& ik, const IkServic
   auto vec = [](const vertebra_msgs::msg::Vec3& v) { return Vec3(v.x(), v.y(), v.z()); };
   const Vec3 r_IB = vec(r.base_position()), theta = vec(r.base_euler());
   for (int i = 0; i < 3; ++i) {
-    if (!Sane(r_IB[i])) return Bad(field, "base_position", "must be finite with |x| <= 1000 m");
-    if (!Sane(theta[i])) return Bad(field, "base_euler", "must be finite with |angle| <= 1000 rad");
+    if (!SanePosition(r_IB[i]))
+      return Bad(field, "base_position", "must be finite with |x| <= " + Bound(limits::kMaxCoordinate) + " m");
+    if (!SaneAngle(theta[i]))
+      return Bad(field, "base_euler", "must be finite with |angle| <= " + Bound(limits::kMaxAngle) + " rad");
   }
   const int nt = model.num_torso_joints();
   if (!r.torso_joints().empty() && static_cast<int>(r.torso_joints().size()) != nt) {
@@ -32,14 +38,18 @@ Status SolveIkRequest(const RobotModel& model, const RobotIk& ik, const IkServic
                    std::to_string(nt) + " torso joints (or send none for nominal)");
   }
   for (size_t i = 0; i < r.torso_joints().size(); ++i)
-    if (!Sane(r.torso_joints()[i])) return Bad(field, "torso_joints[" + std::to_string(i) + "]", "must be finite");
+    if (!SaneAngle(r.torso_joints()[i]))
+      return Bad(field, "torso_joints[" + std::to_string(i) + "]",
+                 "must be finite with |q| <= " + Bound(limits::kMaxAngle) + " rad");
   if (r.feet().size() != static_cast<size_t>(kNumFeet))
     return Bad(field, "feet", std::to_string(r.feet().size()) + " positions, expected 4 (LF, RF, LH, RH)");
   std::array<Vec3, kNumFeet> feet;
   for (int f = 0; f < kNumFeet; ++f) {
     feet[f] = vec(r.feet()[f]);
     for (int i = 0; i < 3; ++i)
-      if (!Sane(feet[f][i])) return Bad(field, "feet[" + std::to_string(f) + "]", "must be finite with |x| <= 1000 m");
+      if (!SanePosition(feet[f][i]))
+        return Bad(field, "feet[" + std::to_string(f) + "]",
+                   "must be finite with |x| <= " + Bound(limits::kMaxCoordinate) + " m");
   }
 
   Eigen::VectorXd q = model.nominal_joint_positions();

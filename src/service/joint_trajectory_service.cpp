@@ -76,9 +76,10 @@ Rejection Convert(const std::map<std::string, RobotModelPtr>& robots, const Join
   // Options: finite, 0 (default) or in range.
   Rejection k;
   if (!(k = CheckOption("rate_hz", r.rate_hz(), 1e-9, kMaxJointTrajectoryRateHz, " Hz")).ok()) return k;
-  if (!(k = CheckOption("collocation_dt", r.collocation_dt(), kMinCollocationDt, 60.0, " s")).ok()) return k;
-  if (!(k = CheckOption("sigma_min", r.sigma_min(), 1e-12, 1e3, " m/rad")).ok()) return k;
-  if (!(k = CheckOption("condition_max", r.condition_max(), 1e-12, 1e12, "")).ok()) return k;
+  if (!(k = CheckOption("collocation_dt", r.collocation_dt(), kMinCollocationDt, limits::kMaxDuration, " s")).ok())
+    return k;
+  if (!(k = CheckOption("sigma_min", r.sigma_min(), 1e-12, limits::kMaxIkThreshold, " m/rad")).ok()) return k;
+  if (!(k = CheckOption("condition_max", r.condition_max(), 1e-12, limits::kMaxIkThreshold, "")).ok()) return k;
   if (r.robot().size() > kMaxIdLength)
     return Bad("robot", std::to_string(r.robot().size()) + " characters, expected at most " +
                             std::to_string(kMaxIdLength));

@@ -36,8 +36,9 @@ dds::DomainParticipantQos LoopbackParticipantQos(const std::string& name) {
   eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
   peer.port = 0;  // 0: the well-known discovery ports of the first participant ids
   builtin.initialPeersList.push_back(peer);
-  builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(4, 0);
-  builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(1, 0);
+  // As the XML profile: a crashed peer is forgotten after 1.5 s (liveliness every 0.25 s).
+  builtin.discovery_config.leaseDuration = eprosima::fastrtps::Duration_t(1, 500000000);
+  builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 250000000);
   builtin.discovery_config.initial_announcements.count = 5;
   builtin.discovery_config.initial_announcements.period = eprosima::fastrtps::Duration_t(0, 100000000);
   return qos;
@@ -54,6 +55,42 @@ Status LoadProfilesOnce(const std::string& file) {
   }
   loaded.insert(file);
   return Status::Ok();
+}
+
+// True if the participant would use Fast DDS's shared-memory transport.
+bool UsesSharedMemory(const dds::DomainParticipantQos& qos) {
+  if (qos.transport().use_builtin_transports) return true;  // the built-ins include SHM
+  for (const auto& t : qos.transport().user_transports) {
+    if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t)) return true;
+  }
+  return false;
+}
+
+// Participant ids 0..kMaxParticipantId-1 on `domain` whose shared-memory
+// unicast ports (/dev/shm/fastrtps_port<P>, P the RTPS metatraffic and user
+// unicast ports of that id) do not exist, lowest first. A live participant
+// holds its ports; a crashed one (kill -9) leaves them behind. Fast DDS 2.9
+// picks the lowest free id, so a new process reused a crashed one's ports,
+// and peers that had known the crashed process kept writing into its stale
+// segment: the newcomer was never reached over SHM (eProsima/Fast-DDS#4728,
+// fixed after 2.9). Skipping ids with leftover ports avoids that reuse.
+// Only ids the unicast initial peers reach (maxInitialPeersRange 32 in the
+// shipped profiles): a participant with a higher id is not discovered by one
+// that joins later. When all 32 have leftover ports, Fast DDS chooses.
+constexpr int kMaxParticipantId = 32;
+std::vector<int> ParticipantIdsWithoutShmPorts(const dds::DomainParticipantQos& qos, int domain) {
+  const auto& port = qos.wire_protocol().port;
+  std::vector<int> ids;
+  for (int id = 0; id < kMaxParticipantId; ++id) {
+    const uint32_t base = port.portBase + port.domainIDGain * static_cast<uint32_t>(domain) +
+                          port.participantIDGain * static_cast<uint32_t>(id);
+    const uint32_t meta = base + port.offsetd1, user = base + port.offsetd3;
+    if (!FileExists("/dev/shm/fastrtps_port" + std::to_string(meta)) &&
+        !FileExists("/dev/shm/fastrtps_port" + std::to_string(user))) {
+      ids.push_back(id);
+    }
+  }
+  return ids;
 }
 
 }  // namespace
@@ -154,7 +191,44 @@ Result<std::shared_ptr<Node>> Node::Create(const NodeOptions& options) {
   for (const auto& [key, value] : *security) qos.properties().properties().emplace_back(key, value);
   std::shared_ptr<Node> node(new Node());
   node->domain_id_ = options.domain_id;
-  node->participant_ = factory->create_participant(options.domain_id, qos);
+  {
+    // Ids are chosen and participants created one at a time in a process.
+    // Fast DDS aborts the process on an explicit id another participant of
+    // the same process already has: chosen ids are kept in `taken` (per
+    // domain) until their Node goes, and stay at or above every id Fast DDS
+    // may have given a participant it placed itself (it numbers those 0, 1,
+    // 2, ... per process, skipping ids in use: below auto + chosen_ever).
+    static std::mutex create_mu;
+    static std::set<std::pair<int, int>> taken;  // (domain, participant id) of live Nodes
+    static int auto_created = 0, chosen_ever = 0;
+    std::lock_guard<std::mutex> lock(create_mu);
+    if (UsesSharedMemory(qos) && qos.wire_protocol().participant_id < 0) {
+      // A participant id whose SHM ports no process (live or crashed) holds;
+      // a few tries (another process may take the same id at the same time),
+      // then Fast DDS's own choice.
+      int tries = 0;
+      for (int id : ParticipantIdsWithoutShmPorts(qos, options.domain_id)) {
+        if (node->participant_ != nullptr || tries == 4) break;
+        if (taken.count({options.domain_id, id}) || id < auto_created + chosen_ever) continue;
+        ++tries;
+        dds::DomainParticipantQos with_id = qos;
+        with_id.wire_protocol().participant_id = id;
+        node->participant_ = factory->create_participant(options.domain_id, with_id);
+        if (node->participant_ != nullptr) {
+          ++chosen_ever;
+          taken.insert({options.domain_id, id});
+          node->release_id_ = [id, domain = options.domain_id] {
+            std::lock_guard<std::mutex> l(create_mu);
+            taken.erase({domain, id});
+          };
+        }
+      }
+    }
+    if (node->participant_ == nullptr) {
+      node->participant_ = factory->create_participant(options.domain_id, qos);
+      if (node->participant_ != nullptr) ++auto_created;
+    }
+  }
   if (node->participant_ == nullptr && !security->empty()) {
     return FailedPrecondition("Fast DDS could not create a secure participant on domain " +
                               std::to_string(options.domain_id) + " with identity '" + options.security_identity +
@@ -179,6 +253,7 @@ Node::~Node() {
   if (participant_ == nullptr) return;
   participant_->delete_contained_entities();
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  if (release_id_) release_id_();
 }
 
 Result<dds::Topic*> Node::GetOrCreateTopic(const std::string& topic_name, dds::TypeSupport type) {

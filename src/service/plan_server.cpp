@@ -121,6 +121,13 @@ struct Job {
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
+// The participant part of a request writer's GUID ("01.0f...|0.0.1.3" ->
+// "01.0f..."): every endpoint of one DDS participant shares it, so a client's
+// plan and cancel writers (or an action client's send_goal and cancel_goal
+// writers) have the same prefix. With DDS Security the prefix is bound to the
+// authenticated identity (a participant cannot claim another's prefix).
+std::string ParticipantOf(const std::string& writer_guid) { return writer_guid.substr(0, writer_guid.find('|')); }
+
 std::string Fixed(double v, int digits = 3) {
   std::ostringstream os;
   os << std::fixed << std::setprecision(digits) << v;
@@ -157,22 +164,24 @@ class PlanServer::Impl {
   // Validates and queues a plan (service request or action goal).
   void Submit(const PlanService::Request& request, const std::string& client_id, ReplyFn reply,
               const std::string& goal_id);
-  // Sets the cancel flag of request `request_id`, removes it from the queue
-  // (answered code 6); returns its PlanState, 0 if not found.
-  uint32_t CancelRequest(const std::string& request_id);
+  // Sets the cancel flag of request `request_id` of a client on participant
+  // `participant` (ParticipantOf), removes it from the queue (answered code
+  // 6); returns its PlanState, 0 if not found. A request of that id from
+  // another participant only sets *refused (when given) and is left alone.
+  uint32_t CancelRequest(const std::string& request_id, const std::string& participant, bool* refused = nullptr);
   // Cancels every request of client `client_id` (its request writer left):
   // running ones stop at the next iteration, queued ones as soon as a worker
   // takes them (no DDS thread waits for a reply that goes nowhere).
   void CancelClient(const std::string& client_id) noexcept;
   // The action (vertebra/plan/_action/*).
-  Status OnSendGoal(const PlanSendGoalService::Request& request, PlanSendGoalService::Response& response);
+  void OnSendGoal(const PlanSendGoalService::Request& request, Responder<PlanSendGoalService> responder);
   void OnGetResult(const PlanGetResultService::Request& request, Responder<PlanGetResultService> responder);
-  Status OnCancelGoal(const PlanCancelGoalService::Request& request, PlanCancelGoalService::Response& response);
+  void OnCancelGoal(const PlanCancelGoalService::Request& request, Responder<PlanCancelGoalService> responder);
   void FinishGoal(const std::string& id, const PlanService::Response& r);
   void SetGoalStatus(const std::string& id, int8_t status);
   void PublishGoalStatus() noexcept;
   bool OwnsGoal(const std::array<uint8_t, 16>& uuid) const;
-  Status OnCancel(const CancelService::Request& request, CancelService::Response& response);
+  void OnCancel(const CancelService::Request& request, Responder<CancelService> responder);
   Status OnIk(const IkService::Request& request, IkService::Response& response);
   Status OnJointTrajectory(const JointTrajectoryService::Request& request, JointTrajectoryService::Response& response);
   void WorkerLoop();
@@ -210,6 +219,7 @@ class PlanServer::Impl {
   std::unique_ptr<ServiceServer<PlanCancelGoalService>> cancel_goal_server_;
   struct ActionGoal {
     std::array<uint8_t, 16> uuid{};
+    std::string participant;  // of the send_goal client (ParticipantOf): only it may cancel
     builtin_interfaces::msg::Time stamp;
     int8_t status = kGoalAccepted;
     bool done = false;
@@ -289,8 +299,8 @@ Status PlanServer::Impl::Start() {
     *busy = static_cast<uint32_t>(active_.size() - std::min(active_.size(), queue_.size()));
     *count = static_cast<uint32_t>(workers);
   };
-  auto cancel = ServiceServer<CancelService>::Create(
-      node_, options, [this](const CancelService::Request& rq, CancelService::Response& rs) { return OnCancel(rq, rs); });
+  auto cancel = ServiceServer<CancelService>::CreateAsync(
+      node_, options, [this](const CancelService::Request& rq, Responder<CancelService> r) { OnCancel(rq, r); });
   if (!cancel.ok()) return cancel.status();
   cancel_server_ = std::move(cancel).value();
   ServerOptions ik_options = options;
@@ -305,9 +315,9 @@ Status PlanServer::Impl::Start() {
       });
   if (!jt.ok()) return jt.status();
   joint_trajectory_server_ = std::move(jt).value();
-  auto send_goal = ServiceServer<PlanSendGoalService>::Create(
-      node_, options, [this](const PlanSendGoalService::Request& rq, PlanSendGoalService::Response& rs) {
-        return OnSendGoal(rq, rs);
+  auto send_goal = ServiceServer<PlanSendGoalService>::CreateAsync(
+      node_, options, [this](const PlanSendGoalService::Request& rq, Responder<PlanSendGoalService> r) {
+        OnSendGoal(rq, r);
       });
   if (!send_goal.ok()) return send_goal.status();
   send_goal_server_ = std::move(send_goal).value();
@@ -325,9 +335,9 @@ Status PlanServer::Impl::Start() {
     const bool all = uuid == std::array<uint8_t, 16>{};
     return all || OwnsGoal(uuid) ? 1 : -1;
   };
-  auto cancel_goal = ServiceServer<PlanCancelGoalService>::Create(
-      node_, owner_options, [this](const PlanCancelGoalService::Request& rq, PlanCancelGoalService::Response& rs) {
-        return OnCancelGoal(rq, rs);
+  auto cancel_goal = ServiceServer<PlanCancelGoalService>::CreateAsync(
+      node_, owner_options, [this](const PlanCancelGoalService::Request& rq, Responder<PlanCancelGoalService> r) {
+        OnCancelGoal(rq, r);
       });
   if (!cancel_goal.ok()) return cancel_goal.status();
   cancel_goal_server_ = std::move(cancel_goal).value();
@@ -360,6 +370,9 @@ void PlanServer::Impl::Publish(const Job& job, uint32_t state, const OuterIterat
     }
     p.elapsed_s(Seconds(Clock::now() - job.received));
     if (!job.goal_id.empty() && state == kPlanRunning && it == nullptr) SetGoalStatus(job.goal_id, kGoalExecuting);
+    // Nothing non-finite is published: an iterate with a NaN / Inf cost or
+    // violation gets no progress or feedback sample (the reply says the rest).
+    if (!NonFiniteField(p).empty()) return;
     std::lock_guard<std::mutex> lock(progress_mu_);
     if (progress_writer_ != nullptr) progress_writer_->write(&p);
     if (!job.goal_id.empty() && it != nullptr && feedback_writer_ != nullptr) {
@@ -473,17 +486,33 @@ void PlanServer::Impl::Submit(const PlanService::Request& request, const std::st
   watch_cv_.notify_all();
 }
 
-Status PlanServer::Impl::OnCancel(const CancelService::Request& request, CancelService::Response& response) {
+// Authorization: a cancel is honoured only from the participant that sent the
+// request (ParticipantOf its request writer); from any other it is refused
+// (refused = true, ReplyInfo status 0: the service worked, the cancel did not).
+void PlanServer::Impl::OnCancel(const CancelService::Request& request, Responder<CancelService> responder) {
   const auto received = Clock::now();
-  if (request.request_id().empty() || request.request_id().size() > kMaxIdLength)
-    return InvalidArgument("field 'request_id': must have 1.." + std::to_string(kMaxIdLength) + " characters");
-  const uint32_t state = CancelRequest(request.request_id());
+  CancelService::Response response;
+  if (request.request_id().empty() || request.request_id().size() > kMaxIdLength) {
+    responder.Reply(InvalidArgument("field 'request_id': must have 1.." + std::to_string(kMaxIdLength) + " characters"),
+                    response);
+    return;
+  }
+  bool refused = false;
+  const uint32_t state = CancelRequest(request.request_id(), ParticipantOf(responder.client_id()), &refused);
   response.found(state != 0);
   response.state(state);
-  LogLine("request - cancel:" + request.request_id() + " kind=cancel status=0 (" +
-          (state == 0 ? "not found" : state == kPlanRunning ? "running, cancelling" : "queued, cancelled") +
+  response.refused(refused && state == 0);
+  if (response.refused()) {
+    response.message("refused: request '" + request.request_id() +
+                     "' was sent by another participant; only the client that sent a request may cancel it");
+  }
+  const std::string outcome = state == kPlanRunning   ? "running, cancelling"
+                              : state == kPlanQueued  ? "queued, cancelled"
+                              : response.refused()    ? "refused: sent by another participant"
+                                                      : "not found";
+  responder.Reply(Status::Ok(), response);
+  LogLine("request " + responder.client_id() + " cancel:" + request.request_id() + " kind=cancel status=0 (" + outcome +
           ") time=" + Fixed(Seconds(Clock::now() - received)) + "s");
-  return Status::Ok();
 }
 
 void PlanServer::Impl::CancelClient(const std::string& client_id) noexcept {
@@ -507,13 +536,18 @@ void PlanServer::Impl::CancelClient(const std::string& client_id) noexcept {
   }
 }
 
-uint32_t PlanServer::Impl::CancelRequest(const std::string& request_id) {
+uint32_t PlanServer::Impl::CancelRequest(const std::string& request_id, const std::string& participant,
+                                         bool* refused) {
   std::vector<std::shared_ptr<Job>> dequeued;
   uint32_t state = 0;
   {
     std::lock_guard<std::mutex> lock(mu_);
     for (auto& [key, job] : active_) {
       if (job->request_id != request_id) continue;
+      if (ParticipantOf(job->client_id) != participant) {
+        if (refused != nullptr) *refused = true;
+        continue;
+      }
       int expected = 0;
       job->reason.compare_exchange_strong(expected, static_cast<int>(CancelReason::kUser));
       job->cancel = true;
@@ -730,6 +764,7 @@ void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
       r.plan_json(std::move(outputs->plan_json));
       r.report_json(std::move(outputs->report_json));
       r.trajectory_csv(std::move(outputs->trajectory_csv));
+      r.dense_csv(std::move(outputs->dense_csv));
     } else {
       code = kPlanInternal;
       message = "serializing the outputs failed: " + outputs.status().message();
@@ -767,8 +802,9 @@ void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
 // outcome, including a bad request (code 2) or a full queue (code 5), is the
 // goal's result: code 0 SUCCEEDED, 6 CANCELED, anything else ABORTED. The
 // result's plan files are those of the plan service, byte for byte.
-Status PlanServer::Impl::OnSendGoal(const PlanSendGoalService::Request& request,
-                                    PlanSendGoalService::Response& response) {
+void PlanServer::Impl::OnSendGoal(const PlanSendGoalService::Request& request,
+                                  Responder<PlanSendGoalService> responder) {
+  PlanSendGoalService::Response response;
   const std::string id = GoalIdHex(request.goal_id().uuid());
   const auto now = std::chrono::system_clock::now().time_since_epoch();
   builtin_interfaces::msg::Time stamp;
@@ -779,18 +815,20 @@ Status PlanServer::Impl::OnSendGoal(const PlanSendGoalService::Request& request,
     if (goals_.count(id)) {
       response.accepted(false);  // a goal id in use
       response.stamp(stamp);
-      return Status::Ok();
+      responder.Reply(Status::Ok(), response);
+      return;
     }
     ActionGoal& g = goals_[id];
     g.uuid = request.goal_id().uuid();
+    g.participant = ParticipantOf(responder.client_id());
     g.stamp = stamp;
   }
   response.accepted(true);
   response.stamp(stamp);
+  responder.Reply(Status::Ok(), response);
   PublishGoalStatus();
-  Submit(PlanRequestFromGoal(request.goal(), id), "action",
+  Submit(PlanRequestFromGoal(request.goal(), id), responder.client_id(),
          [this, id](const Status&, PlanService::Response r) { FinishGoal(id, r); }, id);
-  return Status::Ok();
 }
 
 void PlanServer::Impl::FinishGoal(const std::string& id, const PlanService::Response& r) {
@@ -810,6 +848,7 @@ void PlanServer::Impl::FinishGoal(const std::string& id, const PlanService::Resp
     out.plan_json(r.plan_json());
     out.report_json(r.report_json());
     out.trajectory_csv(r.trajectory_csv());
+    out.dense_csv(r.dense_csv());
     out.outer_iterations(r.outer_iterations());
     out.worst_violation(r.worst_violation());
     out.queue_time_s(r.queue_time_s());
@@ -849,16 +888,25 @@ void PlanServer::Impl::OnGetResult(const PlanGetResultService::Request& request,
   responder.Reply(Status::Ok(), reply);
 }
 
-Status PlanServer::Impl::OnCancelGoal(const PlanCancelGoalService::Request& request,
-                                      PlanCancelGoalService::Response& response) {
+// rcl_action's semantics, plus authorization: only the participant that sent
+// a goal may cancel it (a goal id of zeros: all of the caller's goals).
+// Another participant's goal is refused with ERROR_REJECTED (1).
+void PlanServer::Impl::OnCancelGoal(const PlanCancelGoalService::Request& request,
+                                    Responder<PlanCancelGoalService> responder) {
+  PlanCancelGoalService::Response response;
+  const std::string participant = ParticipantOf(responder.client_id());
   const auto& uuid = request.goal_info().goal_id().uuid();
   const bool all = uuid == std::array<uint8_t, 16>{};
   std::vector<std::string> ids;
-  bool terminated = false;
+  bool terminated = false, refused = false;
   {
     std::lock_guard<std::mutex> lock(goals_mu_);
     for (auto& [id, g] : goals_) {
       if (!all && g.uuid != uuid) continue;
+      if (g.participant != participant) {
+        refused = refused || !all;  // "all" means all of the caller's goals
+        continue;
+      }
       if (g.done) {
         terminated = true;
         continue;
@@ -870,14 +918,18 @@ Status PlanServer::Impl::OnCancelGoal(const PlanCancelGoalService::Request& requ
       response.goals_canceling().push_back(info);
     }
   }
-  response.return_code(!ids.empty() ? 0 : terminated ? 3 : 2);  // ERROR_NONE / GOAL_TERMINATED / UNKNOWN_GOAL_ID
+  // ERROR_NONE / ERROR_REJECTED / ERROR_GOAL_TERMINATED / ERROR_UNKNOWN_GOAL_ID
+  response.return_code(!ids.empty() ? 0 : refused ? 1 : terminated ? 3 : 2);
   for (const auto& id : ids) {
     SetGoalStatus(id, kGoalCanceling);
-    CancelRequest(id);
+    CancelRequest(id, participant);
   }
-  LogLine("request - cancel_goal:" + (all ? std::string("all") : GoalIdHex(uuid)) + " kind=cancel status=0 (" +
-          std::to_string(ids.size()) + " goal(s) cancelling)");
-  return Status::Ok();
+  responder.Reply(Status::Ok(), response);
+  LogLine("request " + responder.client_id() + " cancel_goal:" + (all ? std::string("all") : GoalIdHex(uuid)) +
+          " kind=cancel status=0 (" +
+          (refused && ids.empty() ? std::string("refused: sent by another participant")
+                                  : std::to_string(ids.size()) + " goal(s) cancelling") +
+          ")");
 }
 
 void PlanServer::Impl::SetGoalStatus(const std::string& id, int8_t status) {

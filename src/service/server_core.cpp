@@ -533,11 +533,26 @@ void ServerCoreImpl::HandleOne(const void* request, const dds::SampleInfo& info,
 
 bool ServerCoreImpl::WriteReply(const GUID_t& reply_reader, const eprosima::fastrtps::rtps::SampleIdentity& id, const Status& status,
                                 void* response, std::chrono::milliseconds match_wait) {
+  // Nothing non-finite leaves the server: a reply with a NaN / Inf field is
+  // replaced by an empty one whose info names the field (reply_checks.h).
+  Status sent_status = status;
+  void* replacement = nullptr;
+  if (ops_.nonfinite_field != nullptr) {
+    const std::string field = ops_.nonfinite_field(response);
+    if (!field.empty()) {
+      replacement = NewResponse();
+      if (replacement == nullptr) return false;
+      response = replacement;
+      sent_status = Internal("reply field '" + field + "' is not finite (NaN or Inf); the result was not sent");
+      std::lock_guard<std::mutex> lock(mu_);
+      ++stats_.replies_nonfinite;
+    }
+  }
   if (ReplyInfo* reply_header = ops_.reply_info(response)) {
     reply_header->server_name(options_.server_name);
     reply_header->server_instance(instance_);
-    reply_header->status(static_cast<int32_t>(status.code()));
-    reply_header->error(status.message());
+    reply_header->status(static_cast<int32_t>(sent_status.code()));
+    reply_header->error(sent_status.message());
   }
   bool sent = false;
   if (reply_reader == GUID_t::unknown() || WaitForReplyReader(reply_reader, match_wait)) {
@@ -545,8 +560,9 @@ bool ServerCoreImpl::WriteReply(const GUID_t& reply_reader, const eprosima::fast
     params.related_sample_identity(id);
     sent = reply_writer_->write(response, params);
   }
+  if (replacement != nullptr) DeleteResponse(replacement);
   std::lock_guard<std::mutex> lock(mu_);
-  if (!status.ok()) ++stats_.handler_errors;
+  if (!sent_status.ok()) ++stats_.handler_errors;
   if (sent) {
     ++stats_.requests_handled;
   } else {

@@ -37,6 +37,7 @@ Status WritePlanReply(const PlanReply& reply, const std::string& dir) {
   if (reply.has_plan) {
     VERTEBRA_RETURN_IF_ERROR(write("trajectory.csv", reply.trajectory_csv));
     VERTEBRA_RETURN_IF_ERROR(write("plan.json", reply.plan_json));
+    if (!reply.dense_csv.empty()) VERTEBRA_RETURN_IF_ERROR(write("dense.csv", reply.dense_csv));
   }
   return Status::Ok();
 }
@@ -166,6 +167,8 @@ std::future<Result<PlanReply>> VertebraClient::Plan(PlanService::Request request
   if (options.deadline_s != 0.0) request.deadline_s(options.deadline_s);
   CallOptions call;
   call.target = options.target;
+  call.max_resends = options.max_resends;
+  call.on_resend = options.on_resend;
   if (options.timeout.count() > 0) {
     call.timeout = options.timeout;
   } else if (std::isfinite(request.deadline_s()) && request.deadline_s() > 0 && request.deadline_s() < 1e5) {
@@ -195,6 +198,7 @@ std::future<Result<PlanReply>> VertebraClient::Plan(PlanService::Request request
     out.plan_json = std::move(r.plan_json());
     out.report_json = std::move(r.report_json());
     out.trajectory_csv = std::move(r.trajectory_csv());
+    out.dense_csv = std::move(r.dense_csv());
     out.outer_iterations = r.outer_iterations();
     out.worst_violation = r.worst_violation();
     out.queue_time_s = r.queue_time_s();
@@ -238,8 +242,12 @@ std::future<Result<CancelReply>> VertebraClient::Cancel(const std::string& reque
         continue;
       }
       if (r->found()) reply.found = true;
+      if (r->refused()) {
+        reply.refused = true;
+        if (reply.message.empty()) reply.message = "server '" + r->info().server_name() + "': " + r->message();
+      }
     }
-    if (!reply.found && !first_error.ok()) return first_error;
+    if (!reply.found && !reply.refused && !first_error.ok()) return first_error;
     return reply;
   });
 }

@@ -9,3 +9,12 @@ foreach(name fuzz_robot fuzz_problem fuzz_plan_json fuzz_trajectory_csv)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
+
+# The DDS request decoding and validation of vertebra-server (needs the
+# service layer: tools/fuzz-and-sanitize.sh builds it without its tests).
+if(TARGET vertebra_service)
+  add_executable(fuzz_dds_request fuzz_dds_request.cpp)
+  target_link_libraries(fuzz_dds_request PRIVATE vertebra_service vertebra)
+  target_compile_options(fuzz_dds_request PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_dds_request PRIVATE -fsanitize=fuzzer)
+endif()

@@ -10,6 +10,9 @@
 #include "service/child_process.h"
 #include "service/service_test_support.h"
 #include "vertebra/service/echo.h"
+#include "vertebra/service/ik_service.h"
+#include "vertebra/service/joint_trajectory_service.h"
+#include "vertebra/service/plan_service.h"
 
 namespace vertebra::service {
 namespace {
@@ -285,6 +288,71 @@ TEST_F(EchoServiceTest, InProcessServerAndClientShareANode) {
   auto reply = client->Call(Echo("in process", 7), To("local"));
   ASSERT_TRUE(reply.ok()) << reply.status().message();
   EXPECT_EQ(reply->text(), "in process");
+}
+
+// Issue 15 item 3 on the wire: a handler that puts NaN or Inf into a reply
+// does not get it sent; the client gets a kInternal reply naming the field,
+// with the number zeroed, and the server counts it.
+TEST_F(EchoServiceTest, NonFiniteReplyIsReplacedByAnErrorNamingTheField) {
+  auto node = MakeNode();
+  auto server = EchoServer::Create(node, ServerOptions{"nan-server", milliseconds(100), milliseconds(3000)},
+                                   [](const EchoService::Request& rq, EchoService::Response& rs) {
+                                     rs.text(rq.text());
+                                     rs.number(rq.text() == "inf" ? -INFINITY : rq.text() == "nan" ? std::nan("") : 1.5);
+                                     return Status::Ok();
+                                   });
+  ASSERT_TRUE(server.ok()) << server.status().message();
+  auto client = MakeClient(MakeNode());  // its own participant
+  for (const std::string text : {"nan", "inf"}) {
+    auto reply = client->Call(Echo(text, 1), To("nan-server"));
+    ASSERT_TRUE(reply.ok()) << reply.status().message();
+    const Status status = ReplyStatus(reply->info());
+    EXPECT_EQ(status.code(), StatusCode::kInternal) << text;
+    EXPECT_NE(status.message().find("reply field 'number' is not finite"), std::string::npos) << status.message();
+    EXPECT_TRUE(std::isfinite(reply->number()));
+    EXPECT_TRUE(reply->text().empty()) << "the rest of the reply is not sent either";
+  }
+  auto fine = client->Call(Echo("fine", 1), To("nan-server"));
+  ASSERT_TRUE(fine.ok()) << fine.status().message();
+  EXPECT_TRUE(ReplyStatus(fine->info()).ok());
+  EXPECT_EQ(fine->number(), 1.5);
+  EXPECT_EQ((*server)->stats().replies_nonfinite, 2u);
+}
+
+TEST(ReplyChecksTest, EveryFloatingPointFieldIsChecked) {
+  vertebra_msgs::srv::Ik_Response ik;
+  ik.q({0.1, 0.2, 0.3});
+  ik.feet().resize(4);
+  EXPECT_EQ(NonFiniteField(ik), "");
+  ik.feet()[2].distance(INFINITY);
+  EXPECT_EQ(NonFiniteField(ik), "feet[2].distance");
+  ik.q()[1] = std::nan("");
+  EXPECT_EQ(NonFiniteField(ik), "q[1]");
+
+  vertebra_msgs::srv::JointTrajectory_Response jt;
+  jt.t({0, 0.001});
+  jt.tau({1.0, 2.0});
+  EXPECT_EQ(NonFiniteField(jt), "");
+  jt.tau()[1] = -INFINITY;
+  EXPECT_EQ(NonFiniteField(jt), "tau[1]");
+  jt.convert_time_s(std::nan(""));
+  EXPECT_EQ(NonFiniteField(jt), "tau[1]");  // the first one
+
+  vertebra_msgs::srv::Plan_Response plan;
+  EXPECT_EQ(NonFiniteField(plan), "");
+  plan.solve_time_s(INFINITY);
+  EXPECT_EQ(NonFiniteField(plan), "solve_time_s");
+  plan.worst_violation(std::nan(""));
+  EXPECT_EQ(NonFiniteField(plan), "worst_violation");
+
+  vertebra_msgs::action::Plan_GetResult_Response result;
+  EXPECT_EQ(NonFiniteField(result), "");
+  result.result().worst_violation(std::nan(""));
+  EXPECT_EQ(NonFiniteField(result), "result.worst_violation");
+
+  vertebra_msgs::msg::PlanProgress progress;
+  progress.cost(std::nan(""));
+  EXPECT_EQ(NonFiniteField(progress), "cost");
 }
 
 TEST(ServiceOptionsTest, InvalidOptionsNameTheField) {

@@ -142,13 +142,15 @@ TEST_F(PlanServiceTest, RoundTripMatchesInProcessSolve) {
   ASSERT_TRUE(WritePlanOutputs(local, dir).ok());
   EXPECT_EQ(reply->plan_json, ReadFile(dir + "/plan.json"));  // every node parameter, bit for bit
   EXPECT_EQ(reply->trajectory_csv, ReadFile(dir + "/trajectory.csv"));
+  EXPECT_FALSE(reply->dense_csv.empty());
+  EXPECT_EQ(reply->dense_csv, ReadFile(dir + "/dense.csv"));
   const auto remote_report = nlohmann::json::parse(reply->report_json);
   const auto local_report = nlohmann::json::parse(ReadFile(dir + "/report.json"));
   EXPECT_EQ(remote_report["status"], local_report["status"]);
   EXPECT_EQ(remote_report["iterations"], local_report["iterations"]);
   EXPECT_EQ(remote_report["violations"], local_report["violations"]);
 
-  // vertebra-client writes the same three files.
+  // vertebra-client writes the same four files.
   const std::string cli_dir = TempDir("rt-cli");
   std::string out;
   const int rc = RunClientCli({"plan", "--gait", "trot", "--distance", "0.3", "--duration", "1", "--max-time", "20",
@@ -157,6 +159,7 @@ TEST_F(PlanServiceTest, RoundTripMatchesInProcessSolve) {
   EXPECT_EQ(rc, 0) << out;
   EXPECT_EQ(ReadFile(cli_dir + "/plan.json"), ReadFile(dir + "/plan.json"));
   EXPECT_EQ(ReadFile(cli_dir + "/trajectory.csv"), ReadFile(dir + "/trajectory.csv"));
+  EXPECT_EQ(ReadFile(cli_dir + "/dense.csv"), ReadFile(dir + "/dense.csv"));
   EXPECT_TRUE(std::filesystem::exists(cli_dir + "/report.json"));
   std::filesystem::remove_all(dir);
   std::filesystem::remove_all(cli_dir);
@@ -636,9 +639,11 @@ TEST_F(PlanServiceTest, NoServerIsExitSevenWithAClearMessage) {
   EXPECT_LT(Since(start), 10.0);
 }
 
-// `vertebra-client plan` prints its request id on stderr at once, and
-// `vertebra-client cancel --id <that id>` (another process) cancels it.
-TEST_F(PlanServiceTest, PlanPrintsItsIdAndCancelByThatIdCancels) {
+// `vertebra-client plan` prints its request id on stderr at once;
+// `vertebra-client cancel --id <that id>` from another process is refused
+// (issue 15 item 6: only the sender may cancel, exit 10), and Ctrl-C in the
+// plan's own process cancels it (exit 6).
+TEST_F(PlanServiceTest, PlanPrintsItsIdOnlyItsSenderCancelsIt) {
   auto server = StartServer("cli-cancel", 1);
   auto client = MakeClient();
   ASSERT_TRUE(client->WaitForServers(1, milliseconds(20000)));
@@ -663,13 +668,13 @@ TEST_F(PlanServiceTest, PlanPrintsItsIdAndCancelByThatIdCancels) {
   ASSERT_FALSE(id.empty()) << "no 'request <id>' line on stderr: " << ReadFile(err);
   std::this_thread::sleep_for(milliseconds(1500));  // queued, then running
   std::string out;
-  EXPECT_EQ(RunClientCli({"cancel", "--id", id}, &out), 0) << out;
-  EXPECT_NE(out.find("cancelled " + id), std::string::npos) << out;
-  int status = -1;
-  for (int i = 0; i < 200 && plan.running(); ++i) std::this_thread::sleep_for(milliseconds(50));
-  status = plan.Stop(SIGTERM, milliseconds(10000));
+  EXPECT_EQ(RunClientCli({"cancel", "--id", id}, &out), 10) << out;
+  EXPECT_NE(out.find("cancel " + id + " refused"), std::string::npos) << out;
+  EXPECT_TRUE(plan.running()) << ReadFile(err);
+  const int status = plan.Stop(SIGINT, milliseconds(15000));
   ASSERT_TRUE(WIFEXITED(status)) << ReadFile(err);
   EXPECT_EQ(WEXITSTATUS(status), kPlanCancelled) << ReadFile(err);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/plan.json")) << "the best iterate is written: " << ReadFile(err);
   std::filesystem::remove_all(dir);
 }
 

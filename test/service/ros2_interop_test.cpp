@@ -214,6 +214,8 @@ TEST_F(Ros2InteropTest, RmwStyleClientGetsPlanIkAndWholePlanIk) {
   ASSERT_TRUE(reference.ok()) << reference.status().message();
   EXPECT_EQ(plan_reply->plan_json(), reference->plan_json);
   EXPECT_EQ(plan_reply->trajectory_csv(), reference->trajectory_csv);
+  EXPECT_FALSE(plan_reply->dense_csv().empty());
+  EXPECT_EQ(plan_reply->dense_csv(), reference->dense_csv);
 
   // The same problem as problem-file YAML text: the same plan.
   vertebra_msgs::srv::Plan_Request yaml_request;
@@ -303,6 +305,7 @@ TEST_F(Ros2InteropTest, PlanActionFeedbackResultAndCancel) {
   ASSERT_TRUE(service_reply.has_value());
   EXPECT_EQ(result->result().plan_json(), service_reply->plan_json());
   EXPECT_EQ(result->result().trajectory_csv(), service_reply->trajectory_csv());
+  EXPECT_EQ(result->result().dense_csv(), service_reply->dense_csv());
   EXPECT_EQ(result->result().report_json().empty(), service_reply->report_json().empty());
 
   // 2. Cancel mid-solve: CANCELED, with the best iterate.

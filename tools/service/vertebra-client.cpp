@@ -12,7 +12,8 @@
 //       (one query, served by vertebra/ik; vertebra-ik's flags are accepted too; feet not given: the
 //       nominal stance under the base; prints the joint vector as JSON)
 //   vertebra-client [--domain N] bench-ik [--requests 10000] [--robot ID]   (round-trip latency)
-//   vertebra-client [--domain N] cancel --id ID [--client-id CLIENT]
+//   vertebra-client [--domain N] cancel --id ID   (only the participant that sent a request may cancel it:
+//       another process's request is refused, exit 10; Ctrl-C in `plan` cancels its own request)
 //   vertebra-client [--domain N] servers [--wait S]   (default 2 s; name, instance, queue, busy/workers)
 //   Global: [--security DIR [--identity NAME]]   DDS Security (DIR from tools/make-test-certs.sh;
 //       identity default "client"); a secure client only talks to secure servers of the same CA.
@@ -27,11 +28,14 @@
 // and reports the same counts in the summary's "ik"); 4 time budget or
 // deadline reached (best iterate written when there is one); 5 server busy;
 // 6 cancelled; 7 no server discovered; 8 no reply within --timeout;
-// 1 internal error. (ik never exits 4 or 6: conversions have no deadline and
+// 9 the server went away with the request in flight (with --target any the
+// request is first resent once to another live server, said on stderr);
+// 10 cancel refused (another participant's request); 1 internal error. (ik never exits 4 or 6: conversions have no deadline and
 // no cancel.)
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -57,6 +61,12 @@ using Clock = std::chrono::steady_clock;
 constexpr int kExitNoServer = 7;
 constexpr int kExitNoReply = 8;
 constexpr int kExitServerLost = 9;  // the server went away with the request in flight
+constexpr int kExitCancelRefused = 10;  // cancel: the request belongs to another participant
+
+// SIGINT / SIGTERM during `plan`: the first one cancels the request (through
+// this client's own participant, the only one allowed to), the second exits.
+std::atomic<int> g_interrupts{0};
+extern "C" void OnInterrupt(int) { g_interrupts.fetch_add(1); }
 
 struct ProblemFlags {
   std::string config_file, robot, gait, terrain;
@@ -288,7 +298,8 @@ double Percentile(std::vector<double> v, double p) {
 int main(int argc, char** argv) {
   CLI::App app{"Client of vertebra-server (DDS planner service).\n"
                "Exit codes: 0 success; 2 bad request; 3 infeasible; 4 time budget or deadline reached; "
-               "5 server busy; 6 cancelled; 7 no server discovered; 8 no reply in time; 1 internal error."};
+               "5 server busy; 6 cancelled; 7 no server discovered; 8 no reply in time; 9 server lost; "
+               "10 cancel refused (not this participant's request); 1 internal error."};
   app.require_subcommand(1);
   NodeOptions node_options;
   bool builtin_qos = false;
@@ -426,7 +437,29 @@ int main(int argc, char** argv) {
       // At once, so that another shell can `vertebra-client cancel --id <id>`.
       std::cerr << "request " << call.request_id << std::endl;
       if (timeout_s > 0) call.timeout = std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));
-      auto reply = c.Plan(config, call).get();
+      call.on_resend = [](const std::string& lost, const std::string& next, int n, int max) {
+        std::cerr << "vertebra-client: server '" << lost << "' lost with the request in flight; resent to server '"
+                  << next << "' (resend " << n << " of " << max << ")" << std::endl;
+      };
+      std::signal(SIGINT, OnInterrupt);
+      std::signal(SIGTERM, OnInterrupt);
+      auto pending = c.Plan(config, call);
+      bool cancel_sent = false;
+      while (pending.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+        const int interrupts = g_interrupts.load();
+        if (interrupts >= 2) {
+          std::cerr << "vertebra-client: interrupted twice; exiting without the reply\n";
+          return 130;
+        }
+        if (interrupts == 1 && !cancel_sent) {
+          cancel_sent = true;
+          std::cerr << "vertebra-client: interrupted: cancelling request " << call.request_id
+                    << " (interrupt again to exit at once)" << std::endl;
+          auto r = c.Cancel(call.request_id, options.discovery_timeout).get();
+          if (!r.ok()) std::cerr << "vertebra-client: cancel: " << r.status().message() << "\n";
+        }
+      }
+      auto reply = pending.get();
       if (!reply.ok()) return ExitForStatus(reply.status());
       const PlanReply& r = *reply;
       if (r.code == kPlanBadRequest) {
@@ -535,6 +568,11 @@ int main(int argc, char** argv) {
     if (cancel->parsed()) {
       auto r = c.Cancel(cancel_id, options.discovery_timeout).get();
       if (!r.ok()) return ExitForStatus(r.status());
+      if (r->refused) {
+        std::cerr << "vertebra-client: cancel " << cancel_id << " refused: " << r->message
+                  << " (press Ctrl-C in the vertebra-client that sent it)\n";
+        return kExitCancelRefused;
+      }
       std::cout << (r->found ? "cancelled " : "not found ") << cancel_id << " (asked " << r->servers_asked.size()
                 << " server(s))\n";
       return r->found ? 0 : 1;

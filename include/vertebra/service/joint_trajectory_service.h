@@ -13,6 +13,7 @@
 #include <string>
 
 #include "vertebra_msgs/srv/JointTrajectoryPubSubTypes.h"
+#include "vertebra/common/limits.h"
 #include "vertebra/ik/plan_to_joints.h"
 #include "vertebra/model/robot_model.h"
 #include "vertebra/service/client.h"
@@ -50,11 +51,12 @@ inline constexpr double kDefaultSingularCondition = 100.0;        // [-]
 //    summary a reply stays below ~34 MB. For a 14-joint robot that is 71 s at
 //    1 kHz (plans are at most 60 s long). A request beyond either is refused
 //    with error_field "rate_hz" before anything is converted.
-inline constexpr size_t kMaxPlanJsonBytes = size_t{16} << 20;
-inline constexpr double kMaxJointTrajectoryRateHz = 1e5;
-inline constexpr double kMinCollocationDt = 1e-3;
-inline constexpr size_t kMaxJointTrajectorySamples = 200000;
-inline constexpr size_t kMaxJointTrajectoryValues = 4000000;
+// The shared limits (vertebra-ik applies the same ones), plus the reply's own.
+inline constexpr size_t kMaxPlanJsonBytes = limits::kMaxPlanJsonBytes;
+inline constexpr double kMaxJointTrajectoryRateHz = limits::kMaxIkRate;
+inline constexpr double kMinCollocationDt = limits::kMinCollocationDt;
+inline constexpr size_t kMaxJointTrajectorySamples = static_cast<size_t>(limits::kMaxSamples);
+inline constexpr size_t kMaxJointTrajectoryValues = 4000000;  // reply: samples * joints * 4
 
 // A request for `plan_json` with vertebra-ik's defaults: rate_hz (default
 // 1000 Hz), collocation_dt 0 (the plan's), sigma_min 0.04, condition_max 100,

@@ -16,6 +16,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <atomic>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -108,6 +109,7 @@ class Node {
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
   std::set<std::string> server_names_;
   std::atomic<unsigned> next_id_{0};
+  std::function<void()> release_id_;  // frees the participant id Create chose (node.cpp)
 };
 
 }  // namespace vertebra::service

@@ -16,6 +16,7 @@
 #include "vertebra_msgs/action/PlanPubSubTypes.h"
 #include "action_msgs/srv/CancelGoalPubSubTypes.h"
 #include "action_msgs/msg/GoalStatusArrayPubSubTypes.h"
+#include "vertebra/common/limits.h"
 #include "vertebra/problem/problem_config.h"
 #include "vertebra/service/client.h"
 #include "vertebra/service/server.h"
@@ -91,11 +92,12 @@ const char* PlanCodeName(int32_t code);
 enum PlanState : uint32_t { kPlanQueued = 1, kPlanRunning = 2, kPlanDone = 3 };
 
 // Limits a server enforces (a request beyond them gets kPlanBadRequest naming the field).
-inline constexpr size_t kMaxIdLength = 256;             // request_id, robot, gait, terrain name, keys
+// The shared limits (include/vertebra/common/limits.h) where the CLIs have the same one.
+inline constexpr size_t kMaxIdLength = limits::kMaxNameLength;  // request_id, robot, gait, terrain name, keys
 inline constexpr size_t kMaxTerrainParams = 32;
-inline constexpr size_t kMaxHeightMapSamples = 1 << 20; // rows * cols
-inline constexpr size_t kMaxReferencePoints = 10000;
-inline constexpr double kMaxDeadlineS = 3600.0;
+inline constexpr size_t kMaxHeightMapSamples = limits::kMaxHeightMapSamples;  // rows * cols
+inline constexpr size_t kMaxReferencePoints = limits::kMaxReferencePoints;
+inline constexpr double kMaxDeadlineS = limits::kMaxSolverTime;
 inline constexpr size_t kMaxProblemYamlBytes = 1 << 20;  // Plan request's problem_yaml
 
 // A request for `config` (every field explicit). Fails naming the field for

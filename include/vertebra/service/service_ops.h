@@ -3,6 +3,7 @@
 
 #include <type_traits>
 
+#include "vertebra/service/reply_checks.h"
 #include "vertebra/service/service_types.h"
 
 namespace vertebra::service {
@@ -51,6 +52,7 @@ ServiceTypeOps MakeServiceTypeOps() {
   };
   // TypeSupport::delete_data of a fastddsgen PubSubType is `delete (T*)p`.
   ops.copy_request = [](const void* p) -> void* { return new Request(*static_cast<const Request*>(p)); };
+  ops.nonfinite_field = [](const void* p) -> std::string { return NonFiniteField(*static_cast<const Response*>(p)); };
   return ops;
 }
 

@@ -54,6 +54,9 @@ struct ServiceTypeOps {
   ReplyInfo* (*reply_info)(void* response) = nullptr;
   // A heap copy of a request sample (delete with request_type.delete_data).
   void* (*copy_request)(const void* request) = nullptr;
+  // The first NaN / Inf field of a response ("q[3]"), "" if none
+  // (reply_checks.h); nullptr: not checked.
+  std::string (*nonfinite_field)(const void* response) = nullptr;
 };
 
 struct ServerOptions {
@@ -81,7 +84,7 @@ struct ServerOptions {
   // get_result and cancel_goal use it: only the server that has the goal answers.
   std::function<int(const void* request)> route;
   // Called (on a DDS thread: return quickly) when a client's request writer
-  // leaves (its process exited, or its DDS lease of about 4 s ran out),
+  // leaves (its process exited, or its DDS lease of 1.5 s ran out),
   // with the writer's GUID (PendingReply::client_id()).
   std::function<void(const std::string& request_writer)> on_client_gone;
 };
@@ -91,6 +94,7 @@ struct ServerStats {
   uint64_t handler_errors = 0;      // handler returned an error or threw
   uint64_t requests_ignored = 0;    // addressed to another server, or untargeted and elected another
   uint64_t replies_unsent = 0;      // client reader never matched, or write failed
+  uint64_t replies_nonfinite = 0;   // a reply with a NaN / Inf field, replaced by a kInternal reply naming it
 };
 
 struct ClientOptions {
@@ -104,6 +108,15 @@ struct ClientOptions {
 struct CallOptions {
   std::string target = kAnyServer;          // kAnyServer or a server name
   std::chrono::milliseconds timeout{10000}; // whole call: discovery, request and reply
+  // target kAnyServer only: when the server is lost with the call in flight
+  // (kServerLostPrefix), resend the same request to another live server, at
+  // most this many times (each to a server not lost before), within the same
+  // timeout. Only for requests that may run twice (a plan: the lost server's
+  // solve died with it). 0: fail at once.
+  int max_resends = 0;
+  // Called (on the client's worker thread; keep it short) before each resend,
+  // with the lost and the next server's names and the resend count n of max.
+  std::function<void(const std::string& lost, const std::string& next, int n, int max)> on_resend;
 };
 
 struct ClientStats {
@@ -114,7 +127,8 @@ struct ClientStats {
   uint64_t replies_foreign = 0;     // replies to another client's requests (every client sees every reply)
   uint64_t calls_timed_out = 0;
   uint64_t calls_no_server = 0;
-  uint64_t calls_server_lost = 0;   // the server went away with the call in flight (kUnavailable, kServerLostPrefix)
+  uint64_t calls_server_lost = 0;   // the server went away with the call in flight (resent or failed)
+  uint64_t calls_resent = 0;        // of those, resent to another server (CallOptions::max_resends)
 };
 
 // A server as a client knows it from its announcements.

@@ -38,12 +38,12 @@ struct PlanReply {
   std::string request_id;
   std::string server_name, server_instance;  // who answered
   bool has_plan = false;
-  std::string plan_json, report_json, trajectory_csv;  // the files vertebra-solve writes
+  std::string plan_json, report_json, trajectory_csv, dense_csv;  // the files vertebra-solve writes
   uint32_t outer_iterations = 0;
   double worst_violation = 0.0, queue_time_s = 0.0, solve_time_s = 0.0;
 };
 
-// Writes report.json and, when the reply has a plan, plan.json and trajectory.csv into `dir` (created).
+// Writes report.json and, when the reply has a plan, plan.json, trajectory.csv and dense.csv into `dir` (created).
 Status WritePlanReply(const PlanReply& reply, const std::string& dir);
 
 // Writes joints.csv and the summary JSON of a code 0 / 3 joint-trajectory
@@ -57,7 +57,12 @@ Status WriteJointTrajectoryReply(const JointTrajectoryService::Response& reply, 
                                  const std::string& summary_path, const std::string& source = "");
 
 struct CancelReply {
-  bool found = false;             // some server had the request queued or running
+  bool found = false;             // some server had the request queued or running (and cancels it)
+  // Some server has a request of that id from another participant and
+  // refused to cancel it: only the client (participant) that sent a request
+  // may cancel it. found is then false; message names the server.
+  bool refused = false;
+  std::string message;
   std::vector<std::string> servers_asked;
 };
 
@@ -72,6 +77,11 @@ struct PlanCallOptions {
   // Whole call (discovery, queue, solve, reply); 0: deadline_s + 30 s, or 10 min without a deadline.
   std::chrono::milliseconds timeout{0};
   std::string request_id;              // empty: NewRequestId()
+  // target "any": a server lost with the plan in flight -> the plan is resent
+  // to another live server (at most this many times; CallOptions::max_resends),
+  // on_resend called before each. 0: the call fails with "server lost:".
+  int max_resends = 1;
+  std::function<void(const std::string& lost, const std::string& next, int n, int max)> on_resend;
 };
 
 class VertebraClient {
@@ -87,8 +97,9 @@ class VertebraClient {
   // Sends `request` as is (request_id and deadline_s of `options` override the request's when set).
   std::future<Result<PlanReply>> Plan(PlanService::Request request, const PlanCallOptions& options = {});
 
-  // Cancels plan request `request_id` (of any client: ids from NewRequestId
-  // are unique on the domain) on every live server.
+  // Cancels plan request `request_id` on every live server. Only this
+  // client's own requests (sent through this client's participant) are
+  // cancelled; another participant's are refused (CancelReply::refused).
   std::future<Result<CancelReply>> Cancel(const std::string& request_id,
                                           std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
 
