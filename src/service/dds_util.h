@@ -12,6 +12,7 @@
 
 #include "vertebra_msgs/msg/ServerStatusPubSubTypes.h"
 #include "vertebra/service/node.h"
+#include "vertebra/service/service_ops.h"
 #include "vertebra/service/service_types.h"
 
 namespace vertebra::service::detail {
@@ -38,7 +39,7 @@ inline Result<ServiceTopics> GetServiceTopics(Node& node, const ServiceTypeOps& 
   if (!reply.ok()) return reply.status();
   auto announcement = node.GetOrCreateTopic(
       kAnnouncementTopic,
-      eprosima::fastdds::dds::TypeSupport(new vertebra_msgs::msg::ServerStatusPubSubType()));
+      eprosima::fastdds::dds::TypeSupport(new SafeDeserializePubSubType<vertebra_msgs::msg::ServerStatusPubSubType>()));
   if (!announcement.ok()) return announcement.status();
   t.request = *request, t.reply = *reply, t.announcement = *announcement;
   return t;

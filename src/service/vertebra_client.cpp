@@ -294,7 +294,7 @@ Status VertebraClient::SubscribeProgress(ProgressCallback callback) {
     if (impl_->progress_reader_ != nullptr) return Status::Ok();
   }
   auto topic = impl_->node_->GetOrCreateTopic(kPlanProgressTopic,
-                                              dds::TypeSupport(new vertebra_msgs::msg::PlanProgressPubSubType()));
+                                              dds::TypeSupport(new SafeDeserializePubSubType<vertebra_msgs::msg::PlanProgressPubSubType>()));
   if (!topic.ok()) return topic.status();
   dds::TopicDescription* description = *topic;  // other clients' progress is dropped on arrival (client_id)
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;

@@ -57,18 +57,16 @@ const Robot& Spot() {
   return robot;
 }
 
-// Decodes `data` as a sample of PubSub's type; false if the decoder refuses it.
+// Decodes `data` as a sample of PubSub's type with the decoder the server
+// registers (SafeDeserializePubSubType: an exception is a refused decode);
+// false if it refuses. Anything escaping it would end the fuzzer: a bug.
 template <typename PubSub, typename T>
 bool Decode(const uint8_t* data, size_t size, T* sample) {
   SerializedPayload_t payload(static_cast<uint32_t>(size));
   if (size > 0) std::memcpy(payload.data, data, size);
   payload.length = static_cast<uint32_t>(size);
-  PubSub type;
-  try {
-    return type.deserialize(&payload, sample);
-  } catch (const std::bad_alloc&) {
-    return false;  // a huge sequence length: refused like a truncated payload
-  }
+  SafeDeserializePubSubType<PubSub> type;
+  return type.deserialize(&payload, sample);
 }
 
 template <typename PubSub, typename T>

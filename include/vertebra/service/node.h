@@ -5,7 +5,11 @@
 //
 // Transports are this host only: shared memory plus UDPv4 on 127.0.0.1, either
 // from an XML profile (config/fastdds_profiles.xml, profile "vertebra_loopback")
-// or, without a file, from the equivalent built-in QoS.
+// or, without a file, from the equivalent built-in QoS. With shared memory,
+// Create picks a participant id (0..31) whose SHM ports no other process,
+// live or crashed, left in /dev/shm (interfaces/README.md, "Shared memory
+// after a crash"). The participant lease is 1.5 s: a crashed peer's
+// endpoints unmatch within 1.5 s.
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>

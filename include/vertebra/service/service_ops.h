@@ -26,14 +26,35 @@ struct HasInfo<T, std::enable_if_t<std::is_same_v<decltype(std::declval<T&>().in
     : std::true_type {};
 }  // namespace detail
 
+// A fastddsgen PubSubType whose deserialize never throws: fastcdr throws on
+// some malformed payloads (e.g. BadParamException for a bool byte other than
+// 0 or 1, found by test/fuzz/fuzz_dds_request.cpp) and the generated code
+// catches only NotEnoughMemoryException, so the exception would leave
+// DataReader::take_next_sample and end the server's dispatch thread
+// (std::terminate). Here any exception is a failed decode: Fast DDS then
+// drops the sample.
+template <typename PubSub>
+class SafeDeserializePubSubType : public PubSub {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return PubSub::deserialize(payload, data);
+    } catch (...) {
+      return false;
+    }
+  }
+};
+
 template <typename Service>
 ServiceTypeOps MakeServiceTypeOps() {
   using Request = typename Service::Request;
   using Response = typename Service::Response;
   ServiceTypeOps ops;
   ops.service_name = Service::kName;
-  ops.request_type = eprosima::fastdds::dds::TypeSupport(new typename Service::RequestPubSubType());
-  ops.response_type = eprosima::fastdds::dds::TypeSupport(new typename Service::ResponsePubSubType());
+  ops.request_type =
+      eprosima::fastdds::dds::TypeSupport(new SafeDeserializePubSubType<typename Service::RequestPubSubType>());
+  ops.response_type =
+      eprosima::fastdds::dds::TypeSupport(new SafeDeserializePubSubType<typename Service::ResponsePubSubType>());
   ops.request_target = [](void* p) -> std::string* {
     if constexpr (detail::HasTarget<Request>::value) {
       return &static_cast<Request*>(p)->target();
