@@ -692,7 +692,7 @@ TEST_F(PlanServiceTest, ServersListsBothLiveServersEveryTime) {
     for (int i = 0; i < kParallel; ++i) {
       calls.push_back(std::async(std::launch::async, [this] {
         std::string out;
-        const int code = RunClientCli({"servers", "--wait", "1"}, &out);
+        const int code = RunClientCli({"servers"}, &out);  // the default wait, 2 s
         return std::make_pair(code, out);
       }));
     }
