@@ -5,7 +5,11 @@
 //
 // Transports are this host only: shared memory plus UDPv4 on 127.0.0.1, either
 // from an XML profile (config/fastdds_profiles.xml, profile "vertebra_loopback")
-// or, without a file, from the equivalent built-in QoS.
+// or, without a file, from the equivalent built-in QoS. With shared memory,
+// Create picks a participant id (0..31) whose SHM ports no other process,
+// live or crashed, left in /dev/shm (interfaces/README.md, "Shared memory
+// after a crash"). The participant lease is 1.5 s: a crashed peer's
+// endpoints unmatch within 1.5 s.
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -16,6 +20,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <atomic>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -108,6 +113,7 @@ class Node {
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
   std::set<std::string> server_names_;
   std::atomic<unsigned> next_id_{0};
+  std::function<void()> release_id_;  // frees the participant id Create chose (node.cpp)
 };
 
 }  // namespace vertebra::service

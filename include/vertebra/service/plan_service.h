@@ -92,8 +92,9 @@ const char* PlanCodeName(int32_t code);
 enum PlanState : uint32_t { kPlanQueued = 1, kPlanRunning = 2, kPlanDone = 3 };
 
 // Limits a server enforces (a request beyond them gets kPlanBadRequest naming the field).
-inline constexpr size_t kMaxIdLength = 256;             // request_id, robot, gait, terrain name, keys
-inline constexpr double kMaxDeadlineS = 3600.0;
+// The shared limits (include/vertebra/common/limits.h) where the CLIs have the same one.
+inline constexpr size_t kMaxIdLength = limits::kMaxNameLength;  // request_id, robot, gait, terrain name, keys
+inline constexpr double kMaxDeadlineS = limits::kMaxSolverTime;
 inline constexpr size_t kMaxProblemYamlBytes = limits::kMaxProblemFileBytes;  // Plan request's problem_yaml (as a problem file)
 
 // A request for `config`: robot = config.robot, problem_yaml =
