@@ -1,6 +1,7 @@
 #include "vertebra/model/leg_chain.h"
 
 #include <cassert>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -210,6 +211,31 @@ Vec3 LegKinematics::CalcFootBiasFromAxes(const std::array<Vec3, kMaxLegJoints>& 
     }
   }
   return bias;
+}
+
+void CalcJacobianRateMatrix(const LegFrames& frames, const LegJacobian& J,
+                            const Eigen::Ref<const Eigen::VectorXd>& v, LegJacobian* M) {
+  const int n = static_cast<int>(J.cols());
+  M->setZero(3, n);
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < n; ++i) {
+      const int lo = std::min(i, k), hi = std::max(i, k);
+      M->col(k) += v[i] * frames.axis_S[lo].cross(J.col(hi));
+    }
+}
+
+void CalcJacobianForceMatrix(const LegFrames& frames, const LegJacobian& J, const Vec3& f,
+                             Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
+                                           kMaxLegJoints, kMaxLegJoints>* N) {
+  const int n = static_cast<int>(J.cols());
+  N->resize(n, n);
+  for (int k = 0; k < n; ++k)
+    for (int i = k; i < n; ++i) {
+      // d col_i / d q_k = a_k x col_i for k <= i; f . (a x b) = a . (b x f).
+      const double v = frames.axis_S[k].dot(J.col(i).cross(f));
+      (*N)(i, k) = v;
+      (*N)(k, i) = v;
+    }
 }
 
 }  // namespace vertebra

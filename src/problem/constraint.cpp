@@ -22,6 +22,10 @@ const char* FamilyName(ConstraintFamily f) {
     case ConstraintFamily::kBaseHeight: return "base_height";
     case ConstraintFamily::kBaseAttitude: return "base_attitude";
     case ConstraintFamily::kFootSeparation: return "foot_separation";
+    case ConstraintFamily::kLegJointPosition: return "leg_joint_position";
+    case ConstraintFamily::kLegJointVelocity: return "leg_joint_velocity";
+    case ConstraintFamily::kLegJointTorque: return "leg_joint_torque";
+    case ConstraintFamily::kTorsoJointTorque: return "torso_joint_torque";
     case ConstraintFamily::kCount: break;
   }
   return "unknown";
@@ -36,6 +40,10 @@ const char* FamilyUnit(ConstraintFamily f) {
     case ConstraintFamily::kTorsoPosition: return "rad | m";
     case ConstraintFamily::kTorsoVelocity: return "rad/s | m/s";
     case ConstraintFamily::kTorsoAcceleration: return "rad/s^2 | m/s^2";
+    case ConstraintFamily::kLegJointPosition: return "rad | m";
+    case ConstraintFamily::kLegJointVelocity: return "rad/s";
+    case ConstraintFamily::kLegJointTorque: return "N m";
+    case ConstraintFamily::kTorsoJointTorque: return "N m | N";
     case ConstraintFamily::kBaseAttitude:
     case ConstraintFamily::kTerrainSlope: return "rad";
     default: return "m";

@@ -14,6 +14,9 @@
 #include "vertebra/problem/costs.h"
 #include "vertebra/problem/dynamics_constraint.h"
 #include "vertebra/problem/foot_separation_constraint.h"
+#include "vertebra/problem/leg_joint_position_constraint.h"
+#include "vertebra/problem/leg_joint_torque_constraint.h"
+#include "vertebra/problem/leg_joint_velocity_constraint.h"
 #include "vertebra/problem/range_of_motion_constraint.h"
 #include "vertebra/problem/terrain_constraint.h"
 #include "vertebra/problem/torso_limit_constraint.h"
@@ -307,6 +310,20 @@ Status PlanningProblem::Assemble() {
     std::sort(times.begin(), times.end());
     times.erase(std::unique(times.begin(), times.end()), times.end());
     for (double t : times) AddConstraint(std::make_unique<RangeOfMotionConstraint>(m, i, &tr, t));
+    // Joint-space families of the leg at the same times (joint_limit_config.h);
+    // the torque only where the foot can push (stance, including its ends).
+    const JointLimitConfig& jl = config_.joint_limits;
+    if (!(jl.leg_position || jl.leg_velocity || jl.leg_torque)) continue;
+    std::optional<LegJointModel> leg_model = LegJointModel::Make(m, i, jl);
+    if (!leg_model) continue;
+    const auto leg = std::make_shared<const LegJointModel>(std::move(*leg_model));
+    for (double t : times) {
+      if (jl.leg_position) AddConstraint(std::make_unique<LegJointPositionConstraint>(m, leg, &tr, t));
+      if (jl.leg_velocity) AddConstraint(LegJointVelocityConstraint::Make(m, leg, &tr, t));
+      if (jl.leg_torque && (ph.InContact(ph.PhaseAt(t, Side::kAfter)) || ph.InContact(ph.PhaseAt(t, Side::kBefore))))
+        AddConstraint(LegJointTorqueConstraint::Make(
+            m, leg, &tr, t, ph.InContact(ph.PhaseAt(t, Side::kAfter)) ? Side::kAfter : Side::kBefore));
+    }
   }
   // Contact: terrain and forces per phase.
   for (int i = 0; i < kNumFeet; ++i) {

@@ -166,6 +166,7 @@ Status ProblemConfig::Validate() const {
     return FieldError("solver.sparse_library", "must be 'suite_sparse' or 'eigen', got '" + Clip(sparse_library) + "'");
   VERTEBRA_RETURN_IF_ERROR(Positive("output.rate", output_rate));
   VERTEBRA_RETURN_IF_ERROR(at_most("output.rate", output_rate, kMaxOutputRate, "Hz"));
+  VERTEBRA_RETURN_IF_ERROR(joint_limits.Validate());
   return Status::Ok();
 }
 
@@ -189,7 +190,7 @@ Status ParseProblemYaml(const std::string& text, const std::string& path, Proble
     VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, root, "",
         {"schema_version", "description", "robot", "rigid", "gait", "gaits_file", "duration", "distance",
          "initial", "goal", "final_at_rest", "terrain", "friction_coefficient", "discretization", "bounds",
-         "costs", "reference", "solver", "output", "dense_check", "gait_cycle"}));
+         "costs", "reference", "solver", "output", "dense_check", "gait_cycle", "joint_limits"}));
     auto num = [&](const YAML::Node& n, const std::string& f, double* v) -> Status {
       if (!n) return Status::Ok();
       return r.Double(n, f, v);
@@ -372,6 +373,8 @@ Status ParseProblemYaml(const std::string& text, const std::string& path, Proble
                                      &c->dense_tol_torso_acceleration));
       }
     }
+    if (const YAML::Node n = root["joint_limits"])
+      VERTEBRA_RETURN_IF_ERROR(ParseJointLimitConfig(n, path, &c->joint_limits));
     if (const YAML::Node n = root["output"]) {
       VERTEBRA_RETURN_IF_ERROR(CheckKeys(r, n, "output", {"rate"}));
       VERTEBRA_RETURN_IF_ERROR(num(n["rate"], "output.rate", &c->output_rate));

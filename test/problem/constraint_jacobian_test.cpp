@@ -9,6 +9,9 @@
 #include <ceres/sized_cost_function.h>
 
 #include "vertebra/problem/augmented_lagrangian.h"
+#include "vertebra/problem/leg_joint_position_constraint.h"
+#include "vertebra/problem/leg_joint_torque_constraint.h"
+#include "vertebra/problem/leg_joint_velocity_constraint.h"
 #include "vertebra/problem/planning_problem.h"
 
 namespace vertebra {
@@ -56,12 +59,23 @@ double CheckCostFunction(const ceres::CostFunction& f, std::vector<std::vector<d
   return worst;
 }
 
+// For the leg joint families: whether the foot is inside the leg's workspace.
+std::optional<bool> InsideWorkspace(const Constraint& con, std::vector<std::vector<double>>& x) {
+  std::vector<double*> ptr;
+  for (auto& b : x) ptr.push_back(b.data());
+  if (auto* c = dynamic_cast<const LegJointPositionConstraint*>(&con)) return c->InsideWorkspace(ptr.data());
+  if (auto* c = dynamic_cast<const LegJointVelocityConstraint*>(&con)) return c->InsideWorkspace(ptr.data());
+  if (auto* c = dynamic_cast<const LegJointTorqueConstraint*>(&con)) return c->InsideWorkspace(ptr.data());
+  return std::nullopt;
+}
+
 struct Case {
   const char* name;
   const char* robot;
   const char* gait;
   const char* terrain;
   bool rigid;
+  bool hfe_kfe_legs = true;  // three-joint HAA-HFE-KFE legs: the leg joint families exist
 };
 
 class ConstraintJacobians : public ::testing::TestWithParam<Case> {};
@@ -83,7 +97,7 @@ TEST_P(ConstraintJacobians, MatchCentralDifferences) {
   std::mt19937 rng(17);
   std::normal_distribution<double> noise(0.0, 1.0);
   std::map<ConstraintFamily, double> worst;
-  std::map<ConstraintFamily, int> checked;
+  std::map<ConstraintFamily, int> checked, joint_points, joint_inside;
   for (const AugmentedLagrangianResidual* al : (*problem)->constraints()) {
     const Constraint& con = al->constraint();
     // Perturb the current (initial-guess) values: forces by ~10 N, the rest by ~0.05.
@@ -96,12 +110,32 @@ TEST_P(ConstraintJacobians, MatchCentralDifferences) {
       for (double& e : v) e += (force && b == 0 ? 10.0 : 0.05) * noise(rng);
       x.push_back(v);
     }
+    // Leg joint families: only where the foot is inside the leg's workspace (the
+    // initial guess's swing feet often are not); outside it the IK clamps and
+    // the Jacobian is the damped approximation of leg_joint_model.h.
+    if (const std::optional<bool> inside = InsideWorkspace(con, x)) {
+      ++joint_points[con.family()];
+      if (!*inside) continue;
+      ++joint_inside[con.family()];
+    }
     const double e = CheckCostFunction(con, x);
     worst[con.family()] = std::max(worst[con.family()], e);
     ++checked[con.family()];
     EXPECT_LT(e, 1e-6) << c.name << ": " << FamilyName(con.family()) << " at t = " << con.time();
   }
   for (const auto& [f, e] : worst) RecordProperty(FamilyName(f), std::to_string(e));
+  // Every robot here has HAA-HFE-KFE legs: the leg joint families exist and most
+  // of their points are checked.
+  for (ConstraintFamily f : {ConstraintFamily::kLegJointPosition, ConstraintFamily::kLegJointVelocity,
+                             ConstraintFamily::kLegJointTorque}) {
+    if (!c.hfe_kfe_legs) {
+      EXPECT_EQ(joint_points[f], 0) << c.name;
+      continue;
+    }
+    EXPECT_GT(joint_points[f], 0) << c.name << ": no " << FamilyName(f) << " constraints";
+    EXPECT_GT(joint_inside[f], joint_points[f] / 3) << c.name << ": " << FamilyName(f) << ": only "
+                                                    << joint_inside[f] << " of " << joint_points[f] << " inside";
+  }
 
   // Costs (every residual block that is not a constraint).
   std::vector<ceres::ResidualBlockId> ids;
@@ -130,7 +164,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{"spot_bound_flat", "spot_articulated", "bound", "flat", false},
                       Case{"spot_trot_slope", "spot_articulated", "trot", "slope", false},
                       Case{"spot_rigid_gallop_gap", "spot_articulated", "gallop", "gap", true},
-                      Case{"sparc_walk_block", "sparc_spined_dog", "walk", "block", false},
+                      Case{"sparc_walk_block", "sparc_spined_dog", "walk", "block", false, false},
                       Case{"anymal_pace_stairs", "anymal_c", "pace", "stairs", false},
                       Case{"prismatic_bound_flat", "../../test/data/robots/spot_prismatic", "bound", "flat", false}),
     [](const auto& info) { return std::string(info.param.name); });

@@ -35,6 +35,7 @@
 #include "vertebra/common/spatial.h"
 #include "vertebra/common/status.h"
 #include "vertebra/model/leg_chain.h"
+#include "vertebra/model/leg_ik_closed_form.h"
 #include "vertebra/model/robot_model.h"
 
 namespace vertebra {
@@ -90,41 +91,20 @@ class LegIk {
   LegIkResult Solve(const Vec3& r_SF_S, LegVector* q, const LegVector* seed = nullptr,
                     LegFrames* frames = nullptr) const;
 
-  // Closed-form HAA-HFE-KFE geometry, derived from the chain at construction.
-  struct HaaGeometry {
-    Eigen::Isometry3d X_S_J0 = Eigen::Isometry3d::Identity();  // joint-0 frame in S
-    Vec3 axis = Vec3::UnitX();  // HAA axis a0, unit, in the joint-0 frame
-    double branch = 1.0;        // +1 / -1: root of the offset circle at nominal
-  };
-  // The planar two-link problem in a frame A (after HAA, or S for 2-joint legs).
-  struct PlanarGeometry {
-    Vec3 c = Vec3::Zero();      // [m] HFE origin in A
-    Vec3 n = Vec3::UnitY();     // unit HFE axis in A (normal of the leg plane)
-    Vec3 e1 = Vec3::UnitX();    // in-plane basis, e1 x e2 = n
-    Vec3 e2 = Vec3::UnitZ();
-    double lateral = 0.0;       // [m] n . r_AF: constant foot offset along n
-    Eigen::Vector2d thigh = Eigen::Vector2d::Zero();  // [m] HFE -> KFE at q = 0, in (e1, e2)
-    Eigen::Vector2d shank = Eigen::Vector2d::Zero();  // [m] KFE -> foot at q = 0
-    double l1 = 0.0, l2 = 0.0;  // [m] |thigh|, |shank|
-    double alpha0 = 0.0;        // [rad] angle from thigh to shank at KFE = 0
-    double cos_alpha0 = 1.0, sin_alpha0 = 0.0;  // of alpha0
-    double kfe_sign = 1.0;      // +1 when the KFE axis equals n, -1 when opposite
-    double branch = 1.0;        // +1 / -1: side the knee bends to at nominal
-  };
-  const HaaGeometry& haa_geometry() const { return haa_; }
-  const PlanarGeometry& planar_geometry() const { return planar_; }
+  // Closed-form geometry (model/leg_ik_closed_form.h), derived from the chain at construction.
+  using HaaGeometry = LegClosedFormIk::HaaGeometry;
+  using PlanarGeometry = LegClosedFormIk::PlanarGeometry;
+  const HaaGeometry& haa_geometry() const { return closed_.haa(); }
+  const PlanarGeometry& planar_geometry() const { return closed_.planar(); }
+  const LegClosedFormIk& closed_form() const { return closed_; }
 
  private:
   LegIk(LegKinematics kin) : kin_(std::move(kin)) {}
-  // Closed forms; return true when a geometric clamp was needed (unreachable).
-  // branch arguments are +1 / -1 (see HaaGeometry::branch, PlanarGeometry::branch).
-  // cos_sin (optional): cos and sin of each returned angle, [c0, s0, c1, s1, ...].
+  // Closed form on the given branches (LegClosedFormIk::Solve); true when clamped.
   bool SolveClosedForm(const Vec3& r_SF_S, double haa_branch, double knee_branch,
-                       LegVector* q, double* cos_sin = nullptr) const;
-  bool SolveHaaHfeKfe(const Vec3& r_SF_S, double haa_branch, double knee_branch,
-                      LegVector* q, double* cos_sin) const;
-  bool SolvePlanar(const Vec3& r_AF_A, double knee_branch, double* q_hfe, double* q_kfe,
-                   double* cos_sin) const;
+                       LegVector* q, double* cos_sin = nullptr) const {
+    return closed_.Solve(r_SF_S, haa_branch, knee_branch, q, cos_sin);
+  }
   LegIkResult SolveNumeric(const Vec3& r_SF_S, LegVector* q, const LegVector* seed) const;
   // Solve without the frames output; *frames_done when `frames` was filled.
   LegIkResult SolveImpl(const Vec3& r_SF_S, LegVector* q, const LegVector* seed,
@@ -136,8 +116,7 @@ class LegIk {
   LegIkMethod method_ = LegIkMethod::kNumeric;
   LegIkOptions options_;
   LegVector nominal_, lower_, upper_;
-  HaaGeometry haa_;
-  PlanarGeometry planar_;
+  LegClosedFormIk closed_;
 };
 
 }  // namespace vertebra

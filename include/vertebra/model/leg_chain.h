@@ -42,6 +42,25 @@ struct LegFrames {
 // finite transforms. The message names the joint index and the offending value.
 Status ValidateLegChain(const LegChain& chain);
 
+// Derivatives of the foot Jacobian J(q) of an ALL-REVOLUTE chain, from the
+// joint frames and J at q (no forward kinematics). Column i of J is
+// col_i = a_i x (r_F - p_i). Turning joint k rotates everything after it
+// about the line (p_k, a_k): for k < i it moves a_i, p_i and r_F, for k > i
+// only r_F (by col_k), for k = i only r_F. With the Jacobi identity
+// (a_k x a_i) x d + a_i x (a_k x d) = a_k x (a_i x d) this gives one rule:
+//     d col_i / d q_k = a_min(i,k) x col_max(i,k)                [m/rad^2]
+// (symmetric in i, k: the Hessian of the foot position).
+//
+// CalcJacobianRateMatrix: M (3 x n) with column k = (dJ/dq_k) v for a joint
+// vector v, i.e. M = d(J v)/dq at fixed v; M v = Jd(q, v) v (the bias).
+// CalcJacobianForceMatrix: N (n x n) with N(i, k) = f . d col_i / d q_k, i.e.
+// N = d(J^T f)/dq at fixed f (symmetric).
+void CalcJacobianRateMatrix(const LegFrames& frames, const LegJacobian& J,
+                            const Eigen::Ref<const Eigen::VectorXd>& v, LegJacobian* M);
+void CalcJacobianForceMatrix(const LegFrames& frames, const LegJacobian& J, const Vec3& f,
+                             Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
+                                           kMaxLegJoints, kMaxLegJoints>* N);
+
 class LegKinematics {
  public:
   // Validates the chain (ValidateLegChain) and stores a copy with normalised axes.

@@ -32,6 +32,10 @@ enum class ConstraintFamily : int {
   kBaseHeight,          // base height above the terrain within bounds [m]
   kBaseAttitude,        // |roll|, |pitch| within bounds [rad]
   kFootSeparation,      // front foot ahead of hind foot on each side [m]
+  kLegJointPosition,    // leg joint position limits and reach, through the leg IK [rad | m]
+  kLegJointVelocity,    // leg joint velocity limits [rad/s]
+  kLegJointTorque,      // leg joint torque limits, massless legs [N m]
+  kTorsoJointTorque,    // torso joint torque limits, Newton-Euler over the segments [N m | N]
   kCount
 };
 constexpr int kNumConstraintFamilies = static_cast<int>(ConstraintFamily::kCount);

@@ -10,6 +10,7 @@
 
 #include "vertebra/common/spatial.h"
 #include "vertebra/common/status.h"
+#include "vertebra/problem/joint_limit_config.h"
 #include "vertebra/terrain/terrain_factory.h"
 
 namespace vertebra {
@@ -102,6 +103,9 @@ struct ProblemConfig {
   double dense_tol_angle = 1e-3;           // [rad] torso position (or m), base attitude, slope
   double dense_tol_torso_velocity = 1e-2;  // [rad/s or m/s]
   double dense_tol_torso_acceleration = 0.1;  // [rad/s^2 or m/s^2]
+
+  // Joint-space families (joint_limit_config.h; problem file block `joint_limits:`).
+  JointLimitConfig joint_limits;
 
   // Checks every field; messages name the field.
   Status Validate() const;

@@ -6,14 +6,13 @@
 //
 // Six inequality rows. Blocks: base position and Euler nodes, torso nodes (if
 // the trajectory has torso joints; otherwise the torso is at its nominal
-// posture), the foot's blocks at t.
+// posture), the foot's blocks at t. The kinematics and its derivatives are
+// FootInSegment's (foot_in_segment.h).
 #pragma once
 
-#include <optional>
-
 #include "vertebra/model/robot_model.h"
-#include "vertebra/model/tree_data.h"
 #include "vertebra/problem/constraint.h"
+#include "vertebra/problem/foot_in_segment.h"
 #include "vertebra/problem/trajectory.h"
 
 namespace vertebra {
@@ -25,15 +24,8 @@ class RangeOfMotionConstraint final : public Constraint {
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
-  const RigidBodyTree& tree_;
-  int segment_;
   RomBox box_;
-  NodeSample pos_, eul_;
-  std::optional<NodeSample> torso_;
-  PhaseSample foot_;
-  mutable TreeData data_;
-  mutable Eigen::VectorXd q_;
-  mutable Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor> d_q_;
+  FootInSegment kin_;
 };
 
 }  // namespace vertebra

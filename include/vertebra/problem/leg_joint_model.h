@@ -1,0 +1,65 @@
+// One leg as the joint-space families see it: the closed-form IK
+// (model/leg_ik_closed_form.h), the foot Jacobian and its inverse, and the
+// URDF limits with the problem's scales (joint_limit_config.h).
+//
+// Inverse Jacobian. q = IK(r_SF_S) solves FK(q) = r_SF_S, so by the implicit
+// function theorem dq/dr = J(q)^-1 wherever J is invertible. The reach bound
+// (|beta| >= min_knee_bend) keeps feasible points away from the straight leg,
+// where det J = 0. Iterates the optimizer visits outside the workspace (the IK
+// clamps: FK(q) != r) or at a near-singular J (2 |det J| / |J|_F^2, a lower
+// bound of its smallest singular value, below 0.01 m/rad) get the damped inverse
+// J^T (J J^T + lambda^2 1)^-1 with lambda = 0.02 m/rad instead, a finite
+// descent direction; there the Jacobian of the q-dependent rows is an
+// approximation (the reach rows, whose own Jacobian stays exact, are what
+// pulls such a point back).
+//
+// Only three-joint HAA-HFE-KFE legs (square J) get the families; Make returns
+// nothing for other legs (the leg IK in ik/ still handles them after the plan).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "vertebra/model/leg_chain.h"
+#include "vertebra/model/leg_ik_closed_form.h"
+#include "vertebra/model/robot_model.h"
+#include "vertebra/problem/joint_limit_config.h"
+
+namespace vertebra {
+
+// One inequality row of a joint-space family: c = sign * x[index] + offset <= 0
+// (index -1: the reach |y|).
+struct LimitRow {
+  int index = 0;
+  double sign = 1.0;
+  double offset = 0.0;
+};
+
+struct LegJointModel {
+  static std::optional<LegJointModel> Make(const RobotModel& model, int foot, const JointLimitConfig& config);
+
+  int foot = 0;
+  int n = 0;                          // 3
+  std::array<int, 3> joint{};         // indices into RobotModel::joints()
+  LegKinematics kin;
+  LegClosedFormIk ik;
+  Eigen::Vector3d nominal, lower, upper;  // [rad]; lower/upper with position_margin (may be infinite)
+  Eigen::Vector3d velocity, effort;       // [rad/s], [N m], scaled (may be infinite)
+  double reach_min = 0.0, reach_max = 0.0;  // [m] bounds on the planar reach |y|
+
+  struct State {
+    LegVector q;
+    LegFrames frames;
+    LegJacobian J;
+    Mat3 J_inv = Mat3::Identity();  // exact or damped inverse (see above)
+    bool exact = true;              // J_inv is the exact inverse at a reached target
+    LegClosedFormIk::Reach reach;
+  };
+  // q (each angle wrapped to within pi of nominal), frames, J, J^-1 and the reach.
+  void Solve(const Vec3& r_SF_S, State* state) const;
+
+ private:
+  explicit LegJointModel(LegKinematics k) : kin(std::move(k)) {}
+};
+
+}  // namespace vertebra

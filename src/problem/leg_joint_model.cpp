@@ -1,0 +1,65 @@
+#include "vertebra/problem/leg_joint_model.h"
+
+#include <cmath>
+
+#include <Eigen/LU>
+
+namespace vertebra {
+
+namespace {
+constexpr double kDamping = 0.02;    // [m/rad] lambda of the damped inverse
+// J counts as singular when a lower bound of its smallest singular value,
+// sigma_3 >= sigma_1 sigma_2 sigma_3 / (sigma_1 sigma_2) >= 2 |det J| / |J|_F^2,
+// is below this (|J^-1| > 100 rad/m).
+constexpr double kMinSingular = 0.01;  // [m/rad]
+constexpr double kReachedTol = 1e-9; // [m]
+}  // namespace
+
+std::optional<LegJointModel> LegJointModel::Make(const RobotModel& model, int foot, const JointLimitConfig& cfg) {
+  const LegInfo& leg = model.leg(foot);
+  if (leg.joints.size() != 3) return std::nullopt;
+  auto kin = LegKinematics::Create(leg.chain);
+  if (!kin.ok()) return std::nullopt;
+  LegJointModel m(std::move(kin).value());
+  m.foot = foot;
+  m.n = 3;
+  m.ik = LegClosedFormIk::Create(m.kin, leg.nominal);
+  if (m.ik.kind() != LegClosedFormKind::kHaaHfeKfe) return std::nullopt;
+  for (int i = 0; i < 3; ++i) {
+    m.joint[i] = leg.joints[i];
+    const JointInfo& j = model.joint(leg.joints[i]);
+    m.nominal[i] = leg.nominal[i];
+    m.lower[i] = j.continuous ? -INFINITY : j.limits.lower + cfg.position_margin;
+    m.upper[i] = j.continuous ? INFINITY : j.limits.upper - cfg.position_margin;
+    m.velocity[i] = j.limits.velocity * cfg.velocity_scale;
+    m.effort[i] = j.limits.effort * cfg.effort_scale;
+  }
+  const LegClosedFormIk::PlanarGeometry& p = m.ik.planar();
+  const double cb = std::cos(cfg.min_knee_bend);
+  const double ll = p.l1 * p.l1 + p.l2 * p.l2, l12 = 2.0 * p.l1 * p.l2;
+  m.reach_max = std::sqrt(ll + l12 * cb);
+  m.reach_min = std::sqrt(std::max(0.0, ll - l12 * cb));
+  return m;
+}
+
+void LegJointModel::Solve(const Vec3& r_SF_S, State* s) const {
+  const bool clamped = ik.Solve(r_SF_S, &s->q);
+  for (int i = 0; i < n; ++i) {
+    const double d = s->q[i] - nominal[i];
+    if (!(std::abs(d) <= M_PI)) s->q[i] = nominal[i] + std::remainder(d, 2.0 * M_PI);
+  }
+  kin.CalcJointFrames(s->q, &s->frames);
+  kin.CalcFootJacobianFromAxes(s->frames.origin_S, s->frames.axis_S, s->frames.r_SF_S, &s->J);
+  const Mat3 J = s->J;
+  const double det = J.determinant();
+  const double sigma_min_bound = 2.0 * std::abs(det) / std::max(1e-300, J.squaredNorm());
+  s->exact = !clamped && sigma_min_bound >= kMinSingular && (s->frames.r_SF_S - r_SF_S).norm() <= 1e-6 + kReachedTol;
+  if (s->exact) {
+    s->J_inv = J.inverse();
+  } else {
+    s->J_inv = J.transpose() * (J * J.transpose() + kDamping * kDamping * Mat3::Identity()).inverse();
+  }
+  s->reach = ik.CalcReach(r_SF_S);
+}
+
+}  // namespace vertebra
