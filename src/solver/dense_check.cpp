@@ -1,6 +1,7 @@
 #include "vertebra/solver/dense_check.h"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <sstream>
 
@@ -8,6 +9,7 @@
 #include "vertebra/common/euler.h"
 #include "vertebra/model/dynamics_residual.h"
 #include "vertebra/model/tree_kinematics.h"
+#include "vertebra/problem/leg_joint_model.h"
 
 namespace vertebra {
 namespace {
@@ -25,7 +27,8 @@ constexpr FamilyInfo kInfo[kNumDenseFamilies] = {
     {"stance_slip", "m"},           {"unilateral_force", "N"},       {"friction", "N"},
     {"max_normal_force", "N"},      {"torso_position", "rad | m"},   {"torso_velocity", "rad/s | m/s"},
     {"torso_acceleration", "rad/s^2 | m/s^2"}, {"base_height", "m"}, {"base_attitude", "rad"},
-    {"foot_separation", "m"},
+    {"foot_separation", "m"},       {"leg_joint_position", "rad | m"}, {"leg_joint_velocity", "rad/s"},
+    {"leg_joint_torque", "N m"},    {"torso_joint_torque", "N m | N"},
 };
 
 double Excess(double v, double lo, double hi) { return std::max({0.0, v - hi, lo - v}); }
@@ -47,6 +50,10 @@ double DenseTolerance(const ProblemConfig& c, DenseFamily f) {
     case F::kTerrainSlope: return c.dense_tol_angle;
     case F::kTorsoVelocity: return c.dense_tol_torso_velocity;
     case F::kTorsoAcceleration: return c.dense_tol_torso_acceleration;
+    case F::kLegJointPosition: return c.joint_limits.dense_tol_position;
+    case F::kLegJointVelocity: return c.joint_limits.dense_tol_velocity;
+    case F::kLegJointTorque:
+    case F::kTorsoJointTorque: return c.joint_limits.dense_tol_torque;
     default: return c.dense_tol_position;
   }
 }
@@ -138,6 +145,23 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
   out.families[static_cast<int>(F::kTorsoVelocity)].present = has_limit[1];
   out.families[static_cast<int>(F::kTorsoAcceleration)].present = has_limit[2];
 
+  // Leg joint families: HAA-HFE-KFE legs, the limits the URDF gives, each family on.
+  const JointLimitConfig& jl = cfg.joint_limits;
+  std::array<std::optional<LegJointModel>, kNumFeet> legs;
+  bool leg_vel = false, leg_tau = false, any_leg = false;
+  for (int i = 0; i < kNumFeet; ++i) {
+    legs[i] = LegJointModel::Make(m, i, jl);
+    if (!legs[i]) continue;
+    any_leg = true;
+    leg_vel |= legs[i]->velocity.array().isFinite().any();
+    leg_tau |= legs[i]->effort.array().isFinite().any();
+  }
+  out.families[static_cast<int>(F::kLegJointPosition)].present = any_leg && jl.leg_position;
+  out.families[static_cast<int>(F::kLegJointVelocity)].present = leg_vel && jl.leg_velocity;
+  out.families[static_cast<int>(F::kLegJointTorque)].present = leg_tau && jl.leg_torque;
+  out.families[static_cast<int>(F::kTorsoJointTorque)].present = false;
+  LegJointModel::State leg_state;
+
   DynamicsData dyn(tree);
   TreeData seg(trbd);
   TrajectorySample s;
@@ -177,6 +201,7 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
 
     if (nt > 0) q_seg = s.q;
     CalcTreePositions(trbd, q_seg, &seg);
+    CalcTreeVelocities(trbd, nt > 0 ? Eigen::VectorXd(s.q_d) : Eigen::VectorXd::Zero(trbd.num_joints()), &seg);
     const Mat3 R = RotationFromEulerZyx(s.theta);
     for (int i = 0; i < kNumFeet; ++i) {
       const HeightDerivatives h = terrain.CalcHeightDerivatives(s.p[i].x(), s.p[i].y());
@@ -203,6 +228,24 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
       const Vec3 r_SF = seg.R_BS[leg.segment].transpose() * (y - seg.r_BS[leg.segment]);
       const Vec3 d = (r_SF - leg.rom.center).cwiseAbs() - leg.rom.half_extents;
       worst(F::kRangeOfMotion, std::max(0.0, d.maxCoeff()));
+      if (const std::optional<LegJointModel>& lm = legs[i]) {
+        // The same quantities as the constraint families (foot_in_segment.h).
+        const Mat3& R_BS = seg.R_BS[leg.segment];
+        const Vec6& VS = seg.V_rel[leg.segment];
+        const Vec3 omega = EulerRateToOmegaBody(s.theta) * s.theta_d;
+        const Vec3 u = R.transpose() * (s.p_d[i] - s.r_d) - omega.cross(y) - (VS.tail<3>() + VS.head<3>().cross(y));
+        const Vec3 v_SF = R_BS.transpose() * u;
+        const Vec3 f_S = R_BS.transpose() * (R.transpose() * s.f[i]);
+        lm->Solve(r_SF, &leg_state);
+        const Vec3 qd = leg_state.J_inv * v_SF;
+        const Vec3 tau = -(leg_state.J.transpose() * f_S);
+        for (int j = 0; j < 3; ++j) {
+          worst(F::kLegJointPosition, Excess(leg_state.q[j], lm->lower[j], lm->upper[j]));
+          worst(F::kLegJointVelocity, std::max(0.0, std::abs(qd[j]) - lm->velocity[j]));
+          if (s.contact[i]) worst(F::kLegJointTorque, std::max(0.0, std::abs(tau[j]) - lm->effort[j]));
+        }
+        worst(F::kLegJointPosition, Excess(leg_state.reach.value, lm->reach_min, lm->reach_max));
+      }
     }
     for (int j = 0; j < nt; ++j) {
       const JointLimits& l = m.joint(j).limits;

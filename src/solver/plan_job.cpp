@@ -99,6 +99,8 @@ nlohmann::json ProblemConfigToJson(const ProblemConfig& c) {
                         {"angle", c.dense_tol_angle},
                         {"torso_velocity", c.dense_tol_torso_velocity},
                         {"torso_acceleration", c.dense_tol_torso_acceleration}}}};
+  const JointLimitConfig& jl = c.joint_limits;
+  j["joint_limits"] = {{"leg_position", jl.leg_position}, {"leg_velocity", jl.leg_velocity}, {"leg_torque", jl.leg_torque}, {"torso_torque", jl.torso_torque}, {"effort_scale", jl.effort_scale}, {"velocity_scale", jl.velocity_scale}, {"position_margin", jl.position_margin}, {"min_knee_bend", jl.min_knee_bend}, {"dense_tolerance", {{"position", jl.dense_tol_position}, {"velocity", jl.dense_tol_velocity}, {"torque", jl.dense_tol_torque}}}};
   if (!c.reference.empty()) {
     nlohmann::json pts = nlohmann::json::array();
     for (const auto& p : c.reference) {

@@ -19,6 +19,12 @@
 //   base_height        excess of z - h outside [h_min, h_max]    [m]
 //   base_attitude      excess of |roll|, |pitch| over the bounds [rad]
 //   foot_separation    max(0, d_min - u . (p_front - p_hind))    [m]
+//   leg_joint_position excess of the IK joint positions over their limits, and
+//                      of the planar reach over its bounds (leg_joint_model.h) [rad | m]
+//   leg_joint_velocity max(0, |qd_i| - limit), qd = J^-1 v_SF_S  [rad/s]
+//   leg_joint_torque   max(0, |tau_i| - limit), tau = -J^T f_S   [N m]
+//   torso_joint_torque max(0, |tau_j| - limit), Newton-Euler     [N m | N]
+// (the leg families only for HAA-HFE-KFE legs; tolerances joint_limits.dense_tolerance)
 // Each value is the worst over feet, joints and components at that sample.
 #pragma once
 
@@ -47,6 +53,10 @@ enum class DenseFamily : int {
   kBaseHeight,
   kBaseAttitude,
   kFootSeparation,
+  kLegJointPosition,
+  kLegJointVelocity,
+  kLegJointTorque,
+  kTorsoJointTorque,
   kCount
 };
 constexpr int kNumDenseFamilies = static_cast<int>(DenseFamily::kCount);
