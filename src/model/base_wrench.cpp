@@ -106,4 +106,69 @@ Vec6 CalcBaseWrench(const RigidBodyTree& tree, TreeData* d, const Vec6& V_B, con
   return G;
 }
 
+void CalcJointTorques(const RigidBodyTree& tree, const TreeData& d, const Vec6& V_B, const std::vector<Vec6>* W,
+                      Eigen::Ref<Eigen::VectorXd> tau, JointTorqueDerivatives* out) {
+  const int n = tree.num_bodies();
+  const int nj = tree.num_joints();
+  auto body_wrench = [&](int s) -> Vec6 {
+    Vec6 G = d.I[s] * d.A[s] + Xf(d.V[s], d.IV[s]);
+    if (W != nullptr) G -= (*W)[s];
+    return G;
+  };
+  // W is given in B and does not depend on q (the contact points and forces
+  // are fixed in I): only the inertial terms and S_j move with the joints.
+  for (int j = 0; j < nj; ++j) {
+    const int cj = tree.body_of_joint(j);
+    Vec6 G = Vec6::Zero();
+    for (int s = cj; s < n; ++s)
+      if (tree.IsAncestorOrSelf(cj, s)) G += body_wrench(s);
+    tau[j] = d.S[cj].dot(G);
+    if (out == nullptr) continue;
+    const Vec6& Sj = d.S[cj];
+    out->d_A.row(j) = Sj.transpose() * d.I_sub[cj];
+    Mat6 dV = Mat6::Zero();
+    for (int s = cj; s < n; ++s) {
+      if (!tree.IsAncestorOrSelf(cj, s)) continue;
+      const Mat6& I = d.I[s];
+      const Vec6 Vrel = d.V[s] - V_B;
+      Mat6 M;
+      for (int c = 0; c < 6; ++c) M.col(c) = -I * Xm(Vrel, Mat6::Identity().col(c));
+      dV += M + CrossForceTimesMatrix(d.V[s], I) + CrossForceJacobianWrtMotion(d.IV[s]);
+    }
+    out->d_V.row(j) = Sj.transpose() * dV;
+    for (int k = 0; k < nj; ++k) {
+      const int ck = tree.body_of_joint(k);
+      const Vec6& D = d.S[ck];
+      const Vec6& Vc = d.V[ck];
+      const Vec6& Ac = d.A[ck];
+      const Vec6 DxVc = Xm(D, Vc);
+      double dq = 0.0, dqd = 0.0, dqdd = 0.0;
+      // Bodies moved by joint k among those joint j carries.
+      const int top = tree.IsAncestorOrSelf(ck, cj) ? cj : (tree.IsAncestorOrSelf(cj, ck) ? ck : -1);
+      if (top >= 0) {
+        Vec6 gq = Vec6::Zero(), gqd = Vec6::Zero(), gqdd = Vec6::Zero();
+        for (int s = top; s < n; ++s) {
+          if (!tree.IsAncestorOrSelf(top, s)) continue;
+          const Mat6& I = d.I[s];
+          const Vec6& V = d.V[s];
+          const Vec6& A = d.A[s];
+          const Vec6& IV = d.IV[s];
+          gqdd += I * D;
+          gqd += I * (Xm(D, V) - 2.0 * DxVc) + Xf(D, IV) + Xf(V, I * D);
+          const Vec6 dVs = Xm(D, V - Vc);
+          const Vec6 dA_rot = -Xm(D, Ac) - Xm(DxVc, V - Vc);
+          gq += Xf(D, I * A) + I * dA_rot + Xf(dVs, IV) + Xf(V, Xf(D, IV) - I * DxVc);
+        }
+        dq = Sj.dot(gq);
+        dqd = Sj.dot(gqd);
+        dqdd = Sj.dot(gqdd);
+      }
+      if (ck != cj && tree.IsAncestorOrSelf(ck, cj)) dq += Xm(D, Sj).dot(G);
+      out->d_q(j, k) = dq;
+      out->d_qd(j, k) = dqd;
+      out->d_qdd(j, k) = dqdd;
+    }
+  }
+}
+
 }  // namespace vertebra

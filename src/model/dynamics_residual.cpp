@@ -165,6 +165,39 @@ Vec6 CalcDynamicsResidual(const RigidBodyTree& tree, const DynamicsInput& in, Dy
   return g;
 }
 
+BaseMotion CalcBaseMotion(const DynamicsInput& in, bool with_derivatives) {
+  const EulerZyxTerms et(in.theta, with_derivatives);
+  const Mat3& R = et.R;
+  const Mat3& E = et.E;
+  const Mat3 Edot = et.dE[0] * in.theta_d.x() + et.dE[1] * in.theta_d.y();
+  const Vec3 g_I(0.0, 0.0, -kGravity);
+  const Vec3 w = E * in.theta_d;
+  const Vec3 v = R.transpose() * in.r_d;
+  BaseMotion b;
+  b.V << w, v;
+  b.A << E * in.theta_dd + Edot * in.theta_d, R.transpose() * in.r_dd - w.cross(v) - R.transpose() * g_I;
+  if (!with_derivatives) return b;
+  const Mat3 Rt = R.transpose();
+  b.dV_r_d << Mat3::Zero(), Rt;
+  b.dA_r_d << Mat3::Zero(), -Skew(w) * Rt;
+  b.dA_r_dd << Mat3::Zero(), Rt;
+  Mat3 dwd;
+  for (int k = 0; k < 3; ++k) dwd.col(k) = et.dE[k] * in.theta_d;
+  dwd += Edot;
+  b.dV_theta_d << E, Mat3::Zero();
+  b.dA_theta_d << dwd, Skew(v) * E;
+  b.dA_theta_dd << E, Mat3::Zero();
+  const Mat3 dEdot_thd = EdotThetadDerivative(et.cr, et.sr, et.cp, et.sp, in.theta_d);
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 dw = et.dE[k] * in.theta_d;
+    const Vec3 dv = et.dR[k].transpose() * in.r_d;
+    b.dV_theta.col(k) << dw, dv;
+    b.dA_theta.col(k) << et.dE[k] * in.theta_dd + dEdot_thd.col(k),
+        et.dR[k].transpose() * in.r_dd - dw.cross(v) - w.cross(dv) - et.dR[k].transpose() * g_I;
+  }
+  return b;
+}
+
 Vec6 BaseAccelerationError(const DynamicsData& d, const Vec6& g_d) {
   // A_G base columns = Rbar X*_CB I_C; invert each factor.
   const Vec3& c = d.tree.com_total;

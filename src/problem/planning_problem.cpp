@@ -19,6 +19,7 @@
 #include "vertebra/problem/leg_joint_velocity_constraint.h"
 #include "vertebra/problem/range_of_motion_constraint.h"
 #include "vertebra/problem/terrain_constraint.h"
+#include "vertebra/problem/torso_joint_torque_constraint.h"
 #include "vertebra/problem/torso_limit_constraint.h"
 #include "vertebra/terrain/terrain_factory.h"
 
@@ -373,6 +374,9 @@ Status PlanningProblem::Assemble() {
     const bool left_of_knot = c.side == Side::kBefore && c.t < T;
     for (int order = left_of_knot ? 2 : 0; order < 3; ++order)
       AddConstraint(TorsoLimitConstraint::Make(m, order, &tr, c.t, c.side));
+    // Torso joint torque depends on accelerations: both sides of a knot.
+    if (config_.joint_limits.torso_torque)
+      AddConstraint(TorsoJointTorqueConstraint::Make(m, config_.joint_limits, &tr, c.t, c.side));
     if (left_of_knot) continue;
     AddConstraint(std::make_unique<BaseHeightConstraint>(*terrain_, config_.base_height_min * h0,
                                                          config_.base_height_max * h0, &tr, c.t));
@@ -380,6 +384,8 @@ Status PlanningProblem::Assemble() {
   }
   for (double t : mesh_.check_times) {
     for (int order = 0; order < 3; ++order) AddConstraint(TorsoLimitConstraint::Make(m, order, &tr, t));
+    if (config_.joint_limits.torso_torque)
+      AddConstraint(TorsoJointTorqueConstraint::Make(m, config_.joint_limits, &tr, t, Side::kAfter));
     for (int i = 0; i < kNumFeet; ++i)
       if (!tr.phases(i).InContact(tr.phases(i).PhaseAt(t)))
         AddConstraint(std::make_unique<TerrainSwingConstraint>(*terrain_, config_.swing_clearance, &tr, i, t));

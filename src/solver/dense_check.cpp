@@ -1,6 +1,7 @@
 #include "vertebra/solver/dense_check.h"
 
 #include <algorithm>
+#include <limits>
 #include <optional>
 #include <cmath>
 #include <sstream>
@@ -34,6 +35,17 @@ constexpr FamilyInfo kInfo[kNumDenseFamilies] = {
 double Excess(double v, double lo, double hi) { return std::max({0.0, v - hi, lo - v}); }
 
 }  // namespace
+
+const char* JointRatioName(JointRatioKind kind) {
+  switch (kind) {
+    case JointRatioKind::kLegVelocity: return "leg_velocity";
+    case JointRatioKind::kLegTorque: return "leg_torque";
+    case JointRatioKind::kTorsoVelocity: return "torso_velocity";
+    case JointRatioKind::kTorsoTorque: return "torso_torque";
+    case JointRatioKind::kCount: break;
+  }
+  return "unknown";
+}
 
 const char* DenseFamilyName(DenseFamily f) { return kInfo[static_cast<int>(f)].name; }
 const char* DenseFamilyUnit(DenseFamily f) { return kInfo[static_cast<int>(f)].unit; }
@@ -159,8 +171,24 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
   out.families[static_cast<int>(F::kLegJointPosition)].present = any_leg && jl.leg_position;
   out.families[static_cast<int>(F::kLegJointVelocity)].present = leg_vel && jl.leg_velocity;
   out.families[static_cast<int>(F::kLegJointTorque)].present = leg_tau && jl.leg_torque;
-  out.families[static_cast<int>(F::kTorsoJointTorque)].present = false;
+  // Torso joint torque: joints with a finite effort, on the TRBD tree (not in rigid mode).
+  std::vector<double> torso_effort(nt, std::numeric_limits<double>::infinity());
+  bool torso_tau = false;
+  for (int j = 0; j < nt; ++j) {
+    torso_effort[j] = m.joint(j).limits.effort * jl.effort_scale;
+    torso_tau |= std::isfinite(torso_effort[j]);
+  }
+  out.families[static_cast<int>(F::kTorsoJointTorque)].present = torso_tau && jl.torso_torque && !cfg.rigid;
+  std::vector<Vec6> W(tree.num_bodies(), Vec6::Zero());
+  Eigen::VectorXd tau_torso = Eigen::VectorXd::Zero(tree.num_joints());
   LegJointModel::State leg_state;
+  auto ratio = [&](JointRatioKind kind, int joint, double value, double limit, double t) {
+    if (!std::isfinite(limit) || !(limit > 0.0)) return;
+    JointLimitRatio& r = out.joint_ratios[static_cast<int>(kind)];
+    const double q = std::abs(value) / limit;
+    if (r.present && !(q > r.ratio)) return;
+    r = {true, q, value, limit, t, m.joint(joint).name};
+  };
 
   DynamicsData dyn(tree);
   TreeData seg(trbd);
@@ -198,6 +226,24 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
     const Vec6 e = BaseAccelerationError(dyn, CalcDynamicsResidual(tree, in, &dyn, nullptr));
     worst(F::kDynamicsAngular, e.head<3>().norm());
     worst(F::kDynamicsLinear, e.tail<3>().norm());
+    if (torso_tau && !cfg.rigid) {
+      // CalcDynamicsResidual left V, A and IV of the TRBD tree in dyn.tree.
+      std::fill(W.begin(), W.end(), Vec6::Zero());
+      const Mat3 R_IB = dyn.R_IB;
+      for (int i = 0; i < kNumFeet; ++i) {
+        if (!s.contact[i]) continue;
+        const Vec3 y = R_IB.transpose() * (s.p[i] - s.r), fB = R_IB.transpose() * s.f[i];
+        W[m.leg(i).segment].head<3>() += y.cross(fB);
+        W[m.leg(i).segment].tail<3>() += fB;
+      }
+      Vec6 V_B;
+      V_B << dyn.omega_IB_B, dyn.v_IB_B;
+      CalcJointTorques(tree, dyn.tree, V_B, &W, tau_torso, nullptr);
+      for (int j = 0; j < nt; ++j) {
+        worst(F::kTorsoJointTorque, std::max(0.0, std::abs(tau_torso[j]) - torso_effort[j]));
+        ratio(JointRatioKind::kTorsoTorque, j, tau_torso[j], torso_effort[j], t);
+      }
+    }
 
     if (nt > 0) q_seg = s.q;
     CalcTreePositions(trbd, q_seg, &seg);
@@ -243,6 +289,8 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
           worst(F::kLegJointPosition, Excess(leg_state.q[j], lm->lower[j], lm->upper[j]));
           worst(F::kLegJointVelocity, std::max(0.0, std::abs(qd[j]) - lm->velocity[j]));
           if (s.contact[i]) worst(F::kLegJointTorque, std::max(0.0, std::abs(tau[j]) - lm->effort[j]));
+          ratio(JointRatioKind::kLegVelocity, lm->joint[j], qd[j], lm->velocity[j], t);
+          if (s.contact[i]) ratio(JointRatioKind::kLegTorque, lm->joint[j], tau[j], lm->effort[j], t);
         }
         worst(F::kLegJointPosition, Excess(leg_state.reach.value, lm->reach_min, lm->reach_max));
       }
@@ -251,6 +299,7 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
       const JointLimits& l = m.joint(j).limits;
       worst(F::kTorsoPosition, Excess(s.q[j], l.lower, l.upper));
       worst(F::kTorsoVelocity, std::max(0.0, std::abs(s.q_d[j]) - l.velocity));
+      ratio(JointRatioKind::kTorsoVelocity, j, s.q_d[j], l.velocity, t);
       worst(F::kTorsoAcceleration, std::max(0.0, std::abs(s.q_dd[j]) - l.acceleration));
     }
     const double dz = s.r.z() - terrain.Height(s.r.x(), s.r.y());

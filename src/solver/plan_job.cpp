@@ -239,6 +239,9 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
                                    {"passed", fr.passed()}};
   }
   rep["dense"] = dense;
+  for (int k = 0; k < static_cast<int>(JointRatioKind::kCount); ++k)
+    if (const JointLimitRatio& jr = d.joint_ratios[k]; jr.present)
+      rep["joint_limit_ratios"][JointRatioName(static_cast<JointRatioKind>(k))] = {{"ratio", jr.ratio}, {"joint", jr.joint}, {"value", jr.value}, {"limit", jr.limit}, {"t", jr.t}};
   nlohmann::json rounds = nlohmann::json::array();
   for (const RefinementRound& rr : job.refinements)
     rounds.push_back({{"knots_added", rr.knots_added}, {"outer", rr.outer_iterations},

@@ -13,6 +13,8 @@
 // from the recursions for V and A.
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "vertebra/model/rigid_body_tree.h"
@@ -36,5 +38,35 @@ Vec6 CalcBaseWrench(const RigidBodyTree& tree, TreeData* data, const Vec6& V_B, 
                     const Eigen::Ref<const Eigen::VectorXd>& qd,
                     const Eigen::Ref<const Eigen::VectorXd>& qdd,
                     BaseWrenchDerivatives* derivatives);
+
+// Joint torques: the non-base rows of the same inverse dynamics. For joint j
+// with body c_j below it and sub(c_j) the bodies it carries,
+//
+//   tau_j = S_j^T sum_{s in sub(c_j)} ( I_s A_s + V_s x* I_s V_s - W_s )   [N m or N]
+//
+// W_s the external wrench on body s (B coordinates about B's origin; e.g. the
+// contact forces of the legs on that segment). tau_j is what the actuator of
+// joint j applies to its child. Derivatives (analytic, same rules as above):
+//  - d/dq_k: every body s in sub(c_j) and sub(c_k) turns about S_k (dV, dA, dI
+//    of CalcBaseWrench's derivation), and S_j itself turns, dS_j = S_k x S_j,
+//    when c_k is a strict ancestor of c_j;
+//  - d/dqd_k: dV_s = S_k, dA_s = S_k x V_s - 2 S_k x V_ck;  d/dqdd_k: dA_s = S_k;
+//  - d/dV_B: dV_s = 1, dA_s = d x V_rel_s, so per body
+//    -I_s [V_rel_s]x + [V_s]x* I_s + J(I_s V_s) with J(f) d = d x* f;
+//  - d/dA0: I_sub(c_j);  d/dW_s = -S_j^T for s in sub(c_j).
+struct JointTorqueDerivatives {
+  explicit JointTorqueDerivatives(int num_joints)
+      : d_V(num_joints, 6), d_A(num_joints, 6), d_q(num_joints, num_joints), d_qd(num_joints, num_joints),
+        d_qdd(num_joints, num_joints) {}
+  Eigen::Matrix<double, Eigen::Dynamic, 6> d_V, d_A;
+  Eigen::MatrixXd d_q, d_qd, d_qdd;  // d tau_j / d x_k in row j, column k
+};
+
+// Requires CalcBaseWrench on the same data with the same inputs (it fills V, A,
+// IV). W: external wrench per body (size tree.num_bodies()), or null for none.
+// tau: size tree.num_joints(). `derivatives` may be null. No allocation.
+void CalcJointTorques(const RigidBodyTree& tree, const TreeData& data, const Vec6& V_B,
+                      const std::vector<Vec6>* W, Eigen::Ref<Eigen::VectorXd> tau,
+                      JointTorqueDerivatives* derivatives);
 
 }  // namespace vertebra

@@ -64,6 +64,18 @@ struct DynamicsData {
 Vec6 CalcDynamicsResidual(const RigidBodyTree& tree, const DynamicsInput& in, DynamicsData* data,
                           DynamicsJacobians* jacobians);
 
+// The base twist V_B = (omega_IB_B; v_IB_B) and acceleration A0 = (omegad_IB_B;
+// d/dt v_IB_B - R_IB^T g_I) that CalcDynamicsResidual builds from the Euler
+// angles and the base position's derivatives (Eq. 4-7), with their Jacobians:
+//   omega = E thetad, omegad = E thetadd + Edot thetad, v = R^T rd,
+//   d/dt v = R^T rdd - omega x v.
+struct BaseMotion {
+  Vec6 V = Vec6::Zero(), A = Vec6::Zero();
+  Eigen::Matrix<double, 6, 3> dV_theta, dV_theta_d, dA_theta, dA_theta_d, dA_theta_dd;
+  Eigen::Matrix<double, 6, 3> dV_r_d, dA_r_d, dA_r_dd;
+};
+BaseMotion CalcBaseMotion(const DynamicsInput& in, bool with_derivatives);
+
 // Base-acceleration error of a residual (natural units of the dynamics
 // family): the change of base acceleration (omegad_IB_B [rad/s^2];
 // d/dt v_IB_B [m/s^2]) that would make g_d zero with everything else fixed,

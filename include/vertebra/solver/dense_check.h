@@ -81,8 +81,22 @@ struct DenseSample {
   Side side = Side::kAfter;
 };
 
+// The largest |value| / limit of a joint quantity over the dense samples.
+struct JointLimitRatio {
+  bool present = false;
+  double ratio = 0.0;    // |value| / limit
+  double value = 0.0;    // signed, natural units
+  double limit = 0.0;
+  double t = 0.0;        // [s]
+  std::string joint;     // URDF joint name
+};
+enum class JointRatioKind : int { kLegVelocity = 0, kLegTorque, kTorsoVelocity, kTorsoTorque, kCount };
+const char* JointRatioName(JointRatioKind kind);  // e.g. "leg_torque"
+
 struct DenseCheck {
   double rate_hz = 0.0;
+  // Worst joint velocity and torque against their (scaled) limits.
+  std::array<JointLimitRatio, static_cast<int>(JointRatioKind::kCount)> joint_ratios;
   std::vector<DenseSample> samples;                 // in time order
   std::array<DenseFamilyResult, kNumDenseFamilies> families;
   // values[k * kNumDenseFamilies + f]: family f at samples[k] (0 when absent).
