@@ -205,6 +205,10 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
     case SolveStatus::kTimeLimit: job.exit_code = kExitTimeLimit; break;
     case SolveStatus::kCancelled: job.exit_code = kExitCancelled; break;
   }
+  // Name the joint-space families still violated (their natural units differ from the
+  // family the solver calls largest).
+  for (int f = static_cast<int>(ConstraintFamily::kLegJointPosition); f <= static_cast<int>(ConstraintFamily::kTorsoJointTorque) && job.solve.status != SolveStatus::kSuccess; ++f)
+    if (job.solve.violations.count[f] > 0 && job.solve.violations.max[f] > config.tolerance) { std::ostringstream os; os << "; joint limit exceeded: " << FamilyName(static_cast<ConstraintFamily>(f)) << " by " << job.solve.violations.max[f] << " " << FamilyUnit(static_cast<ConstraintFamily>(f)) << " at t = " << job.solve.violations.worst_time[f] << " s"; job.solve.message += os.str(); }
   job.message = job.solve.message;
   const SolveResult& r = job.solve;
   nlohmann::json rep;

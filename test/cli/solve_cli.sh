@@ -126,6 +126,26 @@ else
   echo "ok: infeasible_rejected report.json"
 fi
 
+# Joint limits (issue 10): standing with motors at 2 % of the URDF effort needs more
+# torque than they give: exit 3, the message names the joint family; the same
+# problem with the torque families off succeeds.
+f=$(yaml weak_motors 'gait: stand
+distance: 0
+duration: 1
+joint_limits: {effort_scale: 0.02}
+solver: {max_outer_iterations: 10}')
+expect weak_motors_infeasible 3 "joint limit exceeded: leg_joint_torque" -- --config "$f" --out "$TMP/o_weak_motors"
+f=$(yaml weak_motors_off 'gait: stand
+distance: 0
+duration: 1
+joint_limits: {effort_scale: 0.02, leg_torque: false, torso_torque: false}
+solver: {max_outer_iterations: 10}')
+expect weak_motors_limits_off 0 "success" -- --config "$f" --out "$TMP/o_weak_motors_off"
+f=$(yaml joint_limits_bad_scale 'joint_limits: {effort_scale: -1}')
+expect yaml_joint_limits_bad_scale 2 "joint_limits.effort_scale" -- --config "$f" --out "$TMP/o_yaml_joint_limits_bad_scale"
+f=$(yaml joint_limits_unknown_key 'joint_limits: {torque: false}')
+expect yaml_joint_limits_unknown_key 2 "joint_limits.torque" -- --config "$f" --out "$TMP/o_yaml_joint_limits_unknown_key"
+
 # --max-time: a hard request (walk 6 m in 3 s, stride beyond the range of motion) with a 1 s budget
 # exits with 4 and writes the best iterate. The promise is 10 % + 0.1 s on the
 # solve; the whole process (robot loading, building, dense check, writing) is
