@@ -132,13 +132,13 @@ fi
 f=$(yaml weak_motors 'gait: stand
 distance: 0
 duration: 1
-joint_limits: {effort_scale: 0.02}
+joint_limits: {effort_scale: 0.02, leg_position: true, leg_velocity: true, leg_torque: true, torso_torque: true}
 solver: {max_outer_iterations: 10}')
 expect weak_motors_infeasible 3 "joint limit exceeded: leg_joint_torque" -- --config "$f" --out "$TMP/o_weak_motors"
 f=$(yaml weak_motors_off 'gait: stand
 distance: 0
 duration: 1
-joint_limits: {effort_scale: 0.02, leg_torque: false, torso_torque: false}
+joint_limits: {effort_scale: 0.02, leg_position: true, leg_velocity: true, leg_torque: false, torso_torque: false}
 solver: {max_outer_iterations: 10}')
 expect weak_motors_limits_off 0 "success" -- --config "$f" --out "$TMP/o_weak_motors_off"
 f=$(yaml joint_limits_bad_scale 'joint_limits: {effort_scale: -1}')

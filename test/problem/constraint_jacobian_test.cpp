@@ -92,6 +92,8 @@ TEST_P(ConstraintJacobians, MatchCentralDifferences) {
   config.rigid = c.rigid;
   config.duration = 1.6;
   config.distance = 0.8;
+  config.joint_limits.leg_position = config.joint_limits.leg_velocity = true;
+  config.joint_limits.leg_torque = config.joint_limits.torso_torque = true;
   auto problem = PlanningProblem::Build(*model, config);
   ASSERT_TRUE(problem.ok()) << problem.status().message();
   std::mt19937 rng(17);

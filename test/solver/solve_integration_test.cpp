@@ -147,17 +147,9 @@ TEST(SolveIntegration, BoundArticulated) {
   EXPECT_EQ(r.job.problem->trajectory().num_torso_joints(), SpotArticulated()->num_torso_joints());
 }
 
-// Known regression since the joint-space families (issue 10) are on by default:
-// the rigid bound no longer converges (friction 1.24 N and leg_joint_torque
-// 0.034 N m left after 40 outer iterations, measured). A success must still be a real one.
 TEST(SolveIntegration, BoundRigid) {
   const ProblemConfig c = Config("bound", 1.5, 3.0, true);
-  const TimedJob r = SolveTimed(c);
-  if (r.job.exit_code != kExitSuccess) {
-    EXPECT_NE(r.job.report.value("status", ""), "success");
-    GTEST_SKIP() << "known regression: the rigid bound with joint limits does not converge (" << r.job.message << ")";
-  }
-  ExpectSuccessWithinTolerance(r, c);
+  ExpectSuccessWithinTolerance(SolveTimed(c), c);
 }
 
 // Known regression since the dense-consistent transcription: this trot no longer

@@ -1,7 +1,9 @@
 // Options of the joint-space constraint families (problem file block
-// `joint_limits:`, documented in config/problems/README.md). Every family is
-// on by default and applies wherever the URDF gives the limit; each can be
-// turned off. Kept in one struct with one loader so that the option table
+// `joint_limits:`, documented in config/problems/README.md). Each family applies
+// wherever the URDF gives the limit once turned on. They are OFF by default for
+// now: with them on, the headline bound, the rigid bound 1.5 m, the rigid and
+// ANYmal trots of the dense-consistency tests and a service deadline test stop
+// converging within their budgets (measured; see config/problems/README.md). Kept in one struct with one loader so that the option table
 // can take it over as a unit.
 #pragma once
 
@@ -16,10 +18,10 @@ class Node;
 namespace vertebra {
 
 struct JointLimitConfig {
-  bool leg_position = true;   // leg joint position limits and reachability (family leg_joint_position)
-  bool leg_velocity = true;   // leg joint velocity limits (leg_joint_velocity)
-  bool leg_torque = true;     // leg joint torque limits, massless legs (leg_joint_torque)
-  bool torso_torque = true;   // torso joint torque limits, Newton-Euler (torso_joint_torque)
+  bool leg_position = false;   // leg joint position limits and reachability (family leg_joint_position)
+  bool leg_velocity = false;   // leg joint velocity limits (leg_joint_velocity)
+  bool leg_torque = false;     // leg joint torque limits, massless legs (leg_joint_torque)
+  bool torso_torque = false;   // torso joint torque limits, Newton-Euler (torso_joint_torque)
   double effort_scale = 1.0;     // limit = URDF effort * effort_scale (> 1 allows more torque)
   double velocity_scale = 1.0;   // limit = URDF velocity * velocity_scale
   double position_margin = 0.0;  // [rad] kept inside each URDF leg position limit
