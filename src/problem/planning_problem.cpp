@@ -14,8 +14,12 @@
 #include "vertebra/problem/costs.h"
 #include "vertebra/problem/dynamics_constraint.h"
 #include "vertebra/problem/foot_separation_constraint.h"
+#include "vertebra/problem/leg_joint_position_constraint.h"
+#include "vertebra/problem/leg_joint_torque_constraint.h"
+#include "vertebra/problem/leg_joint_velocity_constraint.h"
 #include "vertebra/problem/range_of_motion_constraint.h"
 #include "vertebra/problem/terrain_constraint.h"
+#include "vertebra/problem/torso_joint_torque_constraint.h"
 #include "vertebra/problem/torso_limit_constraint.h"
 #include "vertebra/terrain/terrain_factory.h"
 
@@ -313,6 +317,20 @@ Status PlanningProblem::Assemble() {
     std::sort(times.begin(), times.end());
     times.erase(std::unique(times.begin(), times.end()), times.end());
     for (double t : times) AddConstraint(std::make_unique<RangeOfMotionConstraint>(m, i, &tr, t));
+    // Joint-space families of the leg at the same times (joint_limit_config.h);
+    // the torque only where the foot can push (stance, including its ends).
+    const JointLimitConfig& jl = config_.joint_limits;
+    if (!(jl.leg_position || jl.leg_velocity || jl.leg_torque)) continue;
+    std::optional<LegJointModel> leg_model = LegJointModel::Make(m, i, jl);
+    if (!leg_model) continue;
+    const auto leg = std::make_shared<const LegJointModel>(std::move(*leg_model));
+    for (double t : times) {
+      if (jl.leg_position) AddConstraint(std::make_unique<LegJointPositionConstraint>(m, leg, &tr, t));
+      if (jl.leg_velocity) AddConstraint(LegJointVelocityConstraint::Make(m, leg, &tr, t));
+      if (jl.leg_torque && (ph.InContact(ph.PhaseAt(t, Side::kAfter)) || ph.InContact(ph.PhaseAt(t, Side::kBefore))))
+        AddConstraint(LegJointTorqueConstraint::Make(
+            m, leg, &tr, t, ph.InContact(ph.PhaseAt(t, Side::kAfter)) ? Side::kAfter : Side::kBefore));
+    }
   }
   // Contact: terrain and forces per phase.
   for (int i = 0; i < kNumFeet; ++i) {
@@ -362,6 +380,9 @@ Status PlanningProblem::Assemble() {
     const bool left_of_knot = c.side == Side::kBefore && c.t < T;
     for (int order = left_of_knot ? 2 : 0; order < 3; ++order)
       AddConstraint(TorsoLimitConstraint::Make(m, order, &tr, c.t, c.side));
+    // Torso joint torque depends on accelerations: both sides of a knot.
+    if (config_.joint_limits.torso_torque)
+      AddConstraint(TorsoJointTorqueConstraint::Make(m, config_.joint_limits, &tr, c.t, c.side));
     if (left_of_knot) continue;
     AddConstraint(std::make_unique<BaseHeightConstraint>(*terrain_, config_.base_height_min * h0,
                                                          config_.base_height_max * h0, &tr, c.t));
@@ -369,6 +390,8 @@ Status PlanningProblem::Assemble() {
   }
   for (double t : mesh_.check_times) {
     for (int order = 0; order < 3; ++order) AddConstraint(TorsoLimitConstraint::Make(m, order, &tr, t));
+    if (config_.joint_limits.torso_torque)
+      AddConstraint(TorsoJointTorqueConstraint::Make(m, config_.joint_limits, &tr, t, Side::kAfter));
     for (int i = 0; i < kNumFeet; ++i)
       if (!tr.phases(i).InContact(tr.phases(i).PhaseAt(t)))
         AddConstraint(std::make_unique<TerrainSwingConstraint>(*terrain_, config_.swing_clearance, &tr, i, t));

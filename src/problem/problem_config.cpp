@@ -70,7 +70,7 @@ const std::vector<OptionInfo>& ProblemOptions() {
 
 const std::vector<std::string>& StructuredProblemKeys() {
   static const std::vector<std::string> keys = {"schema_version", "description", "goal.x", "goal.y",
-                                                "terrain", "reference.points"};
+                                                "terrain", "reference.points", "joint_limits"};
   return keys;
 }
 
@@ -267,6 +267,7 @@ Status ProblemConfig::Validate() const {
   Status s;
   VisitOptions(*this, CheckOption{&s});
   VERTEBRA_RETURN_IF_ERROR(s);
+  VERTEBRA_RETURN_IF_ERROR(joint_limits.Validate());
   return ValidateRelations(*this);
 }
 
@@ -437,6 +438,8 @@ Status ParseProblemYaml(const std::string& text, const std::string& path, Proble
     }
     if (const auto n = Find(root, "terrain")) VERTEBRA_RETURN_IF_ERROR(ReadTerrain(r, *n, path, c));
     if (const auto n = Find(root, "reference.points")) VERTEBRA_RETURN_IF_ERROR(ReadReferencePoints(r, *n, c));
+    if (const auto n = Find(root, "joint_limits"))
+      VERTEBRA_RETURN_IF_ERROR(ParseJointLimitConfig(*n, path, &c->joint_limits));
   } catch (const YAML::Exception& e) {
     return InvalidArgument(path + ": malformed problem file: " + e.what());
   }
@@ -514,6 +517,22 @@ std::string ProblemConfigToYaml(const ProblemConfig& c) {
   YamlOut root;
   root.At("schema_version").leaf = [](YAML::Emitter& e) { e << "1"; };
   VisitOptions(c, EmitOption{&root});
+  {
+    const JointLimitConfig& jl = c.joint_limits;
+    auto flag = [&root](const char* k, bool v) { root.At(std::string("joint_limits.") + k).leaf = [v](YAML::Emitter& e) { e << (v ? "true" : "false"); }; };
+    auto num = [&root](const char* k, double v) { root.At(std::string("joint_limits.") + k).leaf = [v](YAML::Emitter& e) { e << Num(v); }; };
+    flag("leg_position", jl.leg_position);
+    flag("leg_velocity", jl.leg_velocity);
+    flag("leg_torque", jl.leg_torque);
+    flag("torso_torque", jl.torso_torque);
+    num("effort_scale", jl.effort_scale);
+    num("velocity_scale", jl.velocity_scale);
+    num("position_margin", jl.position_margin);
+    num("min_knee_bend", jl.min_knee_bend);
+    num("dense_tolerance.position", jl.dense_tol_position);
+    num("dense_tolerance.velocity", jl.dense_tol_velocity);
+    num("dense_tolerance.torque", jl.dense_tol_torque);
+  }
   if (c.goal_xy) {
     const Eigen::Vector2d g = *c.goal_xy;
     root.At("goal.x").leaf = [g](YAML::Emitter& e) { e << Num(g.x()); };

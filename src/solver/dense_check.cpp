@@ -1,6 +1,8 @@
 #include "vertebra/solver/dense_check.h"
 
 #include <algorithm>
+#include <limits>
+#include <optional>
 #include <cmath>
 #include <sstream>
 
@@ -8,6 +10,7 @@
 #include "vertebra/common/euler.h"
 #include "vertebra/model/dynamics_residual.h"
 #include "vertebra/model/tree_kinematics.h"
+#include "vertebra/problem/leg_joint_model.h"
 
 namespace vertebra {
 namespace {
@@ -25,12 +28,24 @@ constexpr FamilyInfo kInfo[kNumDenseFamilies] = {
     {"stance_slip", "m"},           {"unilateral_force", "N"},       {"friction", "N"},
     {"max_normal_force", "N"},      {"torso_position", "rad | m"},   {"torso_velocity", "rad/s | m/s"},
     {"torso_acceleration", "rad/s^2 | m/s^2"}, {"base_height", "m"}, {"base_attitude", "rad"},
-    {"foot_separation", "m"},
+    {"foot_separation", "m"},       {"leg_joint_position", "rad | m"}, {"leg_joint_velocity", "rad/s"},
+    {"leg_joint_torque", "N m"},    {"torso_joint_torque", "N m | N"},
 };
 
 double Excess(double v, double lo, double hi) { return std::max({0.0, v - hi, lo - v}); }
 
 }  // namespace
+
+const char* JointRatioName(JointRatioKind kind) {
+  switch (kind) {
+    case JointRatioKind::kLegVelocity: return "leg_velocity";
+    case JointRatioKind::kLegTorque: return "leg_torque";
+    case JointRatioKind::kTorsoVelocity: return "torso_velocity";
+    case JointRatioKind::kTorsoTorque: return "torso_torque";
+    case JointRatioKind::kCount: break;
+  }
+  return "unknown";
+}
 
 const char* DenseFamilyName(DenseFamily f) { return kInfo[static_cast<int>(f)].name; }
 const char* DenseFamilyUnit(DenseFamily f) { return kInfo[static_cast<int>(f)].unit; }
@@ -47,6 +62,10 @@ double DenseTolerance(const ProblemConfig& c, DenseFamily f) {
     case F::kTerrainSlope: return c.dense_tol_angle;
     case F::kTorsoVelocity: return c.dense_tol_torso_velocity;
     case F::kTorsoAcceleration: return c.dense_tol_torso_acceleration;
+    case F::kLegJointPosition: return c.joint_limits.dense_tol_position;
+    case F::kLegJointVelocity: return c.joint_limits.dense_tol_velocity;
+    case F::kLegJointTorque:
+    case F::kTorsoJointTorque: return c.joint_limits.dense_tol_torque;
     default: return c.dense_tol_position;
   }
 }
@@ -138,6 +157,39 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
   out.families[static_cast<int>(F::kTorsoVelocity)].present = has_limit[1];
   out.families[static_cast<int>(F::kTorsoAcceleration)].present = has_limit[2];
 
+  // Leg joint families: HAA-HFE-KFE legs, the limits the URDF gives, each family on.
+  const JointLimitConfig& jl = cfg.joint_limits;
+  std::array<std::optional<LegJointModel>, kNumFeet> legs;
+  bool leg_vel = false, leg_tau = false, any_leg = false;
+  for (int i = 0; i < kNumFeet; ++i) {
+    legs[i] = LegJointModel::Make(m, i, jl);
+    if (!legs[i]) continue;
+    any_leg = true;
+    leg_vel |= legs[i]->velocity.array().isFinite().any();
+    leg_tau |= legs[i]->effort.array().isFinite().any();
+  }
+  out.families[static_cast<int>(F::kLegJointPosition)].present = any_leg && jl.leg_position;
+  out.families[static_cast<int>(F::kLegJointVelocity)].present = leg_vel && jl.leg_velocity;
+  out.families[static_cast<int>(F::kLegJointTorque)].present = leg_tau && jl.leg_torque;
+  // Torso joint torque: joints with a finite effort, on the TRBD tree (not in rigid mode).
+  std::vector<double> torso_effort(nt, std::numeric_limits<double>::infinity());
+  bool torso_tau = false;
+  for (int j = 0; j < nt; ++j) {
+    torso_effort[j] = m.joint(j).limits.effort * jl.effort_scale;
+    torso_tau |= std::isfinite(torso_effort[j]);
+  }
+  out.families[static_cast<int>(F::kTorsoJointTorque)].present = torso_tau && jl.torso_torque && !cfg.rigid;
+  std::vector<Vec6> W(tree.num_bodies(), Vec6::Zero());
+  Eigen::VectorXd tau_torso = Eigen::VectorXd::Zero(tree.num_joints());
+  LegJointModel::State leg_state;
+  auto ratio = [&](JointRatioKind kind, int joint, double value, double limit, double t) {
+    if (!std::isfinite(limit) || !(limit > 0.0)) return;
+    JointLimitRatio& r = out.joint_ratios[static_cast<int>(kind)];
+    const double q = std::abs(value) / limit;
+    if (r.present && !(q > r.ratio)) return;
+    r = {true, q, value, limit, t, m.joint(joint).name};
+  };
+
   DynamicsData dyn(tree);
   TreeData seg(trbd);
   TrajectorySample s;
@@ -174,9 +226,28 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
     const Vec6 e = BaseAccelerationError(dyn, CalcDynamicsResidual(tree, in, &dyn, nullptr));
     worst(F::kDynamicsAngular, e.head<3>().norm());
     worst(F::kDynamicsLinear, e.tail<3>().norm());
+    if (torso_tau && !cfg.rigid) {
+      // CalcDynamicsResidual left V, A and IV of the TRBD tree in dyn.tree.
+      std::fill(W.begin(), W.end(), Vec6::Zero());
+      const Mat3 R_IB = dyn.R_IB;
+      for (int i = 0; i < kNumFeet; ++i) {
+        if (!s.contact[i]) continue;
+        const Vec3 y = R_IB.transpose() * (s.p[i] - s.r), fB = R_IB.transpose() * s.f[i];
+        W[m.leg(i).segment].head<3>() += y.cross(fB);
+        W[m.leg(i).segment].tail<3>() += fB;
+      }
+      Vec6 V_B;
+      V_B << dyn.omega_IB_B, dyn.v_IB_B;
+      CalcJointTorques(tree, dyn.tree, V_B, &W, tau_torso, nullptr);
+      for (int j = 0; j < nt; ++j) {
+        worst(F::kTorsoJointTorque, std::max(0.0, std::abs(tau_torso[j]) - torso_effort[j]));
+        ratio(JointRatioKind::kTorsoTorque, j, tau_torso[j], torso_effort[j], t);
+      }
+    }
 
     if (nt > 0) q_seg = s.q;
     CalcTreePositions(trbd, q_seg, &seg);
+    CalcTreeVelocities(trbd, nt > 0 ? Eigen::VectorXd(s.q_d) : Eigen::VectorXd::Zero(trbd.num_joints()), &seg);
     const Mat3 R = RotationFromEulerZyx(s.theta);
     for (int i = 0; i < kNumFeet; ++i) {
       const HeightDerivatives h = terrain.CalcHeightDerivatives(s.p[i].x(), s.p[i].y());
@@ -203,11 +274,32 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
       const Vec3 r_SF = seg.R_BS[leg.segment].transpose() * (y - seg.r_BS[leg.segment]);
       const Vec3 d = (r_SF - leg.rom.center).cwiseAbs() - leg.rom.half_extents;
       worst(F::kRangeOfMotion, std::max(0.0, d.maxCoeff()));
+      if (const std::optional<LegJointModel>& lm = legs[i]) {
+        // The same quantities as the constraint families (foot_in_segment.h).
+        const Mat3& R_BS = seg.R_BS[leg.segment];
+        const Vec6& VS = seg.V_rel[leg.segment];
+        const Vec3 omega = EulerRateToOmegaBody(s.theta) * s.theta_d;
+        const Vec3 u = R.transpose() * (s.p_d[i] - s.r_d) - omega.cross(y) - (VS.tail<3>() + VS.head<3>().cross(y));
+        const Vec3 v_SF = R_BS.transpose() * u;
+        const Vec3 f_S = R_BS.transpose() * (R.transpose() * s.f[i]);
+        lm->Solve(r_SF, &leg_state);
+        const Vec3 qd = leg_state.J_inv * v_SF;
+        const Vec3 tau = -(leg_state.J.transpose() * f_S);
+        for (int j = 0; j < 3; ++j) {
+          worst(F::kLegJointPosition, Excess(leg_state.q[j], lm->lower[j], lm->upper[j]));
+          worst(F::kLegJointVelocity, std::max(0.0, std::abs(qd[j]) - lm->velocity[j]));
+          if (s.contact[i]) worst(F::kLegJointTorque, std::max(0.0, std::abs(tau[j]) - lm->effort[j]));
+          ratio(JointRatioKind::kLegVelocity, lm->joint[j], qd[j], lm->velocity[j], t);
+          if (s.contact[i]) ratio(JointRatioKind::kLegTorque, lm->joint[j], tau[j], lm->effort[j], t);
+        }
+        worst(F::kLegJointPosition, Excess(leg_state.reach.value, lm->reach_min, lm->reach_max));
+      }
     }
     for (int j = 0; j < nt; ++j) {
       const JointLimits& l = m.joint(j).limits;
       worst(F::kTorsoPosition, Excess(s.q[j], l.lower, l.upper));
       worst(F::kTorsoVelocity, std::max(0.0, std::abs(s.q_d[j]) - l.velocity));
+      ratio(JointRatioKind::kTorsoVelocity, j, s.q_d[j], l.velocity, t);
       worst(F::kTorsoAcceleration, std::max(0.0, std::abs(s.q_dd[j]) - l.acceleration));
     }
     const double dz = s.r.z() - terrain.Height(s.r.x(), s.r.y());

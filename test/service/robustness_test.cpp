@@ -305,7 +305,7 @@ TEST_F(RobustnessTest, ManyConcurrentRequestsAreAllAnswered) {
   // burst reaches the server's dispatch thread as fast as DDS delivers it).
   auto base = MakePlanRequest(vertebra::test::SmallTrot());
   ASSERT_TRUE(base.ok()) << base.status().message();
-  base->gait("moonwalk");
+  base->problem_yaml("{gait: moonwalk}");
   std::vector<std::future<Result<PlanReply>>> plans;
   for (int i = 0; i < 300; ++i) {
     PlanCallOptions call;
@@ -315,7 +315,7 @@ TEST_F(RobustnessTest, ManyConcurrentRequestsAreAllAnswered) {
   int refused = 0;
   for (auto& f : plans) {
     auto r = f.get();
-    if (r.ok() && r->code == kPlanBadRequest && r->error_field == "gait") ++refused;
+    if (r.ok() && r->code == kPlanBadRequest && r->error_field == "problem_yaml.gait") ++refused;
   }
   EXPECT_EQ(refused, 300);
   EXPECT_EQ(clients[1]->plan_stats().calls_timed_out, 0u);

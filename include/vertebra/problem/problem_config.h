@@ -10,6 +10,7 @@
 
 #include "vertebra/common/spatial.h"
 #include "vertebra/common/status.h"
+#include "vertebra/problem/joint_limit_config.h"
 #include "vertebra/problem/problem_options.h"
 #include "vertebra/terrain/terrain_factory.h"
 
@@ -36,6 +37,8 @@ struct ProblemConfig {
   std::string terrain = "flat";
   TerrainParams terrain_params;
   std::vector<ReferencePoint> reference;  // key reference.points: optional reference base path
+  // Key `joint_limits`: the joint-space families (joint_limit_config.h, its own loader).
+  JointLimitConfig joint_limits;
 
   // Checks every field; messages name the field.
   Status Validate() const;
