@@ -217,6 +217,17 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
     case SolveStatus::kTimeLimit: job.exit_code = kExitTimeLimit; break;
     case SolveStatus::kCancelled: job.exit_code = kExitCancelled; break;
   }
+  // Name the joint-space families still violated (their natural units differ from the
+  // family the solver calls largest).
+  for (int f = static_cast<int>(ConstraintFamily::kLegJointPosition);
+       f <= static_cast<int>(ConstraintFamily::kTorsoJointTorque) && job.solve.status != SolveStatus::kSuccess; ++f)
+    if (job.solve.violations.count[f] > 0 && job.solve.violations.max[f] > config.tolerance) {
+      std::ostringstream os;
+      os << "; joint limit exceeded: " << FamilyName(static_cast<ConstraintFamily>(f)) << " by "
+         << job.solve.violations.max[f] << " " << FamilyUnit(static_cast<ConstraintFamily>(f)) << " at t = "
+         << job.solve.violations.worst_time[f] << " s";
+      job.solve.message += os.str();
+    }
   job.message = job.solve.message;
   const SolveResult& r = job.solve;
   nlohmann::json rep;
@@ -260,6 +271,10 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
                                    {"passed", fr.passed()}};
   }
   rep["dense"] = dense;
+  for (int k = 0; k < static_cast<int>(JointRatioKind::kCount); ++k)
+    if (const JointLimitRatio& jr = d.joint_ratios[k]; jr.present)
+      rep["joint_limit_ratios"][JointRatioName(static_cast<JointRatioKind>(k))] = {
+          {"ratio", jr.ratio}, {"joint", jr.joint}, {"value", jr.value}, {"limit", jr.limit}, {"t", jr.t}};
   nlohmann::json rounds = nlohmann::json::array();
   for (const RefinementRound& rr : job.refinements)
     rounds.push_back({{"knots_added", rr.knots_added}, {"outer", rr.outer_iterations},

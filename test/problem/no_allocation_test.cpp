@@ -62,6 +62,9 @@ TEST(ProblemNoAllocation, EvaluateOfEveryFamilyAndCostDoesNotAllocate) {
     config.duration = 1.6;
     config.distance = 0.6;
     config.reference = {{0.8, Vec3(0.3, 0.0, 0.5), Vec3(0.0, 0.0, 0.0)}};
+    // The joint-space families are off by default; on here so that they are evaluated too.
+    config.joint_limits.leg_position = config.joint_limits.leg_velocity = true;
+    config.joint_limits.leg_torque = config.joint_limits.torso_torque = true;
     auto problem = PlanningProblem::Build(*model, config);
     ASSERT_TRUE(problem.ok()) << problem.status().message();
     ceres::Problem& cp = (*problem)->ceres_problem();
