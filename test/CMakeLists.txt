@@ -14,8 +14,14 @@ if(NOT VERTEBRA_HAVE_SERVICE OR NOT VERTEBRA_BUILD_SERVICE_TESTS)
 endif()
 foreach(layer ${VERTEBRA_TEST_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
-  # The allocation counter (test/support/allocation_counter.h) interposes
-  # malloc, or under AddressSanitizer (tools/fuzz-and-sanitize.sh) operator new.
+  # The allocation counter (test/support/allocation_counter.h) interposes malloc.
+  # AddressSanitizer (tools/fuzz-and-sanitize.sh) owns malloc, and replacing
+  # operator new there makes ASan report new/free mismatches (Eigen and C
+  # libraries free what operator new returned): the counting tests are left
+  # out of that build; the normal build runs them.
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+    list(FILTER layer_sources EXCLUDE REGEX "/no_alloc(ation)?_test\\.cpp$")
+  endif()
   if(layer_sources)
     set(target vertebra_${layer}_tests)
     add_executable(${target} ${layer_sources})
