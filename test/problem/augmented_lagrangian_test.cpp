@@ -236,3 +236,56 @@ TEST(AugmentedLagrangian, RealProblemJacobiansMatchCentralDifferences) {
 
 }  // namespace
 }  // namespace vertebra
+
+namespace vertebra {
+// The results that ParallelConstraintEvaluator computes ahead on two threads are
+// what each block computes by itself, bit for bit; after Invalidate() (or a
+// parameter change followed by Invalidate) a block computes afresh.
+TEST(AugmentedLagrangian, ParallelEvaluationCacheEqualsDirectEvaluation) {
+  auto model = LoadRobot(std::string(VERTEBRA_CONFIG_DIR_FOR_TESTS) + "/robots/spot_articulated.yaml");
+  ASSERT_TRUE(model.ok()) << model.status().message();
+  ProblemConfig config;
+  config.gait = "bound";
+  config.duration = 1.2;
+  config.distance = 0.4;
+  auto problem = PlanningProblem::Build(*model, config);
+  ASSERT_TRUE(problem.ok()) << problem.status().message();
+  ParallelConstraintEvaluator& ev = (*problem)->evaluator();
+  ev.set_threads(2);
+  const auto& blocks = (*problem)->constraints();
+  ASSERT_GT(blocks.size(), 100u);
+  auto evaluate_all = [&](std::vector<double>* out) {
+    out->clear();
+    for (const AugmentedLagrangianResidual* al : blocks) {
+      const auto& sizes = al->parameter_block_sizes();
+      std::vector<double> r(al->num_residuals());
+      std::vector<std::vector<double>> j(sizes.size());
+      std::vector<double*> jp(sizes.size());
+      for (std::size_t b = 0; b < sizes.size(); ++b) {
+        j[b].assign(static_cast<std::size_t>(al->num_residuals()) * sizes[b], 0.0);
+        jp[b] = j[b].data();
+      }
+      ASSERT_TRUE(al->Evaluate(al->constraint().parameters().blocks().data(), r.data(), jp.data()));
+      out->insert(out->end(), r.begin(), r.end());
+      for (const auto& v : j) out->insert(out->end(), v.begin(), v.end());
+    }
+  };
+  std::vector<double> direct, cached, after;
+  ev.Invalidate();
+  evaluate_all(&direct);
+  ev.PrepareForEvaluation(/*evaluate_jacobians=*/true, /*new_evaluation_point=*/true);
+  ASSERT_TRUE(ev.valid());
+  evaluate_all(&cached);
+  ASSERT_EQ(direct.size(), cached.size());
+  for (std::size_t i = 0; i < direct.size(); ++i) ASSERT_EQ(direct[i], cached[i]) << "entry " << i;
+  // Move the base: an invalidated cache must not be read.
+  double* base = blocks.front()->constraint().parameters().blocks().front();
+  base[0] += 0.05;
+  ev.Invalidate();
+  evaluate_all(&after);
+  bool differs = false;
+  for (std::size_t i = 0; i < after.size() && !differs; ++i) differs = after[i] != cached[i];
+  EXPECT_TRUE(differs) << "the evaluation after Invalidate() still returned the cached values";
+}
+
+}  // namespace vertebra
