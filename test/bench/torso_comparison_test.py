@@ -70,10 +70,10 @@ def run(bin_dir, out_dir):
         attrs = b.attributes()
         if b.console_errors:
             fail("comparison.html: console errors %s" % b.console_errors)
-        if attrs.get("charts") != "9":
-            fail("comparison.html: %s charts, expected 9 (one rule)" % attrs.get("charts"))
+        if attrs.get("charts") != "10":
+            fail("comparison.html: %s charts, expected 10 (one rule)" % attrs.get("charts"))
         n_sets = b.evaluate("Object.values(Chart.instances).map(function(c){return c.data.datasets.length;})")
-        if n_sets != [2] * 9:
+        if n_sets != [2] * 10:
             fail("comparison.html: datasets per chart %r, expected 2 (articulated, rigid)" % n_sets)
         dashed = b.evaluate("Object.values(Chart.instances)[0].data.datasets.map(function(d){return d.borderDash.length;})")
         if dashed != [0, 2]:
@@ -133,8 +133,10 @@ def consistency(out_dir):
             fail(name + ": within_limits")
         close(l["peak_torque_ratio"], s["torque"]["worst_ratio"], name + ": peak torque ratio", 0.0)
         m = c["measures"]
-        if m["torso_positive_work_J"] is not None:
-            fail(name + ": torso work should be null (no torso torques)")
+        if m["torso_positive_work_J"] is None or not m["torso_positive_work_J"] >= 0.0:
+            fail(name + ": torso work %r: expected a number >= 0" % m["torso_positive_work_J"])
+        if c["mode"] == "rigid" and m["torso_positive_work_J"] != 0.0:
+            fail(name + ": rigid plan has torso work %g" % m["torso_positive_work_J"])
         if c["mode"] == "rigid" and m["torso_max_range_rad"] != 0.0:
             fail(name + ": rigid plan uses torso range %g" % m["torso_max_range_rad"])
         print("ok: %s: %s dense=%s inner=%d" % (name, c["status"], c["dense_passed"], c["inner_iterations"]))
@@ -192,9 +194,20 @@ def measures(out_dir):
     if not work > 0.0:
         fail("leg work is %g: expected positive" % work)
     close(work, m["leg_positive_work_J"], "leg positive work")
+    # Positive torso work: the same integral over the torso joints only.
+    torso_work = 0.0
+    for j in torso:
+        p = [max(0.0, a * b) for a, b in zip(jn["tau_" + j], jn["d_" + j])]
+        torso_work += sum(0.5 * (p[k] + p[k + 1]) * (t[k + 1] - t[k]) for k in range(len(t) - 1))
+    if not torso:
+        fail("articulated plan without torso joints in joints.summary.json")
+    if not torso_work > 0.0:
+        fail("torso work is %g: expected positive for an articulated plan" % torso_work)
+    close(torso_work, m["torso_positive_work_J"], "torso positive work")
     if abs(jn["t"][-1] - tr["t"][-1]) > 0 or len(t) != n:
         fail("joints.csv and trajectory.csv rows differ")
-    print("ok: measures of %s agree to 1e-9 (peak force %.3f N, leg work %.6f J)" % (c["dir"], peak_all, work))
+    print("ok: measures of %s agree to 1e-9 (peak force %.3f N, leg work %.6f J, torso work %.6f J)" %
+          (c["dir"], peak_all, work, torso_work))
 
 
 if __name__ == "__main__":

@@ -98,7 +98,20 @@ Result<PlanMeasures> ComputeMeasures(const CsvTable& trajectory, const CsvTable&
       m.leg_positive_work += 0.5 * (p0 + p1) * ((*t)[k + 1] - (*t)[k]);
     }
   }
-  m.torso_positive_work = NAN;  // no torso torques in joints.csv (plan_to_joints.h)
+  // Positive torso-joint work, the same integral over the torso joints' full-body
+  // inverse-dynamics torques (joints.csv tau_<j> [N m or N], d_<j> [rad/s or m/s]).
+  // A rigid torso has no torso joints: 0 J.
+  m.torso_positive_work = 0.0;
+  for (const std::string& j : torso_joints) {
+    auto tau = col(joints, "tau_" + j), qd = col(joints, "d_" + j);
+    if (!tau.ok()) return tau.status();
+    if (!qd.ok()) return qd.status();
+    for (int k = 0; k + 1 < n; ++k) {
+      const double p0 = std::max(0.0, (*tau)[k] * (*qd)[k]);
+      const double p1 = std::max(0.0, (*tau)[k + 1] * (*qd)[k + 1]);
+      m.torso_positive_work += 0.5 * (p0 + p1) * ((*t)[k + 1] - (*t)[k]);
+    }
+  }
 
   m.torso_joints = torso_joints;
   for (std::size_t i = 0; i < torso_joints.size(); ++i) {
@@ -169,9 +182,14 @@ std::string EscapeScript(const std::string& s) {
 
 // One cell: solve, write files, convert to joints, measure.
 json RunCell(const RobotModelPtr& model, const std::string& robot, const std::string& rule, const std::string& gait,
-             double distance, double duration, bool rigid, double max_time, int threads, const std::string& dir) {
+             double distance, double duration, bool rigid, double max_time, int threads, bool joint_limits,
+             const std::string& dir) {
   ProblemConfig c = SweepProblem(robot, gait, distance, duration, rigid, max_time, threads);
   c.cycle_rule = rule;
+  if (joint_limits) {
+    c.joint_limits.leg_position = c.joint_limits.leg_velocity = true;
+    c.joint_limits.leg_torque = c.joint_limits.torso_torque = true;
+  }
   PlanJobOptions o;
   o.model = model;
   const auto t0 = std::chrono::steady_clock::now();
@@ -187,6 +205,7 @@ json RunCell(const RobotModelPtr& model, const std::string& robot, const std::st
                {"distance_m", distance},
                {"duration_s", duration},
                {"mode", rigid ? "rigid" : "articulated"},
+               {"joint_limit_families", joint_limits},
                {"dir", dir},
                {"exit_code", job.exit_code},
                {"status", r.status},
@@ -334,7 +353,8 @@ var MEASURES = [
   ['fpeak', 'peak ground reaction force, worst foot [N]', function(c){ return c.measures && c.measures.peak_force_N; }],
   ['pitch', 'peak base pitch rate [rad/s]', function(c){ return c.measures && c.measures.peak_pitch_rate_rad_s; }],
   ['stride', 'stride length [m]', function(c){ return c.measures && c.measures.stride_length_m; }],
-  ['wleg', 'positive work of the legs (quasi-static torques) [J]', function(c){ return c.measures && c.measures.leg_positive_work_J; }],
+  ['wleg', 'positive work of the leg joints (full-body torques) [J]', function(c){ return c.measures && c.measures.leg_positive_work_J; }],
+  ['wtorso', 'positive work of the torso joints (full-body torques) [J]', function(c){ return c.measures && c.measures.torso_positive_work_J; }],
   ['ratio', 'peak joint torque / effort limit', function(c){ return c.joint_limits && c.joint_limits.peak_torque_ratio; }],
   ['torso', 'largest torso joint range used [rad]', function(c){ return c.measures && c.measures.torso_max_range_rad; }]
 ];
@@ -424,6 +444,7 @@ int RunTorsoComparison(int argc, char** argv) {
   std::vector<double> distances = {1, 2, 3, 4, 5, 6, 7};
   double duration = 3.0, max_time = 30.0;
   int threads = 0;
+  bool joint_limits = false;
   app.add_flag("--torso-comparison", flag, "run the comparison (the dispatch flag of vertebra-bench)");
   app.add_option("--out-dir", out_dir, "output directory (created)")->capture_default_str();
   app.add_option("--gaits", gaits, "comma-separated gaits")->delimiter(',')->capture_default_str();
@@ -436,6 +457,10 @@ int RunTorsoComparison(int argc, char** argv) {
   app.add_option("--max-time", max_time, "wall-clock budget per solve [s]; a cell over it reports time_limit")
       ->capture_default_str();
   app.add_option("--threads", threads, "Ceres and IK threads per cell (0: number of cores)")->capture_default_str();
+  app.add_flag("--joint-limits", joint_limits,
+               "turn on the four joint-space families (joint_limits.leg_position, leg_velocity, leg_torque, "
+               "torso_torque) in every cell, so that success also means within the URDF limits at the "
+               "constraint points and densely");
   app.add_option("--robot", robot, "robot id; the rigid mode is the same robot with rigid: true")->capture_default_str();
   try {
     app.parse(argc, argv);
@@ -480,10 +505,13 @@ int RunTorsoComparison(int argc, char** argv) {
                         {"threads", threads},
                         {"torso_torque_note",
                          "joints.csv torques are full-body inverse dynamics for every joint (torso included); "
-                         "torso_positive_work_J is not computed from them here (null)"},
+                         "leg_positive_work_J and torso_positive_work_J integrate max(0, tau qd) over them"},
+                        {"joint_limit_families", joint_limits},
                         {"joint_limits_note",
-                         "joint limits are checked on the IK conversion after the solve; they are not constraints "
-                         "of the optimization"},
+                         joint_limits ? "the joint-space families are constraints of every solve (--joint-limits); "
+                                        "joint_limits also reports the full-body check of the IK conversion"
+                                      : "joint limits are checked on the IK conversion after the solve; the "
+                                        "joint-space families are off (without --joint-limits)"},
                         {"cells", nlohmann::json::array()}};
   const std::string json_path = (fs::path(out_dir) / "comparison.json").string();
   for (const std::string& rule : rules)
@@ -492,7 +520,7 @@ int RunTorsoComparison(int argc, char** argv) {
         for (const std::string& mode : modes) {
           const bool rigid = mode == "rigid";
           const std::string dir = (fs::path(out_dir) / rule / CellName(gait, d, rigid)).string();
-          nlohmann::json cell = RunCell(*model, robot, rule, gait, d, duration, rigid, max_time, threads, dir);
+          nlohmann::json cell = RunCell(*model, robot, rule, gait, d, duration, rigid, max_time, threads, joint_limits, dir);
           PrintRow(cell);
           out["cells"].push_back(cell);
           // Rewritten after every cell, so an interrupted run keeps what it has.
