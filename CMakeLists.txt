@@ -33,11 +33,12 @@ set(VERTEBRA_SOURCE_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config")
 set(VERTEBRA_INSTALL_CONFIG_DIR "${CMAKE_INSTALL_FULL_DATADIR}/vertebra/config")
 
 # ---------------------------------------------------------------- core library
-# One library for the layers model -> splines/terrain -> problem -> solver -> ik.
-# Each layer has a folder of the same name under include/vertebra and src.
+# One library for the layers common -> model -> splines/terrain -> problem ->
+# solver -> io/ik -> job. Each layer has a folder of the same name under
+# include/vertebra and src (README, "Architecture"; test/layering/check_includes.py).
 file(GLOB_RECURSE VERTEBRA_CORE_SOURCES CONFIGURE_DEPENDS
   src/common/*.cpp src/model/*.cpp src/splines/*.cpp src/terrain/*.cpp
-  src/problem/*.cpp src/solver/*.cpp src/ik/*.cpp)
+  src/problem/*.cpp src/solver/*.cpp src/io/*.cpp src/ik/*.cpp src/job/*.cpp)
 add_library(vertebra SHARED ${VERTEBRA_CORE_SOURCES})
 add_library(vertebra::vertebra ALIAS vertebra)
 target_include_directories(vertebra PUBLIC

@@ -8,7 +8,7 @@ find_library(KDL_PARSER_LIBRARY kdl_parser)
 find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp)
 
 # One gtest binary per layer folder: test/<layer>/*_test.cpp -> vertebra_<layer>_tests.
-set(VERTEBRA_TEST_LAYERS common model splines terrain problem solver ik service tools)
+set(VERTEBRA_TEST_LAYERS common model splines terrain problem solver io ik job service tools)
 if(NOT VERTEBRA_HAVE_SERVICE OR NOT VERTEBRA_BUILD_SERVICE_TESTS)
   list(REMOVE_ITEM VERTEBRA_TEST_LAYERS service)
 endif()
@@ -98,3 +98,8 @@ if(TARGET vertebra-bench)
     set_tests_properties(bench.torso_comparison_${check} PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED torso_comparison)
   endforeach()
 endif()
+
+# Every #include of src/ and include/vertebra/ points one way along the layers
+# (README, "Architecture"); the self-test shows a wrong include is caught.
+add_test(NAME layering.includes COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.py ${PROJECT_SOURCE_DIR})
+add_test(NAME layering.self_test COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_includes.py --self-test)

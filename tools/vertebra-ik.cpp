@@ -32,8 +32,8 @@
 #include "vertebra/common/limits.h"
 #include "vertebra/ik/plan_to_joints.h"
 #include "vertebra/ik/robot_ik.h"
-#include "vertebra/solver/plan_io.h"
-#include "vertebra/solver/trajectory_csv.h"
+#include "vertebra/io/plan_io.h"
+#include "vertebra/io/trajectory_csv.h"
 
 namespace {
 

@@ -9,7 +9,7 @@
 
 #include "cli_checks.h"
 #include "vertebra/solver/solver.h"
-#include "vertebra/solver/plan_job.h"
+#include "vertebra/job/plan_job.h"
 #include "view/view_html.h"
 
 int main(int argc, char** argv) {

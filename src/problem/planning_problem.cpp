@@ -14,6 +14,8 @@
 #include "vertebra/problem/costs.h"
 #include "vertebra/problem/dynamics_constraint.h"
 #include "vertebra/problem/foot_separation_constraint.h"
+#include "vertebra/problem/gait_cycle.h"
+#include "vertebra/problem/initial_guess.h"
 #include "vertebra/problem/leg_joint_position_constraint.h"
 #include "vertebra/problem/leg_joint_torque_constraint.h"
 #include "vertebra/problem/leg_joint_velocity_constraint.h"
@@ -27,7 +29,6 @@ namespace vertebra {
 namespace {
 
 
-constexpr double kInside = 1e-6;     // [s] sample offset into a phase
 // Penalty cap after a warm start. Measured on nine plans (spot_articulated bound 2.5/4 m,
 // trot, gallop, walk, pace, rigid bound; anymal_c trot and bound): 1e4 with the split rule of
 // plan_job.cpp takes 2144 inner iterations in all, 100 with halving 2610.
@@ -56,37 +57,8 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Build(RobotModelPtr mo
     if (!lib.ok()) return lib.status().WithContext("field 'gaits_file'");
     library = std::move(lib).value();
   }
-  // Speed-adaptive cycle: shorten the gait's durations (more cycles) when a
-  // foot's longest stance at the cruise speed would carry the base further
-  // than 80% of the length of its range-of-motion box.
-  if (*gait != GaitType::kStand && config.cycle_rule == "speed_adaptive") {
-    const std::vector<GaitSegment> cycle = library.Cycle(*gait);
-    double stance = 0.0;
-    for (int f = 0; f < kNumFeet; ++f) {
-      // Longest contiguous stance of foot f over two cycles (it may wrap).
-      double run = 0.0;
-      for (int k = 0; k < 2 * static_cast<int>(cycle.size()); ++k) {
-        const GaitSegment& seg = cycle[k % cycle.size()];
-        run = seg.contact[f] ? run + seg.duration : 0.0;
-        stance = std::max(stance, run);
-      }
-    }
-    double box = std::numeric_limits<double>::infinity();
-    for (int f = 0; f < kNumFeet; ++f) box = std::min(box, 2.0 * p->model_->leg(f).rom.half_extents.x());
-    const Eigen::Vector2d goal_xy = config.goal_xy ? *config.goal_xy
-                                                   : Eigen::Vector2d(config.initial_position.head<2>() +
-                                                                     config.distance * Eigen::Vector2d::UnitX());
-    const double dist = config.goal_xy ? (goal_xy - config.initial_position.head<2>()).norm() : std::abs(config.distance);
-    const double moving = config.duration - 0.5 * (library.initial_stance() + library.final_stance());
-    const double v = moving > 0.0 ? dist / moving : 0.0;
-    const double f = config.cycle_box_fraction;
-    if (v * stance > f * box && stance > 0.0) {
-      const double scale = std::max(0.3, f * box / (v * stance));
-      for (const std::string& name : GaitLibrary::DurationNames(*gait))
-        (void)library.SetDuration(*gait, name, library.duration(*gait, name) * scale);
-      p->cycle_scale_ = scale;
-    }
-  }
+  // Gait cycle rule (gait_cycle.h).
+  p->cycle_scale_ = ApplyCycleRule(config, *p->model_, *gait, &library);
   auto schedule = GaitSchedule::Generate(*gait, config.duration, library);
   if (!schedule.ok()) return schedule.status().WithContext("fields 'gait'/'duration'");
   p->schedule_ = std::make_unique<GaitSchedule>(std::move(schedule).value());
@@ -119,16 +91,8 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Build(RobotModelPtr mo
     return FailedPrecondition("infeasible: gait 'stand' keeps every foot on the ground, so the base cannot travel " +
                               std::to_string((p->goal_ - p->start_).head<2>().norm()) +
                               " m; set distance to 0 or choose a moving gait");
-  // Up-front feasibility: average speed against a Froude-number bound
-  // v^2 / (g h) <= 10 (fast gallops of quadrupeds stay below it).
-  const double speed = (p->goal_ - p->start_).head<2>().norm() / config.duration;
-  const double v_max = std::sqrt(10.0 * 9.81 * h0);
-  if (speed > v_max) {
-    std::ostringstream os;
-    os << "infeasible: the average speed " << speed << " m/s (distance / duration) exceeds " << v_max
-       << " m/s, the Froude-number bound sqrt(10 g h) for a nominal base height of " << h0 << " m";
-    return FailedPrecondition(os.str());
-  }
+  // Up-front feasibility: average speed against the Froude-number bound (gait_cycle.h).
+  VERTEBRA_RETURN_IF_ERROR(CheckFroudeBound((p->goal_ - p->start_).head<2>().norm(), config.duration, h0));
 
   TrajectoryLayout layout;
   layout.duration = config.duration;
@@ -149,116 +113,20 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Build(RobotModelPtr mo
   return p;
 }
 
-Vec3 PlanningProblem::GuessBasePosition(double t, Vec3* velocity) const {
-  const double T = config_.duration;
-  double ta = T / 2, tb = T / 2;
-  if (schedule_->gait() != GaitType::kStand) {
-    ta = std::min(T / 2, schedule_->phases(0).durations.front());
-    tb = std::min(T / 2, schedule_->phases(0).durations.back());
-  }
-  const double D = 1.0;  // progress from 0 to 1
-  const double vc = D / (T - ta / 2 - tb / 2);
-  double s, sd;
-  if (t < ta) {
-    s = vc * t * t / (2 * ta);
-    sd = vc * t / ta;
-  } else if (t > T - tb) {
-    s = D - vc * (T - t) * (T - t) / (2 * tb);
-    sd = vc * (T - t) / tb;
-  } else {
-    s = vc * (t - ta / 2);
-    sd = vc;
-  }
-  Vec3 r = start_ + s * (goal_ - start_);
-  r.z() = terrain_->Height(r.x(), r.y()) + model_->nominal_base_height();
-  if (velocity) {
-    *velocity = sd * (goal_ - start_);
-    const Vec2 g = terrain_->Gradient(r.x(), r.y());
-    velocity->z() = g.dot(velocity->head<2>());
-  }
-  return r;
+InitialGuessInputs PlanningProblem::guess_inputs() const {
+  InitialGuessInputs in;
+  in.model = model_.get();
+  in.config = &config_;
+  in.terrain = terrain_.get();
+  in.schedule = schedule_.get();
+  in.start = start_;
+  in.goal = goal_;
+  in.heading = heading_;
+  in.forward_B = forward_B_;
+  return in;
 }
 
-void PlanningProblem::SetInitialGuess() {
-  Trajectory& tr = *trajectory_;
-  const RobotModel& m = *model_;
-  const double T = config_.duration;
-  NodeSpline& pos = tr.base_position();
-  NodeSpline& eul = tr.base_euler();
-  for (int k = 0; k < pos.num_nodes(); ++k) {
-    const double t = pos.node_time(k);
-    Vec3 v;
-    const Vec3 r = GuessBasePosition(t, &v);
-    if (k == 0) v = config_.initial_velocity;
-    if (k == pos.num_nodes() - 1 && config_.final_at_rest) v.setZero();
-    pos.SetNode(k, k == 0 ? start_ : (k == pos.num_nodes() - 1 ? goal_ : r), v);
-    const double yaw = (k == eul.num_nodes() - 1 && config_.goal_yaw) ? *config_.goal_yaw : heading_;
-    eul.SetNode(k, Vec3(0.0, 0.0, yaw), Vec3::Zero());
-  }
-  if (NodeSpline* torso = tr.torso()) {
-    const Eigen::VectorXd q0 = m.nominal_torso_positions();
-    for (int k = 0; k < torso->num_nodes(); ++k) torso->SetNode(k, q0, Eigen::VectorXd::Zero(q0.size()));
-  }
-  // Footholds under the guessed base.
-  KinematicsData kin(m);
-  CalcForwardKinematics(m, Vec3::Zero(), Vec3::Zero(), m.nominal_joint_positions(), &kin);
-  const Mat3 Rz = Eigen::AngleAxisd(heading_, Vec3::UnitZ()).toRotationMatrix();
-  const double lift = 0.25 * m.nominal_base_height();
-  for (int i = 0; i < kNumFeet; ++i) {
-    const Vec3 r_BF = FootPositionInBase(m, kin, i);
-    const ContactPhases& ph = tr.phases(i);
-    auto foothold = [&](int phase) {
-      // The first stance is where the robot stands at t = 0.
-      const double tm = phase == 0 ? 0.0 : ph.StartTime(phase) + 0.5 * ph.durations[phase];
-      const Vec3 base = GuessBasePosition(tm, nullptr);
-      Vec3 p = base + Rz * r_BF;
-      // Avoid walls and pits: the nearest point along the heading where the
-      // ground is flat enough and within reach of the nominal foot height.
-      const Vec3 along = Rz * Vec3(forward_B_.x(), forward_B_.y(), 0.0);
-      const double ground = base.z() - m.nominal_base_height();
-      auto acceptable = [&](const Vec3& q) {
-        const HeightDerivatives h = terrain_->CalcHeightDerivatives(q.x(), q.y());
-        return std::atan(h.grad.norm()) < 0.5 * config_.max_stance_slope &&
-               std::abs(h.h - ground) < m.leg(i).rom.half_extents.z();
-      };
-      for (int step = 0; step <= 40; ++step) {
-        const double d = 0.01 * ((step + 1) / 2) * (step % 2 == 0 ? 1.0 : -1.0);
-        if (acceptable(p + d * along)) {
-          p += d * along;
-          break;
-        }
-      }
-      p.z() = terrain_->Height(p.x(), p.y());
-      return p;
-    };
-    tr.foot(i).SetFromFunction([&](double t, Vec3* value, Vec3* rate) {
-      const int k = ph.PhaseAt(t);
-      if (ph.InContact(k)) {
-        *value = foothold(k);
-        rate->setZero();
-        return;
-      }
-      const double t0 = ph.StartTime(k), t1 = t0 + ph.durations[k];
-      const Vec3 a = k > 0 ? foothold(k - 1) : (k + 1 < ph.num_phases() ? foothold(k + 1) : Vec3::Zero());
-      const Vec3 b = k + 1 < ph.num_phases() ? foothold(k + 1) : a;
-      const double s = std::clamp((t - t0) / (t1 - t0), 0.0, 1.0);
-      *value = a + s * (b - a);
-      value->z() += lift * 4 * s * (1 - s);
-      *rate = (b - a) / (t1 - t0);
-      rate->z() += lift * 4 * (1 - 2 * s) / (t1 - t0);
-    });
-    const double weight = m.total_mass() * kGravity;
-    tr.force(i).SetFromFunction([&](double t, Vec3* value, Vec3* rate) {
-      int n = 0;
-      for (int j = 0; j < kNumFeet; ++j) n += schedule_->ContactAt(j, std::min(t + kInside, T)) ? 1 : 0;
-      *value = Vec3(0, 0, n > 0 ? weight / n : 0.0);
-      rate->setZero();
-    });
-    if (config_.continuous_forces)
-      for (int b = 0; b < tr.force(i).num_blocks(); ++b)
-        if (IsZeroForceNode(tr.force(i), b)) Eigen::Map<Vec3>(tr.force(i).block(b)).setZero();
-  }
-}
+void PlanningProblem::SetInitialGuess() { vertebra::SetInitialGuess(guess_inputs(), trajectory_.get()); }
 
 void PlanningProblem::AddConstraint(std::unique_ptr<Constraint> c) {
   if (!c) return;

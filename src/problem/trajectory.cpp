@@ -6,17 +6,6 @@
 
 namespace vertebra {
 
-std::vector<double> UniformSampleTimes(double dt, double T) {
-  std::vector<double> t;
-  for (int k = 0;; ++k) {
-    const double tk = CanonicalTime(k * dt);
-    if (tk > T - 1e-9) break;
-    t.push_back(tk);
-  }
-  t.push_back(CanonicalTime(T));
-  return t;
-}
-
 std::vector<double> PhaseSwitchTimes(const std::array<ContactPhases, kNumFeet>& phases) {
   std::vector<double> t;
   for (const ContactPhases& ph : phases)

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "vertebra/service/plan_service.h"
-#include "vertebra/solver/plan_io.h"
+#include "vertebra/io/plan_io.h"
 
 namespace vertebra::service {
 namespace {

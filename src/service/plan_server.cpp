@@ -20,7 +20,7 @@
 #include "vertebra/service/ik_service.h"
 #include "vertebra/service/joint_trajectory_service.h"
 #include "vertebra/service/plan_service.h"
-#include "vertebra/solver/plan_job.h"
+#include "vertebra/job/plan_job.h"
 
 namespace vertebra::service {
 

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "json_reader.h"
 #include "vertebra/common/euler.h"
 #include "vertebra/model/dynamics_residual.h"
 #include "vertebra/model/tree_kinematics.h"
@@ -325,20 +324,6 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
   for (int f = 0; f < kNumDenseFamilies; ++f)
     if (!out.families[f].present) out.families[f] = DenseFamilyResult{};
   return out;
-}
-
-std::string DenseCsvText(const DenseCheck& check) {
-  std::string text = "t";
-  for (int f = 0; f < kNumDenseFamilies; ++f)
-    if (check.families[f].present) text += std::string(",") + DenseFamilyName(static_cast<DenseFamily>(f));
-  text += "\n";
-  for (size_t k = 0; k < check.samples.size(); ++k) {
-    text += internal::Num(check.samples[k].t);
-    for (int f = 0; f < kNumDenseFamilies; ++f)
-      if (check.families[f].present) text += "," + internal::Num(check.values[k * kNumDenseFamilies + f]);
-    text += "\n";
-  }
-  return text;
 }
 
 }  // namespace vertebra

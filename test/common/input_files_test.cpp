@@ -14,8 +14,8 @@
 #include "vertebra/model/robot_model.h"
 #include "vertebra/problem/gait.h"
 #include "vertebra/problem/problem_config.h"
-#include "vertebra/solver/plan_io.h"
-#include "vertebra/solver/trajectory_csv.h"
+#include "vertebra/io/plan_io.h"
+#include "vertebra/io/trajectory_csv.h"
 #include "vertebra/terrain/height_map.h"
 
 namespace vertebra {

@@ -6,7 +6,7 @@
 
 #include "fuzz_util.h"
 #include "vertebra/model/robot_model.h"
-#include "vertebra/solver/plan_io.h"
+#include "vertebra/io/plan_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const vertebra::RobotModelPtr model = [] {

@@ -6,7 +6,7 @@
 #include "fuzz_util.h"
 #include "vertebra/ik/plan_to_joints.h"
 #include "vertebra/model/robot_model.h"
-#include "vertebra/solver/trajectory_csv.h"
+#include "vertebra/io/trajectory_csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const vertebra::RobotModelPtr model = [] {

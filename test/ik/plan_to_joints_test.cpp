@@ -12,7 +12,7 @@
 #include "support/plan_fixture.h"
 #include "vertebra/model/kinematics.h"
 #include "vertebra/model/tree_kinematics.h"
-#include "vertebra/solver/trajectory_csv.h"
+#include "vertebra/io/trajectory_csv.h"
 
 namespace vertebra {
 namespace {

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/every_option.h"
-#include "vertebra/solver/plan_job.h"
+#include "vertebra/job/plan_job.h"
 
 namespace vertebra {
 namespace {

@@ -18,8 +18,8 @@
 #include "vertebra/ik/plan_to_joints.h"
 #include "vertebra/model/robot_model.h"
 #include "vertebra/service/vertebra_client.h"
-#include "vertebra/solver/plan_io.h"
-#include "vertebra/solver/plan_job.h"
+#include "vertebra/io/plan_io.h"
+#include "vertebra/job/plan_job.h"
 
 namespace vertebra::service {
 namespace {

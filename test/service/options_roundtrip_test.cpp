@@ -16,7 +16,7 @@
 #include "support/every_option.h"
 #include "vertebra/service/plan_service.h"
 #include "vertebra/service/vertebra_client.h"
-#include "vertebra/solver/plan_job.h"
+#include "vertebra/job/plan_job.h"
 
 namespace vertebra::service {
 namespace {

@@ -23,7 +23,7 @@
 #include "vertebra/model/kinematics.h"
 #include "vertebra/model/robot_model.h"
 #include "vertebra/service/vertebra_client.h"
-#include "vertebra/solver/plan_job.h"
+#include "vertebra/job/plan_job.h"
 
 namespace vertebra::service {
 namespace {

@@ -24,9 +24,9 @@
 #include "vertebra/common/euler.h"
 #include "vertebra/model/centroidal_momentum.h"
 #include "vertebra/model/tree_kinematics.h"
-#include "vertebra/solver/plan_io.h"
-#include "vertebra/solver/plan_job.h"
-#include "vertebra/solver/trajectory_csv.h"
+#include "vertebra/io/plan_io.h"
+#include "vertebra/job/plan_job.h"
+#include "vertebra/io/trajectory_csv.h"
 
 namespace vertebra {
 namespace {

@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include "vertebra/solver/plan_job.h"
+#include "vertebra/job/plan_job.h"
 
 namespace vertebra {
 namespace {

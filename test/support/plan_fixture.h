@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "vertebra/model/robot_model.h"
-#include "vertebra/solver/plan_job.h"
+#include "vertebra/job/plan_job.h"
 
 namespace vertebra {
 namespace testing_support {

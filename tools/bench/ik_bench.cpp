@@ -14,7 +14,7 @@
 #include "vertebra/ik/leg_ik.h"
 #include "vertebra/ik/plan_to_joints.h"
 #include "vertebra/ik/robot_ik.h"
-#include "vertebra/solver/plan_job.h"
+#include "vertebra/job/plan_job.h"
 
 namespace vertebra {
 namespace {

@@ -20,7 +20,7 @@
 
 #include "bench/sweep_run.h"
 #include "vertebra/problem/gait.h"
-#include "vertebra/solver/plan_job.h"
+#include "vertebra/job/plan_job.h"
 #ifdef VERTEBRA_BENCH_WITH_SERVICE
 #include "bench/sweep_remote.h"
 #endif

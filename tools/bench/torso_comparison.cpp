@@ -19,7 +19,7 @@
 #include "bench/sweep_run.h"
 #include "vertebra/ik/plan_to_joints.h"
 #include "vertebra/problem/gait.h"
-#include "vertebra/solver/plan_job.h"
+#include "vertebra/job/plan_job.h"
 
 namespace vertebra::bench {
 namespace {

@@ -28,7 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "vertebra/common/status.h"
-#include "vertebra/solver/trajectory_csv.h"
+#include "vertebra/io/trajectory_csv.h"
 
 namespace vertebra::bench {
 

@@ -19,8 +19,8 @@
 #include "vertebra/model/robot_model.h"
 #include "vertebra/model/tree_data.h"
 #include "vertebra/model/tree_kinematics.h"
-#include "vertebra/solver/plan_io.h"
-#include "vertebra/solver/trajectory_csv.h"
+#include "vertebra/io/plan_io.h"
+#include "vertebra/io/trajectory_csv.h"
 
 namespace vertebra::view {
 namespace {

@@ -14,7 +14,7 @@
 #include "view_html.h"
 #include "vertebra/model/robot_model.h"
 #include "vertebra/problem/trajectory.h"
-#include "vertebra/solver/trajectory_csv.h"
+#include "vertebra/io/trajectory_csv.h"
 #include "vertebra/terrain/terrain.h"
 
 namespace vertebra::view::internal {

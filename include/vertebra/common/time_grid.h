@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace vertebra {
 
@@ -43,6 +44,19 @@ inline double CanonicalTime(double t) {
   if (!std::isfinite(t) || std::abs(t) > 1e12) return t;
   const double g = TickTime(NearestTick(t));
   return std::abs(t - g) < kTickSnap ? g : t;
+}
+
+// Sample times 0, dt, 2 dt, ... and T itself (a multiple closer than 1e-9 s
+// to T is replaced by T), canonical.
+inline std::vector<double> UniformSampleTimes(double dt, double T) {
+  std::vector<double> t;
+  for (int k = 0;; ++k) {
+    const double tk = CanonicalTime(k * dt);
+    if (tk > T - 1e-9) break;
+    t.push_back(tk);
+  }
+  t.push_back(CanonicalTime(T));
+  return t;
 }
 
 }  // namespace vertebra

@@ -29,8 +29,8 @@
 //     IK joint trajectory) and the TRBD model (model.trbd_tree()) give for the
 //     planned contact forces (SolveBaseAcceleration), compared with the plan's
 //     own base accelerations.
-// Checks go into a summary (PlanToJointsSummaryJson; schema in
-// include/vertebra/ik/joints_schema.md).
+// Checks go into a summary (JointTrajectory::summary; schema in
+// include/vertebra/ik/joints_schema.md; io/joints_summary.h).
 #pragma once
 
 #include <array>
@@ -43,11 +43,12 @@
 #include "vertebra/common/status.h"
 #include "vertebra/ik/robot_ik.h"
 #include "vertebra/ik/segment_motion.h"
+#include "vertebra/io/joint_trajectory.h"
+#include "vertebra/io/joints_summary.h"
 #include "vertebra/model/dynamics_residual.h"
 #include "vertebra/model/inverse_dynamics.h"
+#include "vertebra/model/motion_sample.h"
 #include "vertebra/model/robot_model.h"
-#include "vertebra/problem/trajectory.h"
-#include "vertebra/solver/trajectory_csv.h"
 
 namespace vertebra {
 
@@ -134,17 +135,7 @@ class JointTrajectoryConverter {
   std::array<LegFrames, kNumFeet> frames_;       // per leg at its IK answer, in its segment frame
 };
 
-// The whole converted plan: columns are samples.
-struct JointTrajectory {
-  std::vector<std::string> joint_names;
-  std::vector<int> leg_joint_feet;  // per joint: foot index, or -1 for torso joints
-  std::vector<double> t;
-  Eigen::MatrixXd q, qd, qdd, tau;  // num_joints x num_samples; tau: full-body
-  Eigen::MatrixXd tau_qs, q_needed; // as JointSample (not in joints.csv, nor in the service reply)
-  std::vector<std::array<bool, kNumFeet>> contact;
-  nlohmann::json summary;           // see joints_schema.md
-  int num_samples() const { return static_cast<int>(t.size()); }
-};
+// JointTrajectory (the whole converted plan) and WriteJointsCsv: io/joint_trajectory.h.
 
 // Output sample times of WriteTrajectoryCsv: k / rate for k / rate < T (to
 // within 1e-6 of a period), then T.
@@ -155,20 +146,17 @@ std::vector<double> CollocationTimes(double duration, double dt);
 
 // Converts a plan sampled at options.rate_hz. Collocation points are sampled
 // exactly at CollocationTimes(T, options.collocation_dt).
-Result<JointTrajectory> PlanToJoints(const RobotModelPtr& model, const Trajectory& trajectory,
+// `trajectory` is any SampledMotion, e.g. the plan's Trajectory
+// (problem/trajectory.h) or a plan read back (io/plan_io.h).
+Result<JointTrajectory> PlanToJoints(const RobotModelPtr& model, const SampledMotion& trajectory,
                                      const PlanToJointsOptions& options = {});
 
-// Converts given samples (e.g. trajectory.csv rows, SamplesFromCsv); a sample
+// Converts given samples (e.g. trajectory.csv rows, SamplesFromCsv in
+// io/trajectory_csv.h); a sample
 // is a collocation point when its t is within 1e-9 s of a collocation time.
 Result<JointTrajectory> SamplesToJoints(const RobotModelPtr& model,
                                         const std::vector<TrajectorySample>& samples,
                                         const PlanToJointsOptions& options = {});
-
-// Rows of a trajectory.csv as samples. Torso columns (<joint>, d_<joint>,
-// dd_<joint>) must be present for all or none of the model's torso joints.
-// Errors name the file and the column.
-Result<std::vector<TrajectorySample>> SamplesFromCsv(const CsvTable& table,
-                                                     const RobotModel& model);
 
 // Resamples trajectory samples (e.g. trajectory.csv rows) at rate_hz over
 // their own time span: t_0 + k / rate while below t_end, then t_end. Between
@@ -181,17 +169,6 @@ Result<std::vector<TrajectorySample>> SamplesFromCsv(const CsvTable& table,
 Result<std::vector<TrajectorySample>> ResampleSamples(const std::vector<TrajectorySample>& samples,
                                                       double rate_hz);
 
-// The verdict of a summary (its "joint_limits" block, joints_schema.md):
-// within every joint position, velocity and effort limit (full-body torques)
-// with every foot within its leg's reach, and otherwise the one-line message, e.g.
-//   joint limit exceeded: lf_hfe torque -494.2 N m beyond effort 45 N m at t = 1.234 s
-struct JointLimitVerdict {
-  bool within = true;
-  std::string message;
-};
-JointLimitVerdict JointLimitVerdictOf(const nlohmann::json& summary);
-
-// joints.csv (schema: joints_schema.md). Errors name the path.
-Status WriteJointsCsv(const std::string& path, const JointTrajectory& joints);
+// The summary's verdict (JointLimitVerdictOf): io/joints_summary.h.
 
 }  // namespace vertebra

@@ -3,21 +3,8 @@
 // as an augmented-Lagrangian residual, and the optional costs, in one
 // ceres::Problem that is kept across outer iterations.
 //
-// Gait timing: the gait's durations come from the gait library; when a
-// foot's longest stance at the cruise speed would carry the base further than
-// 80% of its range-of-motion box length, every duration is scaled down by the
-// same factor (at least 0.3) so the cycle repeats more often (cycle_scale()).
-//
-// Initial guess (documented in config/problems/README.md):
-//  - base: from rest at the start pose to rest at the goal; the base
-//    accelerates during the initial all-feet stance, moves at constant speed
-//    through the gait cycles and decelerates in the final stance; height =
-//    terrain under the base + nominal height; level, facing the heading.
-//  - torso joints at their nominal positions, at rest.
-//  - feet: each stance at the nominal foothold under the guessed base pose at
-//    the stance's mid time (z on the terrain); swing nodes interpolate between
-//    the neighbouring stances with a lift of 1/4 of the nominal base height.
-//  - forces: the robot's weight shared among the feet in contact at t.
+// Before assembly, Build applies the gait cycle rule and the Froude bound
+// (gait_cycle.h; cycle_scale()) and sets the initial guess (initial_guess.h).
 #pragma once
 
 #include <array>
@@ -29,6 +16,7 @@
 #include "vertebra/model/robot_model.h"
 #include "vertebra/problem/augmented_lagrangian.h"
 #include "vertebra/problem/gait.h"
+#include "vertebra/problem/initial_guess.h"
 #include "vertebra/problem/parallel_evaluation.h"
 #include "vertebra/problem/problem_config.h"
 #include "vertebra/problem/trajectory.h"
@@ -47,7 +35,7 @@ class PlanningProblem {
   // Validates the config against the robot and builds the problem. Errors
   // name the field (kInvalidArgument) or explain why the request is
   // infeasible up front (kFailedPrecondition).
-  // Mesh refinement (plan_job.cpp): base/torso knots when not the default (they must
+  // Mesh refinement (job/plan_job.cpp): base/torso knots when not the default (they must
   // contain every phase switch, trajectory.h), and extra times at which the range of
   // motion, swing-foot terrain clearance and torso limits are also checked.
   struct Mesh {
@@ -109,7 +97,7 @@ class PlanningProblem {
   PlanningProblem() = default;
   Status Assemble();
   void AddConstraint(std::unique_ptr<Constraint> c);
-  Vec3 GuessBasePosition(double t, Vec3* velocity) const;
+  InitialGuessInputs guess_inputs() const;
 
   RobotModelPtr model_;
   ProblemConfig config_;

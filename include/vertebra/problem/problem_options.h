@@ -3,7 +3,7 @@
 // fields are declared from this list (problem_config.h), and one visitor
 // (VisitOptions) over it drives the YAML loader, ProblemConfig::Validate, the
 // YAML emitter the DDS client sends (ProblemConfigToYaml), the `problem` echo
-// in plan.json (ProblemConfigToJson, solver/plan_job.cpp) and the options
+// in plan.json (ProblemConfigToJson, io/problem_json.cpp) and the options
 // table of config/problems/README.md (OptionsMarkdownTable, checked by
 // test/problem/problem_options_test.cpp).
 //

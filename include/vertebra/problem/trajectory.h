@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "vertebra/common/status.h"
+#include "vertebra/common/time_grid.h"
+#include "vertebra/model/motion_sample.h"
 #include "vertebra/model/robot_model.h"
 #include "vertebra/splines/contact_phases.h"
 #include "vertebra/splines/node_spline.h"
@@ -44,28 +46,15 @@ std::vector<double> BaseKnotTimes(double duration, double base_node_dt,
 // Every phase boundary of every foot strictly inside (0, T), sorted, without repeats.
 std::vector<double> PhaseSwitchTimes(const std::array<ContactPhases, kNumFeet>& phases);
 
-// Everything at one time t, evaluated from the splines.
-struct TrajectorySample {
-  double t = 0.0;
-  Vec3 r, r_d, r_dd;              // base position [m], velocity, acceleration in I
-  Vec3 theta, theta_d, theta_dd;  // Euler angles [rad] and their rates
-  Eigen::VectorXd q, q_d, q_dd;   // torso joints
-  std::array<Vec3, kNumFeet> p, p_d, p_dd, f;
-  std::array<bool, kNumFeet> contact{};
-};
-
-// Sample times 0, dt, 2 dt, ... and T itself (a multiple closer than 1e-9 s
-// to T is replaced by T), canonical (common/time_grid.h).
-std::vector<double> UniformSampleTimes(double dt, double T);
-
-class Trajectory {
+// The plan's splines; a SampledMotion (model/motion_sample.h, TrajectorySample).
+class Trajectory final : public SampledMotion {
  public:
   static Result<std::unique_ptr<Trajectory>> Create(const TrajectoryLayout& layout,
                                                     const std::array<ContactPhases, kNumFeet>& phases);
 
   const TrajectoryLayout& layout() const { return layout_; }
-  double duration() const { return layout_.duration; }
-  int num_torso_joints() const { return layout_.num_torso_joints; }
+  double duration() const override { return layout_.duration; }
+  int num_torso_joints() const override { return layout_.num_torso_joints; }
 
   NodeSpline& base_position() { return *base_position_; }
   NodeSpline& base_euler() { return *base_euler_; }
@@ -83,7 +72,7 @@ class Trajectory {
   int num_parameters() const;
 
   // Everything at t; at a knot or phase switch `side` picks the piece and phase.
-  void Sample(double t, TrajectorySample* out, Side side = Side::kAfter) const;
+  void Sample(double t, TrajectorySample* out, Side side = Side::kAfter) const override;
 
  private:
   Trajectory() = default;

@@ -115,8 +115,6 @@ std::vector<DenseSample> DenseSampleTimes(const Trajectory& trajectory, double r
 
 DenseCheck CheckDense(const PlanningProblem& problem);
 
-// dense.csv: header `t,<family>,...` (present families, in DenseFamily order), one row
-// per sample (a knot appears twice: left-hand limit first), shortest round-trip decimals.
-std::string DenseCsvText(const DenseCheck& check);
+// dense.csv (the samples and values of a DenseCheck): io/dense_csv.h.
 
 }  // namespace vertebra

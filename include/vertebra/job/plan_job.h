@@ -1,6 +1,8 @@
 // One planning request end to end: load the robot, build the problem, solve,
-// re-check between constraint points and assemble report.json. Used by
-// vertebra-solve and by the DDS service, so both give the same answer.
+// re-check between constraint points, refine the mesh, assemble report.json
+// and write the files. Used by vertebra-solve and by the DDS service, so both
+// give the same answer. Orchestration above the solver (solver/) and the file
+// formats (io/): job/ is the one layer that includes both.
 #pragma once
 
 #include <atomic>
@@ -11,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vertebra/io/problem_json.h"
+#include "vertebra/io/report_json.h"
 #include "vertebra/problem/planning_problem.h"
 #include "vertebra/solver/dense_check.h"
 #include "vertebra/solver/solver.h"
@@ -26,14 +30,7 @@ enum PlanExitCode : int {
   kExitCancelled = 6,
 };
 
-// One round of mesh refinement (plan_job.cpp): knots added at the midpoints of the
-// base pieces where the dense check failed, and the warm-started solve after it.
-struct RefinementRound {
-  std::vector<double> knots_added;  // [s]
-  int outer_iterations = 0;
-  int inner_iterations = 0;
-  double solve_time_s = 0.0;
-};
+// RefinementRound: io/report_json.h.
 
 struct PlanJobResult {
   int exit_code = kExitBadInput;
@@ -54,7 +51,7 @@ struct PlanJobOptions {
   std::function<void(const OuterIteration&)> on_outer_iteration;
 };
 
-nlohmann::json ProblemConfigToJson(const ProblemConfig& config);
+// ProblemConfigToJson (the problem as solved, in plan.json): io/problem_json.h.
 
 PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& options = {});
 

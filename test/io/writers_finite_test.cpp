@@ -9,9 +9,9 @@
 
 #include "model/robots.h"
 #include "vertebra/common/finite_json.h"
-#include "vertebra/solver/plan_io.h"
-#include "vertebra/solver/plan_job.h"
-#include "vertebra/solver/trajectory_csv.h"
+#include "vertebra/io/plan_io.h"
+#include "vertebra/job/plan_job.h"
+#include "vertebra/io/trajectory_csv.h"
 
 namespace vertebra {
 namespace {

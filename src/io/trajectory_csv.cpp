@@ -1,4 +1,4 @@
-#include "vertebra/solver/trajectory_csv.h"
+#include "vertebra/io/trajectory_csv.h"
 
 #include "../common/atomic_file.h"
 
@@ -11,6 +11,7 @@
 
 #include "vertebra/common/read_file.h"
 #include "vertebra/common/euler.h"
+#include "vertebra/common/finite_json.h"
 #include "vertebra/common/limits.h"
 
 namespace vertebra {
@@ -260,5 +261,96 @@ Result<CsvTable> ReadCsv(const std::string& path) {
     return Internal(path + ": unexpected error while reading the CSV");
   }
 }
+
+// ------------------------------------------------------- rows as samples
+
+Result<std::vector<TrajectorySample>> SamplesFromCsv(const CsvTable& table,
+                                                     const RobotModel& model) {
+  auto col = [&](const std::string& name, int* idx) -> Status {
+    *idx = table.FindColumn(name);
+    if (*idx < 0) return InvalidArgument(table.source + ": missing column '" + name + "'");
+    return Status::Ok();
+  };
+  auto col3 = [&](const char* a, const char* b, const char* c, std::array<int, 3>* idx) {
+    VERTEBRA_RETURN_IF_ERROR(col(a, &(*idx)[0]));
+    VERTEBRA_RETURN_IF_ERROR(col(b, &(*idx)[1]));
+    return col(c, &(*idx)[2]);
+  };
+  int it;
+  VERTEBRA_RETURN_IF_ERROR(col("t", &it));
+  std::array<int, 3> r, rd, rdd, th, thd, thdd;
+  VERTEBRA_RETURN_IF_ERROR(col3("x", "y", "z", &r));
+  VERTEBRA_RETURN_IF_ERROR(col3("dx", "dy", "dz", &rd));
+  VERTEBRA_RETURN_IF_ERROR(col3("ddx", "ddy", "ddz", &rdd));
+  VERTEBRA_RETURN_IF_ERROR(col3("roll", "pitch", "yaw", &th));
+  VERTEBRA_RETURN_IF_ERROR(col3("droll", "dpitch", "dyaw", &thd));
+  VERTEBRA_RETURN_IF_ERROR(col3("ddroll", "ddpitch", "ddyaw", &thdd));
+  const int nt = model.num_torso_joints();
+  std::vector<std::array<int, 3>> torso(nt);
+  int present = 0;
+  for (int j = 0; j < nt; ++j) {
+    const std::string& n = model.joint(j).name;
+    torso[j] = {table.FindColumn(n), table.FindColumn("d_" + n), table.FindColumn("dd_" + n)};
+    present += (torso[j][0] >= 0) + (torso[j][1] >= 0) + (torso[j][2] >= 0);
+  }
+  if (present != 0 && present != 3 * nt) {
+    for (int j = 0; j < nt; ++j) {
+      const std::string& n = model.joint(j).name;
+      const std::string names[3] = {n, "d_" + n, "dd_" + n};
+      for (int c = 0; c < 3; ++c)
+        if (torso[j][c] < 0)
+          return InvalidArgument(table.source + ": missing column '" + names[c] +
+                                 "' (torso joint columns must be all present or all absent)");
+    }
+  }
+  const bool has_torso = present > 0;
+  std::array<std::array<int, 3>, kNumFeet> p, pd, pdd, fc;
+  std::array<int, kNumFeet> contact;
+  for (int f = 0; f < kNumFeet; ++f) {
+    const std::string F = FootName(f);
+    auto c3 = [&](const std::string& suffix, std::array<int, 3>* idx) {
+      return col3((F + "_" + suffix + "x").c_str(), (F + "_" + suffix + "y").c_str(),
+                  (F + "_" + suffix + "z").c_str(), idx);
+    };
+    VERTEBRA_RETURN_IF_ERROR(c3("", &p[f]));
+    VERTEBRA_RETURN_IF_ERROR(c3("d", &pd[f]));
+    VERTEBRA_RETURN_IF_ERROR(c3("dd", &pdd[f]));
+    VERTEBRA_RETURN_IF_ERROR(c3("f", &fc[f]));
+    VERTEBRA_RETURN_IF_ERROR(col(F + "_contact", &contact[f]));
+  }
+  std::vector<TrajectorySample> out(table.num_rows());
+  double t_prev = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < table.num_rows(); ++k) {
+    const std::vector<double>& row = table.rows[k];
+    TrajectorySample& s = out[k];
+    auto v3 = [&](const std::array<int, 3>& i) { return Vec3(row[i[0]], row[i[1]], row[i[2]]); };
+    s.t = row[it];
+    if (!(s.t > t_prev)) {
+      return InvalidArgument(table.source + ":" + std::to_string(k + 2) +
+                             ": column 't': times must increase");
+    }
+    t_prev = s.t;
+    s.r = v3(r), s.r_d = v3(rd), s.r_dd = v3(rdd);
+    s.theta = v3(th), s.theta_d = v3(thd), s.theta_dd = v3(thdd);
+    const int n = has_torso ? nt : 0;
+    s.q.resize(n), s.q_d.resize(n), s.q_dd.resize(n);
+    for (int j = 0; j < n; ++j) {
+      s.q[j] = row[torso[j][0]];
+      s.q_d[j] = row[torso[j][1]];
+      s.q_dd[j] = row[torso[j][2]];
+    }
+    for (int f = 0; f < kNumFeet; ++f) {
+      s.p[f] = v3(p[f]), s.p_d[f] = v3(pd[f]), s.p_dd[f] = v3(pdd[f]), s.f[f] = v3(fc[f]);
+      const double c = row[contact[f]];
+      if (c != 0.0 && c != 1.0)
+        return InvalidArgument(table.source + ":" + std::to_string(k + 2) + ": column '" + FootName(f) +
+                               "_contact': expected 0 or 1, got " + ShortestDecimal(c));
+      s.contact[f] = c == 1.0;
+    }
+  }
+  if (out.empty()) return InvalidArgument(table.source + ": no rows");
+  return out;
+}
+
 
 }  // namespace vertebra

@@ -1,4 +1,4 @@
-#include "vertebra/solver/plan_io.h"
+#include "vertebra/io/plan_io.h"
 
 #include "../common/atomic_file.h"
 

@@ -1,4 +1,4 @@
-#include "vertebra/solver/plan_job.h"
+#include "vertebra/job/plan_job.h"
 
 #include <algorithm>
 #include <chrono>
@@ -13,22 +13,12 @@
 
 #include "../common/atomic_file.h"
 #include "vertebra/common/finite_json.h"
-#include "vertebra/solver/plan_io.h"
-#include "vertebra/solver/trajectory_csv.h"
+#include "vertebra/io/dense_csv.h"
+#include "vertebra/io/plan_io.h"
+#include "vertebra/io/trajectory_csv.h"
 
 namespace vertebra {
 namespace {
-
-nlohmann::json ViolationsJson(const FamilyViolations& v) {
-  nlohmann::json j = nlohmann::json::object();
-  for (int f = 0; f < kNumConstraintFamilies; ++f) {
-    if (v.count[f] == 0) continue;
-    const auto fam = static_cast<ConstraintFamily>(f);
-    j[FamilyName(fam)] = {{"max", v.max[f]}, {"unit", FamilyUnit(fam)}, {"points", v.count[f]},
-                          {"worst_time_s", v.worst_time[f]}};
-  }
-  return j;
-}
 
 std::string ProgressLine(const OuterIteration& it) {
   std::ostringstream os;
@@ -44,69 +34,6 @@ std::string ProgressLine(const OuterIteration& it) {
 }
 
 }  // namespace
-
-// Every option of the table (problem_options.h) at its problem-file path, then
-// the structured keys; absent optionals and an empty gaits_file are left out.
-nlohmann::json ProblemConfigToJson(const ProblemConfig& c) {
-  nlohmann::json j = nlohmann::json::object();
-  auto at = [&j](const std::string& path) -> nlohmann::json& {
-    std::string pointer = "/" + path;
-    std::replace(pointer.begin(), pointer.end(), '.', '/');
-    return j[nlohmann::json::json_pointer(pointer)];
-  };
-  struct Echo {
-    decltype(at)& set;
-    void operator()(const OptionInfo& o, bool v) const { set(o.path) = v; }
-    void operator()(const OptionInfo& o, int v) const { set(o.path) = v; }
-    void operator()(const OptionInfo& o, double v) const { set(o.path) = v; }
-    void operator()(const OptionInfo& o, const std::optional<double>& v) const {
-      if (v) set(o.path) = *v;
-    }
-    void operator()(const OptionInfo& o, const Vec3& v) const { set(o.path) = {v.x(), v.y(), v.z()}; }
-    void operator()(const OptionInfo& o, const std::string& v) const {
-      if (o.bounds.kind != OptionBounds::Kind::kPath || !v.empty()) set(o.path) = v;
-    }
-  };
-  VisitOptions(c, Echo{at});
-  // Structured keys (StructuredProblemKeys).
-  if (c.goal_xy) at("goal.x") = c.goal_xy->x(), at("goal.y") = c.goal_xy->y();
-  nlohmann::json terrain = {{"name", c.terrain}};
-  for (const auto& [k, v] : c.terrain_params.values) terrain[k] = v;
-  if (!c.terrain_params.file.empty()) terrain["file"] = c.terrain_params.file;
-  if (const auto& g = c.terrain_params.grid) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (int r = 0; r < g->rows; ++r) {
-      nlohmann::json row = nlohmann::json::array();
-      for (int i = 0; i < g->cols; ++i) {
-        const std::size_t k = static_cast<std::size_t>(r) * g->cols + i;
-        row.push_back(k < g->heights.size() ? g->heights[k] : 0.0);
-      }
-      rows.push_back(row);
-    }
-    terrain["grid"] = {{"origin", {g->origin_x, g->origin_y}}, {"resolution", g->resolution}, {"heights", rows}};
-  }
-  j["terrain"] = terrain;
-  const JointLimitConfig& jl = c.joint_limits;
-  j["joint_limits"] = {{"leg_position", jl.leg_position}, {"leg_velocity", jl.leg_velocity},
-                       {"leg_torque", jl.leg_torque}, {"torso_torque", jl.torso_torque},
-                       {"effort_scale", jl.effort_scale}, {"velocity_scale", jl.velocity_scale},
-                       {"position_margin", jl.position_margin}, {"min_knee_bend", jl.min_knee_bend},
-                       {"dense_tolerance", {{"position", jl.dense_tol_position}, {"velocity", jl.dense_tol_velocity},
-                                            {"torque", jl.dense_tol_torque}}}};
-  // The reference block (weights included) only with points, as plan.json always had it.
-  if (c.reference.empty()) {
-    j.erase("reference");
-  } else {
-    nlohmann::json pts = nlohmann::json::array();
-    for (const auto& p : c.reference) {
-      nlohmann::json q = {{"t", p.t}, {"position", {p.position.x(), p.position.y(), p.position.z()}}};
-      if (p.euler) q["euler"] = {p.euler->x(), p.euler->y(), p.euler->z()};
-      pts.push_back(q);
-    }
-    j["reference"]["points"] = pts;
-  }
-  return j;
-}
 
 PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& options) {
   PlanJobResult job;
@@ -129,8 +56,7 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
   if (!problem.ok()) {
     job.exit_code = problem.status().code() == StatusCode::kFailedPrecondition ? kExitInfeasible : kExitBadInput;
     job.message = problem.status().message();
-    job.report = {{"schema_version", 1}, {"status", job.exit_code == kExitInfeasible ? "rejected_infeasible" : "bad_input"},
-                  {"message", job.message}};
+    job.report = RejectedReportJson(job.exit_code == kExitInfeasible, job.message);
     return job;
   }
   job.problem = std::move(problem).value();
@@ -229,65 +155,8 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
       job.solve.message += os.str();
     }
   job.message = job.solve.message;
-  const SolveResult& r = job.solve;
-  nlohmann::json rep;
-  rep["schema_version"] = 1;
-  rep["status"] = SolveStatusName(r.status);
-  rep["success"] = r.status == SolveStatus::kSuccess;
-  rep["best_iterate"] = r.status != SolveStatus::kSuccess;
-  rep["message"] = r.message;
-  rep["robot"] = model->id();
-  rep["model_hash"] = model->hash();
-  rep["tolerance"] = config.tolerance;
-  rep["iterations"] = {{"outer", r.outer_iterations}, {"inner", r.inner_iterations}};
-  rep["solve_time_s"] = r.solve_time_s;
-  // Where the time went [s]; solve_time_s is the sum of the first five.
-  rep["timing"] = {{"evaluation_s", r.timing.evaluation_s},
-                   {"linear_solver_s", r.timing.linear_solver_s},
-                   {"preprocess_s", r.timing.preprocess_s},
-                   {"violation_check_s", r.timing.violation_check_s},
-                   {"other_s", r.timing.other_s},
-                   {"build_s", job.build_s},
-                   {"dense_check_s", job.dense_check_s},
-                   {"threads", r.threads}};
-  rep["sizes"] = {{"variables", r.num_parameters}, {"residuals", r.num_residuals},
-                  {"residual_blocks", r.num_residual_blocks}};
-  rep["violations"] = ViolationsJson(r.violations);
-  rep["gait"] = {{"name", config.gait}, {"cycles", job.problem->schedule().num_cycles()},
-                 {"cycle_duration_s", job.problem->schedule().cycle_duration()},
-                 {"cycle_scale", job.problem->cycle_scale()}};
-  const DenseCheck& d = job.dense;
-  nlohmann::json dense = {{"rate_hz", d.rate_hz},
-                          {"samples", static_cast<int>(d.samples.size())},
-                          {"passed", d.passed()},
-                          {"worst", DenseFamilyName(d.worst())}};
-  for (int f = 0; f < kNumDenseFamilies; ++f) {
-    const DenseFamilyResult& fr = d.families[f];
-    if (!fr.present) continue;
-    const auto fam = static_cast<DenseFamily>(f);
-    dense[DenseFamilyName(fam)] = {{"max", fr.max}, {"rms", fr.rms}, {"tolerance", fr.tolerance},
-                                   {"unit", DenseFamilyUnit(fam)}, {"worst_time_s", fr.worst_time},
-                                   {"worst_side", fr.worst_before ? "before" : "after"},
-                                   {"passed", fr.passed()}};
-  }
-  rep["dense"] = dense;
-  for (int k = 0; k < static_cast<int>(JointRatioKind::kCount); ++k)
-    if (const JointLimitRatio& jr = d.joint_ratios[k]; jr.present)
-      rep["joint_limit_ratios"][JointRatioName(static_cast<JointRatioKind>(k))] = {
-          {"ratio", jr.ratio}, {"joint", jr.joint}, {"value", jr.value}, {"limit", jr.limit}, {"t", jr.t}};
-  nlohmann::json rounds = nlohmann::json::array();
-  for (const RefinementRound& rr : job.refinements)
-    rounds.push_back({{"knots_added", rr.knots_added}, {"outer", rr.outer_iterations},
-                      {"inner", rr.inner_iterations}, {"solve_time_s", rr.solve_time_s}});
-  rep["refinement"] = {{"rounds", static_cast<int>(job.refinements.size())},
-                       {"base_pieces", job.problem->trajectory().base_position().num_pieces()},
-                       {"history", rounds}};
-  nlohmann::json hist = nlohmann::json::array();
-  for (const auto& it : r.history)
-    hist.push_back({{"outer", it.outer}, {"inner", it.inner_iterations}, {"cost", it.cost},
-                    {"elapsed_s", it.elapsed_s}, {"worst_violation", it.violations.Worst()}});
-  rep["history"] = hist;
-  job.report = rep;
+  job.report = ReportJson(config, *model, *job.problem, job.solve, job.dense, job.refinements, job.build_s,
+                          job.dense_check_s);
   return job;
 }
 

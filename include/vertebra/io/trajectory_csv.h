@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "vertebra/common/status.h"
+#include "vertebra/model/motion_sample.h"
+#include "vertebra/model/robot_model.h"
 #include "vertebra/problem/trajectory.h"
 
 namespace vertebra {
@@ -50,5 +52,11 @@ struct CsvTable {
 // newline are accepted; blank lines are skipped. Errors name the path, the line
 // and the column: "trajectory.csv:5: column 'x': expected a finite number, got 'abc'".
 Result<CsvTable> ReadCsv(const std::string& path);
+
+// Rows of a trajectory.csv as samples. Torso columns (<joint>, d_<joint>,
+// dd_<joint>) must be present for all or none of the model's torso joints.
+// Errors name the file and the column.
+Result<std::vector<TrajectorySample>> SamplesFromCsv(const CsvTable& table,
+                                                     const RobotModel& model);
 
 }  // namespace vertebra

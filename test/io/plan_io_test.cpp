@@ -1,4 +1,4 @@
-#include "vertebra/solver/plan_io.h"
+#include "vertebra/io/plan_io.h"
 
 #include <cmath>
 #include <cstdint>
@@ -12,7 +12,7 @@
 
 #include "model/robots.h"
 #include "vertebra/common/euler.h"
-#include "vertebra/solver/trajectory_csv.h"
+#include "vertebra/io/trajectory_csv.h"
 
 namespace vertebra {
 namespace {
