@@ -7,6 +7,12 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -68,34 +74,120 @@ bool UsesSharedMemory(const dds::DomainParticipantQos& qos) {
   return false;
 }
 
-// Participant ids 0..kMaxParticipantId-1 on `domain` whose shared-memory
-// unicast ports (/dev/shm/fastrtps_port<P>, P the RTPS metatraffic and user
-// unicast ports of that id) do not exist, lowest first. A live participant
-// holds its ports; a crashed one (kill -9) leaves them behind. Fast DDS 2.9
-// picks the lowest free id, so a new process reused a crashed one's ports,
-// and peers that had known the crashed process kept writing into its stale
-// segment: the newcomer was never reached over SHM (eProsima/Fast-DDS#4728,
-// fixed after 2.9). Skipping ids with leftover ports avoids that reuse.
-// Only ids the unicast initial peers reach (maxInitialPeersRange 32 in the
-// shipped profiles): a participant with a higher id is not discovered by one
-// that joins later. When all 32 have leftover ports, Fast DDS chooses.
-constexpr int kMaxParticipantId = 32;
-std::vector<int> ParticipantIdsWithoutShmPorts(const dds::DomainParticipantQos& qos, int domain) {
-  const auto& port = qos.wire_protocol().port;
-  std::vector<int> ids;
+// Choosing a participant id that is safe with Fast DDS 2.9's shared memory.
+//
+// A participant listens on two SHM unicast ports (/dev/shm/fastrtps_port<P>,
+// P its RTPS metatraffic and user unicast port numbers), each a segment with
+// a ring buffer, plus a lock file <segment>_el that the listening process
+// holds with flock() while it lives. Peers that send to the participant map
+// the segment and keep it mapped for as long as they live. After a kill -9
+// the segment and its unlocked _el stay behind (a "zombie" port). When a new
+// process opens that port, Fast DDS 2.9 sees the unlocked _el, unlinks the
+// segment and creates a fresh one, but does not tell the peers that still map
+// the old one (the fix, eProsima/Fast-DDS#4728, came after 2.9): they keep
+// writing into the unlinked segment and the new process never hears them
+// over SHM. They notice only if their SHM watchdog saw the dead process
+// blocked in a wait on that port (then the port is marked broken and the
+// next send reopens it); a process killed while it was handling a message
+// is never noticed. So a port is unsafe to take over when a live process
+// maps a segment of that name that is, or is about to be, replaced.
+//
+// Per port: kInUse: a live process holds the _el lock. kUnsafe: a live
+// process maps an unlinked (replaced) segment of that name, or the port is a
+// zombie that a live process maps. kFree otherwise: no segment, a segment
+// its owner closed normally (the peers that map it write where the next
+// owner reads), or a zombie nobody maps (Fast DDS's reset harms no one).
+enum class ShmPortUse { kFree, kInUse, kUnsafe };
+
+// Inodes of /dev/shm/fastrtps_port<P> segments mapped by live processes
+// (this one included), by P, from /proc/<pid>/maps. Processes whose maps
+// cannot be read (another user's) are skipped: they cannot write to this
+// user's segments (mode 0644), unless that user created them.
+std::map<uint32_t, std::set<ino_t>> LiveShmPortMappings() {
+  std::map<uint32_t, std::set<ino_t>> mapped;
+  const std::string marker = "/dev/shm/fastrtps_port";
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it("/proc", ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string pid = it->path().filename().string();
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream maps(it->path() / "maps");
+    std::string line;
+    while (std::getline(maps, line)) {
+      const size_t at = line.find(marker);
+      if (at == std::string::npos) continue;
+      // "<from>-<to> <perms> <offset> <dev> <inode> <path>"
+      std::istringstream fields(line.substr(0, at));
+      std::string range, perms, offset, dev;
+      unsigned long long inode = 0;
+      if (!(fields >> range >> perms >> offset >> dev >> inode)) continue;
+      const size_t digits = at + marker.size();
+      size_t stop = digits;
+      while (stop < line.size() && std::isdigit(static_cast<unsigned char>(line[stop]))) ++stop;
+      if (stop == digits || stop - digits > 5) continue;
+      if (stop < line.size() && line[stop] != ' ') continue;  // "_el" or other suffixes
+      mapped[static_cast<uint32_t>(std::stoul(line.substr(digits, stop - digits)))].insert(
+          static_cast<ino_t>(inode));
+    }
+  }
+  return mapped;
+}
+
+ShmPortUse ClassifyShmPort(uint32_t port, const std::map<uint32_t, std::set<ino_t>>& mapped) {
+  const std::string segment = "/dev/shm/fastrtps_port" + std::to_string(port);
+  struct stat st {};
+  const bool exists = ::stat(segment.c_str(), &st) == 0;
+  bool zombie = false;
+  // O_RDONLY without O_CREAT, as Fast DDS opens it; a lock test only.
+  const int fd = ::open((segment + "_el").c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    const bool locked = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+    if (!locked) ::flock(fd, LOCK_UN);
+    ::close(fd);
+    if (locked) return ShmPortUse::kInUse;
+    zombie = exists;
+  }
+  const auto it = mapped.find(port);
+  if (it == mapped.end()) return ShmPortUse::kFree;
+  for (ino_t inode : it->second) {
+    if (!exists || inode != st.st_ino) return ShmPortUse::kUnsafe;  // a live peer writes into a replaced segment
+    if (zombie) return ShmPortUse::kUnsafe;                           // Fast DDS would replace what it writes into
+  }
+  return ShmPortUse::kFree;
+}
+
+// Ids 0..31 are reached by the unicast initial peers (maxInitialPeersRange
+// 32 in the shipped profiles); ids 32..119 are a fallback (found through the
+// SHM discovery port, or when they contact a peer below 32). 120 ids x 2
+// ports stay below the next domain's 250 ports.
+constexpr int kInitialPeerIds = 32, kMaxParticipantId = 120;
+
+}  // namespace
+
+namespace {
+std::vector<ShmParticipantId> ScanShmIds(const eprosima::fastrtps::rtps::PortParameters& port, int domain) {
+  const auto mapped = LiveShmPortMappings();
+  std::vector<ShmParticipantId> ids;
   for (int id = 0; id < kMaxParticipantId; ++id) {
     const uint32_t base = port.portBase + port.domainIDGain * static_cast<uint32_t>(domain) +
                           port.participantIDGain * static_cast<uint32_t>(id);
-    const uint32_t meta = base + port.offsetd1, user = base + port.offsetd3;
-    if (!FileExists("/dev/shm/fastrtps_port" + std::to_string(meta)) &&
-        !FileExists("/dev/shm/fastrtps_port" + std::to_string(user))) {
-      ids.push_back(id);
+    ShmParticipantId entry;
+    entry.id = id;
+    for (uint32_t p : {base + port.offsetd1, base + port.offsetd3}) {
+      switch (ClassifyShmPort(p, mapped)) {
+        case ShmPortUse::kInUse: entry.in_use = true; break;
+        case ShmPortUse::kUnsafe: entry.unsafe = true; break;
+        case ShmPortUse::kFree: break;
+      }
     }
+    ids.push_back(entry);
   }
   return ids;
 }
-
 }  // namespace
+
+std::vector<ShmParticipantId> ScanShmParticipantIds(int domain) {
+  return ScanShmIds(dds::PARTICIPANT_QOS_DEFAULT.wire_protocol().port, domain);
+}
 
 Status NodeOptions::Validate() const {
   if (domain_id < 0 || domain_id > 232) {
@@ -195,11 +287,15 @@ Result<std::shared_ptr<Node>> Node::Create(const NodeOptions& options) {
     static int auto_created = 0, chosen_ever = 0;
     std::lock_guard<std::mutex> lock(create_mu);
     if (UsesSharedMemory(qos) && qos.wire_protocol().participant_id < 0) {
-      // A participant id whose SHM ports no process (live or crashed) holds;
-      // a few tries (another process may take the same id at the same time),
-      // then Fast DDS's own choice.
+      // The lowest participant id whose SHM ports no live process holds and
+      // no live peer would miss (ScanShmParticipantIds); a few tries
+      // (another process may take the same id at the same time), then Fast
+      // DDS's own choice.
       int tries = 0;
-      for (int id : ParticipantIdsWithoutShmPorts(qos, options.domain_id)) {
+      std::vector<int> usable;
+      for (const auto& e : ScanShmIds(qos.wire_protocol().port, options.domain_id))
+        if (!e.in_use && !e.unsafe) usable.push_back(e.id);
+      for (int id : usable) {
         if (node->participant_ != nullptr || tries == 4) break;
         if (taken.count({options.domain_id, id}) || id < auto_created + chosen_ever) continue;
         ++tries;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <future>
 #include <sstream>
 #include <thread>
@@ -204,29 +205,15 @@ TEST_F(RobustnessTest, ClientKilledMidPlanIsCancelledWithinTwoSeconds) {
 // Item 5: on the shipped shared-memory + UDP profile, a client killed with
 // SIGKILL mid-request (its shared-memory ports left behind) 20 times in a
 // row: each time a new client process discovers the server and gets an
-// answer. A new client that took over a crashed one's ports used to stay
-// unreachable for minutes; here every one must be answered within 10 s and
-// the median within 2 s (process start to answer: discovery, on a shared,
-// loaded machine, takes 0.8-1.4 s).
-//
-// DISABLED (not done): with Node::Create's participant-id choice all 20
-// rounds passed in 3 of 5 runs; one run failed in round 19 (the new client
-// matched the server's endpoints but got neither its announcement nor a
-// reply within 15 s: the stale shared-memory pattern) and one in round 15
-// (discovery slower than 2 s under load; the bound is 10 s now). Without the
-// id choice it failed in round 0, 1 or 3 of every run. Run it with
-// --gtest_also_run_disabled_tests.
-TEST_F(RobustnessTest, DISABLED_KillNineClientsTwentyTimesNewClientsStillDiscoverOverSharedMemory) {
+// answer. A new client that took over a crashed one's ports was not reached
+// over shared memory by the server, which still wrote into the crashed
+// one's segment (Node::Create now skips such ids: ScanShmParticipantIds).
+// Every round must be answered within 10 s and the median within 2 s
+// (process start to answer: discovery, on a shared, loaded machine, takes
+// 0.8-1.4 s). Ports left by earlier crashed test processes on this domain are
+// not avoided: the id choice must cope with them.
+TEST_F(RobustnessTest, KillNineClientsTwentyTimesNewClientsStillDiscoverOverSharedMemory) {
   const std::string profile = vertebra::test::kShmUdpProfile;
-  // A domain without shared-memory ports left by earlier crashed processes
-  // (test runs on this host): this test leaves 20 itself.
-  auto leftovers = [](int domain) {
-    int n = 0;
-    for (int id = 0; id < 32; ++id)
-      n += std::filesystem::exists("/dev/shm/fastrtps_port" + std::to_string(7410 + 250 * domain + 2 * id));
-    return n;
-  };
-  for (int i = 0; i < 220 && leftovers(domain_) > 4; ++i) domain_ = 10 + (domain_ - 10 + 1) % 220;
   auto server = StartServer("shm", profile, 1, 64);
   auto watcher = vertebra::test::MakeTestClient(domain_, profile);
   ASSERT_TRUE(watcher->WaitForServers(1, milliseconds(20000)));
@@ -244,6 +231,10 @@ TEST_F(RobustnessTest, DISABLED_KillNineClientsTwentyTimesNewClientsStillDiscove
     const int status = ik->Stop(0, milliseconds(30000));
     const double took = Since(t0);
     times.push_back(took);
+    int unsafe = 0;
+    for (const auto& id : ScanShmParticipantIds(domain_)) unsafe += id.unsafe;
+    std::cout << "round " << round << ": new client answered after " << took << " s (" << unsafe
+              << " participant ids unsafe after a crash)\n";
     ASSERT_TRUE(WIFEXITED(status)) << CliOutput(probe);
     ASSERT_EQ(WEXITSTATUS(status), 0) << "round " << round << " (" << took << " s): " << CliOutput(probe);
   }
@@ -264,6 +255,49 @@ TEST_F(RobustnessTest, DISABLED_KillNineClientsTwentyTimesNewClientsStillDiscove
   while (count() < 20 && Since(t0) < 10) std::this_thread::sleep_for(milliseconds(100));
   std::cout << count() << " of 20 killed clients' requests cancelled by the server\n";
   EXPECT_GE(count(), 15) << ReadFile(dir_ + "/shm.log");
+}
+
+// Item 5, the rule behind the id choice: a client killed with SIGKILL
+// leaves its participant id's shared-memory ports behind; while the server
+// that wrote to it lives, the id is unsafe (the server would keep writing
+// into the replaced segment); once the server has exited it is free again.
+TEST_F(RobustnessTest, KilledClientsParticipantIdIsUnsafeWhileItsServerLives) {
+  const std::string profile = vertebra::test::kShmUdpProfile;
+  auto ids = [&](bool ShmParticipantId::*flag) {
+    std::set<int> out;
+    for (const auto& e : ScanShmParticipantIds(domain_))
+      if (e.*flag) out.insert(e.id);
+    return out;
+  };
+  auto server = StartServer("scan", profile);
+  auto watcher = vertebra::test::MakeTestClient(domain_, profile);
+  ASSERT_TRUE(watcher->WaitForServers(1, milliseconds(20000)));
+  const std::set<int> before = ids(&ShmParticipantId::in_use);
+  auto doomed = StartCli("doomed", LongPlan(dir_ + "/out", "60"), profile);
+  ASSERT_FALSE(RequestId("doomed").empty()) << CliOutput("doomed");
+  ASSERT_TRUE(WaitBusy(*watcher, "scan", 1, 30)) << CliOutput("doomed");
+  std::set<int> added;
+  for (int id : ids(&ShmParticipantId::in_use))
+    if (!before.count(id)) added.insert(id);
+  ASSERT_EQ(added.size(), 1u) << "the client process is one participant";
+  const int id = *added.begin();
+  EXPECT_FALSE(ids(&ShmParticipantId::unsafe).count(id));
+
+  doomed->Stop(SIGKILL, milliseconds(2000));
+  EXPECT_FALSE(ids(&ShmParticipantId::in_use).count(id));
+  EXPECT_TRUE(ids(&ShmParticipantId::unsafe).count(id)) << "participant id " << id;
+  // A new participant here does not take it.
+  auto next = vertebra::test::MakeTestClient(domain_, profile);
+  ASSERT_TRUE(next->WaitForServers(1, milliseconds(20000)));
+  EXPECT_TRUE(ids(&ShmParticipantId::unsafe).count(id));
+  EXPECT_FALSE(ids(&ShmParticipantId::in_use).count(id));
+
+  // The server and this process's participants (which wrote to it too) gone: free.
+  server->Stop(SIGTERM, milliseconds(10000));
+  next.reset();
+  watcher.reset();
+  EXPECT_FALSE(ids(&ShmParticipantId::unsafe).count(id));
+  EXPECT_FALSE(ids(&ShmParticipantId::in_use).count(id));
 }
 
 // Issue 13 QoS: many requests in flight at once from one client and from

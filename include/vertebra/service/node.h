@@ -6,10 +6,11 @@
 // Transports are this host only: shared memory plus UDPv4 on 127.0.0.1, either
 // from an XML profile (config/fastdds_profiles.xml, profile "vertebra_loopback")
 // or, without a file, from the equivalent built-in QoS. With shared memory,
-// Create picks a participant id (0..31) whose SHM ports no other process,
-// live or crashed, left in /dev/shm (interfaces/README.md, "Shared memory
-// after a crash"). The participant lease is 1.5 s: a crashed peer's
-// endpoints unmatch within 1.5 s.
+// Create picks the lowest participant id whose SHM ports are neither in use
+// nor left by a crashed process that a live peer still writes to
+// (ScanShmParticipantIds; interfaces/README.md, "Shared memory after a
+// crash"). The participant lease is 1.5 s: a crashed peer's endpoints
+// unmatch within 1.5 s.
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -58,6 +59,24 @@ struct NodeOptions {
 // The dds.sec.* participant properties for `options` (empty if security is
 // off); NotFound naming the first missing file.
 Result<std::vector<std::pair<std::string, std::string>>> SecurityProperties(const NodeOptions& options);
+
+// How participant id `id` on a domain stands with Fast DDS's shared-memory
+// transport (node.cpp explains the rules). in_use: a live process listens on
+// one of its two SHM unicast ports (/dev/shm/fastrtps_port<P>, P = 7410 +
+// 250 domain + 2 id and P + 1). unsafe: a process killed without cleanup
+// (kill -9) left a port that a live peer still maps; a participant taking the
+// id would not be reached over SHM by that peer (Fast DDS 2.9 replaces the
+// segment without telling the peer, eProsima/Fast-DDS#4728) until the peer
+// exits. Neither: free to take (never used, closed normally, or left by a
+// crash that no live process remembers).
+struct ShmParticipantId {
+  int id = 0;
+  bool in_use = false;
+  bool unsafe = false;
+};
+// Participant ids 0..119 on `domain` (default port mapping), from the files
+// in /dev/shm, their flock() state and the live processes' /proc/<pid>/maps.
+std::vector<ShmParticipantId> ScanShmParticipantIds(int domain);
 
 // The shipped profiles file: $VERTEBRA_CONFIG_DIR/fastdds_profiles.xml if that
 // exists, else the source tree's, else the installed one; empty if none exists.
