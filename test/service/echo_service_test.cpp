@@ -206,14 +206,16 @@ TEST_F(EchoServiceTest, UnknownTargetIsUnavailableWhileOthersServe) {
   EXPECT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
 }
 
-// Crash recovery over UDP loopback. Over shared memory, Fast DDS 2.9.1 can
-// lose a restarted peer for good (see config/fastdds_profiles.xml); the
-// DISABLED_ variant below reproduces that intermittently.
+// Crash recovery over UDP loopback and over the shipped shared memory + UDP
+// profile. Over shared memory the restarted server must not take the killed
+// one's participant id while this client still maps its ports (Fast DDS 2.9
+// would replace the segment the client writes into: Node::Create,
+// ScanShmParticipantIds).
 TEST_F(EchoServiceTest, ServerKilledAndRestartedServesNewRequests) {
   profile_ = "vertebra_udp_loopback";
   RunKilledAndRestarted();
 }
-TEST_F(EchoServiceTest, DISABLED_ServerKilledAndRestartedOverSharedMemory) { RunKilledAndRestarted(); }
+TEST_F(EchoServiceTest, ServerKilledAndRestartedOverSharedMemory) { RunKilledAndRestarted(); }
 
 void EchoServiceTest::RunKilledAndRestarted() {
   auto server = StartServer("alpha");

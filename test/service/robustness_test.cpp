@@ -240,8 +240,15 @@ TEST_F(RobustnessTest, KillNineClientsTwentyTimesNewClientsStillDiscoverOverShar
   }
   std::sort(times.begin(), times.end());
   std::cout << "20 kill -9 rounds on " << profile << ": new client, process start to answer: median "
-            << times[times.size() / 2] << " s, slowest " << times.back() << " s\n";
+            << times[times.size() / 2] << " s, 3rd slowest " << times[17] << " s, slowest " << times.back()
+            << " s\n";
   EXPECT_LT(times[times.size() / 2], 2.0);
+  // At least 18 of 20 within 2 s (two slow rounds allowed for a loaded
+  // machine). Taking a crashed client's id over costs 2-4 s (until the
+  // server's SHM watchdog gives up the old segment) or forever; the earlier
+  // id choice (only ids without leftover files) ran out of ids after 15
+  // rounds of this test and then failed this bound in 5 of 5 runs.
+  EXPECT_LT(times[17], 2.0);
   EXPECT_LT(times.back(), 10.0);
   // The killed clients' requests were cancelled once their lease ran out (a
   // client killed before its request left has nothing to cancel: most, not all).
