@@ -99,13 +99,20 @@ bool UsesSharedMemory(const dds::DomainParticipantQos& qos) {
 // owner reads), or a zombie nobody maps (Fast DDS's reset harms no one).
 enum class ShmPortUse { kFree, kInUse, kUnsafe };
 
-// Inodes of /dev/shm/fastrtps_port<P> segments mapped by live processes
-// (this one included), by P, from /proc/<pid>/maps. Processes whose maps
-// cannot be read (another user's) are skipped: they cannot write to this
-// user's segments (mode 0644), unless that user created them.
-std::map<uint32_t, std::set<ino_t>> LiveShmPortMappings() {
-  std::map<uint32_t, std::set<ino_t>> mapped;
-  const std::string marker = "/dev/shm/fastrtps_port";
+// What live processes (this one included) map from /dev/shm, read from
+// /proc/<pid>/maps: the inodes of port segments fastrtps_port<P>, by P, and
+// the names of the other Fast DDS segments (fastrtps_<16 hex digits>, one
+// per participant, holding its messages). Processes whose maps cannot be
+// read (another user's) are skipped: they cannot write to this user's
+// segments (mode 0644), unless that user created them.
+struct LiveShmMappings {
+  std::map<uint32_t, std::set<ino_t>> ports;
+  std::set<std::string> segments;
+};
+
+LiveShmMappings ReadLiveShmMappings() {
+  LiveShmMappings mapped;
+  const std::string marker = "/dev/shm/fastrtps_", port_marker = "port";
   std::error_code ec;
   for (std::filesystem::directory_iterator it("/proc", ec), end; !ec && it != end; it.increment(ec)) {
     const std::string pid = it->path().filename().string();
@@ -115,24 +122,28 @@ std::map<uint32_t, std::set<ino_t>> LiveShmPortMappings() {
     while (std::getline(maps, line)) {
       const size_t at = line.find(marker);
       if (at == std::string::npos) continue;
-      // "<from>-<to> <perms> <offset> <dev> <inode> <path>"
+      // "<from>-<to> <perms> <offset> <dev> <inode> <path>[ (deleted)]"
       std::istringstream fields(line.substr(0, at));
       std::string range, perms, offset, dev;
       unsigned long long inode = 0;
       if (!(fields >> range >> perms >> offset >> dev >> inode)) continue;
-      const size_t digits = at + marker.size();
-      size_t stop = digits;
-      while (stop < line.size() && std::isdigit(static_cast<unsigned char>(line[stop]))) ++stop;
-      if (stop == digits || stop - digits > 5) continue;
-      if (stop < line.size() && line[stop] != ' ') continue;  // "_el" or other suffixes
-      mapped[static_cast<uint32_t>(std::stoul(line.substr(digits, stop - digits)))].insert(
-          static_cast<ino_t>(inode));
+      const size_t name_at = at + marker.size();
+      const std::string name = line.substr(name_at, line.find(' ', name_at) - name_at);
+      if (name.rfind(port_marker, 0) == 0) {
+        const std::string digits = name.substr(port_marker.size());
+        if (digits.empty() || digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string::npos) {
+          continue;
+        }
+        mapped.ports[static_cast<uint32_t>(std::stoul(digits))].insert(static_cast<ino_t>(inode));
+      } else {
+        mapped.segments.insert("fastrtps_" + name);
+      }
     }
   }
   return mapped;
 }
 
-ShmPortUse ClassifyShmPort(uint32_t port, const std::map<uint32_t, std::set<ino_t>>& mapped) {
+ShmPortUse ClassifyShmPort(uint32_t port, const LiveShmMappings& live) {
   const std::string segment = "/dev/shm/fastrtps_port" + std::to_string(port);
   struct stat st {};
   const bool exists = ::stat(segment.c_str(), &st) == 0;
@@ -146,8 +157,8 @@ ShmPortUse ClassifyShmPort(uint32_t port, const std::map<uint32_t, std::set<ino_
     if (locked) return ShmPortUse::kInUse;
     zombie = exists;
   }
-  const auto it = mapped.find(port);
-  if (it == mapped.end()) return ShmPortUse::kFree;
+  const auto it = live.ports.find(port);
+  if (it == live.ports.end()) return ShmPortUse::kFree;
   for (ino_t inode : it->second) {
     if (!exists || inode != st.st_ino) return ShmPortUse::kUnsafe;  // a live peer writes into a replaced segment
     if (zombie) return ShmPortUse::kUnsafe;                           // Fast DDS would replace what it writes into
@@ -164,8 +175,8 @@ constexpr int kInitialPeerIds = 32, kMaxParticipantId = 120;
 }  // namespace
 
 namespace {
-std::vector<ShmParticipantId> ScanShmIds(const eprosima::fastrtps::rtps::PortParameters& port, int domain) {
-  const auto mapped = LiveShmPortMappings();
+std::vector<ShmParticipantId> ScanShmIds(const eprosima::fastrtps::rtps::PortParameters& port, int domain,
+                                         const LiveShmMappings& mapped) {
   std::vector<ShmParticipantId> ids;
   for (int id = 0; id < kMaxParticipantId; ++id) {
     const uint32_t base = port.portBase + port.domainIDGain * static_cast<uint32_t>(domain) +
@@ -186,8 +197,41 @@ std::vector<ShmParticipantId> ScanShmIds(const eprosima::fastrtps::rtps::PortPar
 }  // namespace
 
 std::vector<ShmParticipantId> ScanShmParticipantIds(int domain) {
-  return ScanShmIds(dds::PARTICIPANT_QOS_DEFAULT.wire_protocol().port, domain);
+  return ScanShmIds(dds::PARTICIPANT_QOS_DEFAULT.wire_protocol().port, domain, ReadLiveShmMappings());
 }
+
+namespace {
+// A file name "fastrtps_<16 lower-case hex digits>_el".
+bool IsSegmentLockName(const std::string& name) {
+  const std::string head = "fastrtps_", tail = "_el";
+  if (name.size() != head.size() + 16 + tail.size() || name.rfind(head, 0) != 0) return false;
+  if (name.compare(name.size() - tail.size(), tail.size(), tail) != 0) return false;
+  return name.substr(head.size(), 16).find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+
+int RemoveCrashedShmSegments(const LiveShmMappings& live) {
+  int removed = 0;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it("/dev/shm", ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string lock_name = it->path().filename().string();
+    if (!IsSegmentLockName(lock_name)) continue;
+    const std::string segment = lock_name.substr(0, lock_name.size() - 3);
+    if (live.segments.count(segment)) continue;  // still read by a live peer: later
+    const int fd = ::open(it->path().c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {  // its owner is gone
+      const std::string dir = "/dev/shm/";
+      if (::unlink((dir + segment).c_str()) == 0) ++removed;
+      ::unlink((dir + lock_name).c_str());
+      ::flock(fd, LOCK_UN);
+    }
+    ::close(fd);
+  }
+  return removed;
+}
+}  // namespace
+
+int RemoveCrashedShmSegments() { return RemoveCrashedShmSegments(ReadLiveShmMappings()); }
 
 Status NodeOptions::Validate() const {
   if (domain_id < 0 || domain_id > 232) {
@@ -291,9 +335,11 @@ Result<std::shared_ptr<Node>> Node::Create(const NodeOptions& options) {
       // no live peer would miss (ScanShmParticipantIds); a few tries
       // (another process may take the same id at the same time), then Fast
       // DDS's own choice.
+      const LiveShmMappings live = ReadLiveShmMappings();
+      RemoveCrashedShmSegments(live);
       int tries = 0;
       std::vector<int> usable;
-      for (const auto& e : ScanShmIds(qos.wire_protocol().port, options.domain_id))
+      for (const auto& e : ScanShmIds(qos.wire_protocol().port, options.domain_id, live))
         if (!e.in_use && !e.unsafe) usable.push_back(e.id);
       for (int id : usable) {
         if (node->participant_ != nullptr || tries == 4) break;

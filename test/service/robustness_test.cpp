@@ -2,7 +2,10 @@
 // untargeted plan whose server is killed, discovery after kill -9 on the
 // shipped shared-memory + UDP profile, and cancel authorization between two
 // client processes. Also issue 13's QoS: many concurrent requests, none lost.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -92,6 +95,27 @@ class RobustnessTest : public ::testing::Test {
       std::this_thread::sleep_for(milliseconds(20));
     }
     return false;
+  }
+
+  // Fast DDS message segments in /dev/shm (fastrtps_<16 hex digits>, with a lock file _el).
+  static std::set<std::string> MessageSegments() {
+    std::set<std::string> out;
+    for (const auto& e : std::filesystem::directory_iterator("/dev/shm")) {
+      const std::string name = e.path().filename().string();
+      if (name.size() == 9 + 16 + 3 && name.rfind("fastrtps_", 0) == 0 && name.substr(25) == "_el" &&
+          name.substr(9, 16).find_first_not_of("0123456789abcdef") == std::string::npos) {
+        out.insert(name.substr(0, 25));
+      }
+    }
+    return out;
+  }
+  // True if the segment's _el lock is held (by its live owner).
+  static bool SegmentOwnerAlive(const std::string& name) {
+    const int fd = ::open(("/dev/shm/" + name + "_el").c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return false;
+    const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+    ::close(fd);  // releases a lock taken here
+    return held;
   }
 
   int domain_ = 0;
@@ -268,6 +292,7 @@ TEST_F(RobustnessTest, KillNineClientsTwentyTimesNewClientsStillDiscoverOverShar
 // leaves its participant id's shared-memory ports behind; while the server
 // that wrote to it lives, the id is unsafe (the server would keep writing
 // into the replaced segment); once the server has exited it is free again.
+// Its message segment stays while a live peer maps it, then is removed.
 TEST_F(RobustnessTest, KilledClientsParticipantIdIsUnsafeWhileItsServerLives) {
   const std::string profile = vertebra::test::kShmUdpProfile;
   auto ids = [&](bool ShmParticipantId::*flag) {
@@ -277,9 +302,13 @@ TEST_F(RobustnessTest, KilledClientsParticipantIdIsUnsafeWhileItsServerLives) {
     return out;
   };
   auto server = StartServer("scan", profile);
-  auto watcher = vertebra::test::MakeTestClient(domain_, profile);
+  // Over UDP: a process that has read a peer's message segment keeps it
+  // mapped while it lives (Fast DDS caches it), so a shared-memory watcher
+  // here would keep the killed client's segment alive to the end.
+  auto watcher = vertebra::test::MakeTestClient(domain_, vertebra::test::kUdpProfile);
   ASSERT_TRUE(watcher->WaitForServers(1, milliseconds(20000)));
   const std::set<int> before = ids(&ShmParticipantId::in_use);
+  const std::set<std::string> segments_before = MessageSegments();
   auto doomed = StartCli("doomed", LongPlan(dir_ + "/out", "60"), profile);
   ASSERT_FALSE(RequestId("doomed").empty()) << CliOutput("doomed");
   ASSERT_TRUE(WaitBusy(*watcher, "scan", 1, 30)) << CliOutput("doomed");
@@ -290,14 +319,22 @@ TEST_F(RobustnessTest, KilledClientsParticipantIdIsUnsafeWhileItsServerLives) {
   const int id = *added.begin();
   EXPECT_FALSE(ids(&ShmParticipantId::unsafe).count(id));
 
+  std::set<std::string> left;  // the client's message segment (others' crashed ones too, if any)
+  for (const auto& name : MessageSegments())
+    if (!segments_before.count(name)) left.insert(name);
+
   doomed->Stop(SIGKILL, milliseconds(2000));
   EXPECT_FALSE(ids(&ShmParticipantId::in_use).count(id));
   EXPECT_TRUE(ids(&ShmParticipantId::unsafe).count(id)) << "participant id " << id;
-  // A new participant here does not take it.
+  for (auto it = left.begin(); it != left.end();) it = SegmentOwnerAlive(*it) ? left.erase(it) : std::next(it);
+  ASSERT_GE(left.size(), 1u) << "the killed client left its message segment";
+  // A new participant here does not take the id, and leaves the segment
+  // (the server still maps it).
   auto next = vertebra::test::MakeTestClient(domain_, profile);
   ASSERT_TRUE(next->WaitForServers(1, milliseconds(20000)));
   EXPECT_TRUE(ids(&ShmParticipantId::unsafe).count(id));
   EXPECT_FALSE(ids(&ShmParticipantId::in_use).count(id));
+  for (const auto& name : left) EXPECT_TRUE(std::filesystem::exists("/dev/shm/" + name)) << name;
 
   // The server and this process's participants (which wrote to it too) gone: free.
   server->Stop(SIGTERM, milliseconds(10000));
@@ -305,6 +342,12 @@ TEST_F(RobustnessTest, KilledClientsParticipantIdIsUnsafeWhileItsServerLives) {
   watcher.reset();
   EXPECT_FALSE(ids(&ShmParticipantId::unsafe).count(id));
   EXPECT_FALSE(ids(&ShmParticipantId::in_use).count(id));
+  // Nobody maps the crashed client's segment now: removed (4 MiB of RAM each).
+  EXPECT_GE(RemoveCrashedShmSegments(), static_cast<int>(left.size()));
+  for (const auto& name : left) {
+    EXPECT_FALSE(std::filesystem::exists("/dev/shm/" + name)) << name;
+    EXPECT_FALSE(std::filesystem::exists("/dev/shm/" + name + "_el")) << name;
+  }
 }
 
 // Issue 13 QoS: many requests in flight at once from one client and from

@@ -78,6 +78,13 @@ struct ShmParticipantId {
 // in /dev/shm, their flock() state and the live processes' /proc/<pid>/maps.
 std::vector<ShmParticipantId> ScanShmParticipantIds(int domain);
 
+// Removes the message segments (/dev/shm/fastrtps_<16 hex digits>, segment_size
+// each: 4 MiB in the shipped profiles, plus its _el lock file) of
+// participants that died without cleanup: the _el lock is free (its owner is
+// gone) and no live process maps the segment. Fast DDS 2.9 never removes
+// them itself. Returns the number removed; Node::Create calls it.
+int RemoveCrashedShmSegments();
+
 // The shipped profiles file: $VERTEBRA_CONFIG_DIR/fastdds_profiles.xml if that
 // exists, else the source tree's, else the installed one; empty if none exists.
 std::string DefaultProfilesFile();
