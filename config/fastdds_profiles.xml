@@ -9,6 +9,25 @@
   (or the tools' domain flag) chooses it.
   Load with NodeOptions::profiles_file; the participant profile is
   "vertebra_loopback" (the built-in QoS of Node without a file is equivalent).
+
+  Crashed peers: a process killed with SIGKILL leaves its shared-memory
+  ports (/dev/shm/fastrtps_port<P>, with an unlocked lock file <P>_el) and
+  its message segment (fastrtps_<16 hex digits>, segment_size below) behind.
+  A later process that takes the same participant id makes Fast DDS 2.9
+  replace the port's segment without telling the live peers that still
+  write into the old one (eProsima/Fast-DDS#4728, fixed after 2.9): over
+  SHM they reach the newcomer 2-4 s late or never. This profile keeps SHM;
+  vertebra::service::Node (every Vertebra server, client and tool) does not
+  let Fast DDS choose the id: it takes the lowest id whose ports are free,
+  closed normally, or left by a crash that no live process still maps (from
+  the flock() state of the _el files and /proc/<pid>/maps), and removes the
+  crashed processes' message segments once nobody maps them
+  (include/vertebra/service/node.h, ScanShmParticipantIds). A non-Vertebra
+  process that loads this profile (a ROS 2 node) gets Fast DDS's own id
+  choice; use "vertebra_udp_loopback" there if its peers may crash.
+  Measured: 20 clients killed mid-request in a row, a new client answered
+  after each within 0.4-1.0 s (robustness_test.cpp, KillNine...); with Fast
+  DDS's choice the rounds that reuse a crashed client's id take 1.8-3.8 s.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -74,10 +93,12 @@
     </participant>
 
     <!--
-      UDPv4 loopback only. Use it when a server process may crash and restart
-      while its clients keep running: in Fast DDS 2.9.1 a restarted process that
-      reuses a crashed one's shared-memory port can stay unreachable over SHM
-      from peers that were already running (eProsima/Fast-DDS#4728, fixed after 2.9).
+      UDPv4 loopback only: no shared-memory files at all. For peers that do
+      not choose their participant id as vertebra::service::Node does (e.g. a
+      ROS 2 node) when processes may crash and restart: in Fast DDS 2.9.1 a
+      process that reuses a crashed one's shared-memory port can stay
+      unreachable over SHM from peers that were already running
+      (eProsima/Fast-DDS#4728, fixed after 2.9).
     -->
     <participant profile_name="vertebra_udp_loopback">
       <rtps>
