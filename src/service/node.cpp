@@ -167,14 +167,11 @@ ShmPortUse ClassifyShmPort(uint32_t port, const LiveShmMappings& live) {
 }
 
 // Ids 0..31 are reached by the unicast initial peers (maxInitialPeersRange
-// 32 in the shipped profiles); ids 32..119 are a fallback (found through the
-// SHM discovery port, or when they contact a peer below 32). 120 ids x 2
-// ports stay below the next domain's 250 ports.
-constexpr int kInitialPeerIds = 32, kMaxParticipantId = 120;
+// 32 in the shipped profiles), so they come first; ids 32..119 are a
+// fallback (found through the SHM discovery port, or when they contact a
+// peer below 32). 120 ids x 2 ports stay below the next domain's 250 ports.
+constexpr int kMaxParticipantId = 120;
 
-}  // namespace
-
-namespace {
 std::vector<ShmParticipantId> ScanShmIds(const eprosima::fastrtps::rtps::PortParameters& port, int domain,
                                          const LiveShmMappings& mapped) {
   std::vector<ShmParticipantId> ids;
@@ -194,13 +191,7 @@ std::vector<ShmParticipantId> ScanShmIds(const eprosima::fastrtps::rtps::PortPar
   }
   return ids;
 }
-}  // namespace
 
-std::vector<ShmParticipantId> ScanShmParticipantIds(int domain) {
-  return ScanShmIds(dds::PARTICIPANT_QOS_DEFAULT.wire_protocol().port, domain, ReadLiveShmMappings());
-}
-
-namespace {
 // A file name "fastrtps_<16 lower-case hex digits>_el".
 bool IsSegmentLockName(const std::string& name) {
   const std::string head = "fastrtps_", tail = "_el";
@@ -229,7 +220,12 @@ int RemoveCrashedShmSegments(const LiveShmMappings& live) {
   }
   return removed;
 }
+
 }  // namespace
+
+std::vector<ShmParticipantId> ScanShmParticipantIds(int domain) {
+  return ScanShmIds(dds::PARTICIPANT_QOS_DEFAULT.wire_protocol().port, domain, ReadLiveShmMappings());
+}
 
 int RemoveCrashedShmSegments() { return RemoveCrashedShmSegments(ReadLiveShmMappings()); }
 

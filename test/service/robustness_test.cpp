@@ -2,10 +2,7 @@
 // untargeted plan whose server is killed, discovery after kill -9 on the
 // shipped shared-memory + UDP profile, and cancel authorization between two
 // client processes. Also issue 13's QoS: many concurrent requests, none lost.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <sys/file.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -97,25 +94,24 @@ class RobustnessTest : public ::testing::Test {
     return false;
   }
 
-  // Fast DDS message segments in /dev/shm (fastrtps_<16 hex digits>, with a lock file _el).
-  static std::set<std::string> MessageSegments() {
+  // The Fast DDS message segments (/dev/shm/fastrtps_<16 hex digits>) that
+  // process `pid` owns: it holds their lock files <segment>_el open.
+  static std::set<std::string> OwnedMessageSegments(pid_t pid) {
     std::set<std::string> out;
-    for (const auto& e : std::filesystem::directory_iterator("/dev/shm")) {
-      const std::string name = e.path().filename().string();
-      if (name.size() == 9 + 16 + 3 && name.rfind("fastrtps_", 0) == 0 && name.substr(25) == "_el" &&
-          name.substr(9, 16).find_first_not_of("0123456789abcdef") == std::string::npos) {
-        out.insert(name.substr(0, 25));
+    std::error_code ec;
+    const std::filesystem::path fds = "/proc/" + std::to_string(pid) + "/fd";
+    for (std::filesystem::directory_iterator it(fds, ec), end; !ec && it != end; it.increment(ec)) {
+      std::error_code link_ec;
+      const std::string target = std::filesystem::read_symlink(it->path(), link_ec).string();
+      const std::string head = "/dev/shm/fastrtps_";
+      if (link_ec || target.size() != head.size() + 16 + 3 || target.rfind(head, 0) != 0 ||
+          target.substr(target.size() - 3) != "_el" ||
+          target.substr(head.size(), 16).find_first_not_of("0123456789abcdef") != std::string::npos) {
+        continue;
       }
+      out.insert(target.substr(9, target.size() - 9 - 3));  // "fastrtps_<hex>"
     }
     return out;
-  }
-  // True if the segment's _el lock is held (by its live owner).
-  static bool SegmentOwnerAlive(const std::string& name) {
-    const int fd = ::open(("/dev/shm/" + name + "_el").c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return false;
-    const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
-    ::close(fd);  // releases a lock taken here
-    return held;
   }
 
   int domain_ = 0;
@@ -308,7 +304,6 @@ TEST_F(RobustnessTest, KilledClientsParticipantIdIsUnsafeWhileItsServerLives) {
   auto watcher = vertebra::test::MakeTestClient(domain_, vertebra::test::kUdpProfile);
   ASSERT_TRUE(watcher->WaitForServers(1, milliseconds(20000)));
   const std::set<int> before = ids(&ShmParticipantId::in_use);
-  const std::set<std::string> segments_before = MessageSegments();
   auto doomed = StartCli("doomed", LongPlan(dir_ + "/out", "60"), profile);
   ASSERT_FALSE(RequestId("doomed").empty()) << CliOutput("doomed");
   ASSERT_TRUE(WaitBusy(*watcher, "scan", 1, 30)) << CliOutput("doomed");
@@ -319,15 +314,13 @@ TEST_F(RobustnessTest, KilledClientsParticipantIdIsUnsafeWhileItsServerLives) {
   const int id = *added.begin();
   EXPECT_FALSE(ids(&ShmParticipantId::unsafe).count(id));
 
-  std::set<std::string> left;  // the client's message segment (others' crashed ones too, if any)
-  for (const auto& name : MessageSegments())
-    if (!segments_before.count(name)) left.insert(name);
+  const std::set<std::string> left = OwnedMessageSegments(doomed->pid());  // the client's message segment
+  ASSERT_EQ(left.size(), 1u);
 
   doomed->Stop(SIGKILL, milliseconds(2000));
   EXPECT_FALSE(ids(&ShmParticipantId::in_use).count(id));
   EXPECT_TRUE(ids(&ShmParticipantId::unsafe).count(id)) << "participant id " << id;
-  for (auto it = left.begin(); it != left.end();) it = SegmentOwnerAlive(*it) ? left.erase(it) : std::next(it);
-  ASSERT_GE(left.size(), 1u) << "the killed client left its message segment";
+  for (const auto& name : left) ASSERT_TRUE(std::filesystem::exists("/dev/shm/" + name)) << name;
   // A new participant here does not take the id, and leaves the segment
   // (the server still maps it).
   auto next = vertebra::test::MakeTestClient(domain_, profile);
