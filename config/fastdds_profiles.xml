@@ -26,8 +26,9 @@
   process that loads this profile (a ROS 2 node) gets Fast DDS's own id
   choice; use "vertebra_udp_loopback" there if its peers may crash.
   Measured: 20 clients killed mid-request in a row, a new client answered
-  after each within 0.4-1.0 s (robustness_test.cpp, KillNine...); with Fast
-  DDS's choice the rounds that reuse a crashed client's id take 1.8-3.8 s.
+  after each within 0.37-1.33 s, median 0.55 s (13 runs; robustness_test.cpp,
+  KillNine...); with Fast DDS's choice the rounds that reuse a crashed
+  client's id took 1.8-3.8 s.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
