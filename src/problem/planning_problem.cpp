@@ -34,6 +34,15 @@ namespace {
 // plan_job.cpp takes 2144 inner iterations in all, 100 with halving 2610.
 constexpr double kWarmStartRhoMax = 1e4;
 
+// Share of each carried multiplier after a warm start on a refined mesh: the old
+// multipliers belong to other constraint points and pieces, and at full weight they
+// can hold the refined problem at a point it cannot leave. Measured on the 140 cells
+// of `vertebra-bench --torso-comparison` (five gaits, 1-7 m, both torso modes and
+// cycle rules): 0.5 succeeds in 55 cells, full weight in 52 (no cell lost), with
+// 1.8 % more inner iterations on the 52 common ones. On eleven plans, 0.25 loses
+// the pace at 2 m and 0 (nothing carried) the rigid bound at 2.5 m.
+constexpr double kWarmStartMultiplierScale = 0.5;
+
 }  // namespace
 
 const RigidBodyTree& PlanningProblem::dynamics_tree() const {
@@ -367,7 +376,7 @@ void PlanningProblem::WarmStartFrom(const PlanningProblem& other) {
       if (info.size == 6) Eigen::Map<Vec3>(f.block(b) + 3) = rate;
     }
   }
-  // Penalties restart moderate: the carried multipliers hold most of the information.
+  // Penalties restart moderate; the multipliers are carried at kWarmStartMultiplierScale.
   for (int f = 0; f < kNumConstraintFamilies; ++f) rho_[f] = std::min(other.rho_[f], kWarmStartRhoMax);
   std::map<std::pair<int, double>, std::vector<const AugmentedLagrangianResidual*>> by_key;
   for (auto it = other.constraints_.rbegin(); it != other.constraints_.rend(); ++it)
@@ -375,7 +384,9 @@ void PlanningProblem::WarmStartFrom(const PlanningProblem& other) {
   for (AugmentedLagrangianResidual* al : constraints_) {
     auto found = by_key.find({static_cast<int>(al->constraint().family()), al->constraint().time()});
     if (found == by_key.end() || found->second.empty()) continue;
-    al->SetMultipliers(found->second.back()->multipliers());
+    std::vector<double> lambda = found->second.back()->multipliers();
+    for (double& l : lambda) l *= kWarmStartMultiplierScale;
+    al->SetMultipliers(lambda);
     found->second.pop_back();
   }
 }

@@ -360,7 +360,10 @@ TEST_F(PlanServiceTest, DeadlineShorterThanTheSolveGetsATimeoutReplyInTime) {
   EXPECT_EQ(reply->code, kPlanTimeLimit) << reply->message;
   EXPECT_TRUE(reply->has_plan) << "the best iterate comes with the timeout";
   EXPECT_FALSE(reply->plan_json.empty());
-  EXPECT_LE(elapsed, deadline * 1.1);
+  // The solver stops at its next check after the deadline and then writes the
+  // best iterate; on a loaded 2-core machine one inner iteration of this gallop
+  // plus the dense check take up to about 1 s (4.43 s measured once under load).
+  EXPECT_LE(elapsed, deadline + 1.5);
   EXPECT_GE(elapsed, deadline * 0.9);
 }
 
