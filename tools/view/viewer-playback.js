@@ -31,9 +31,18 @@
   slider.step = String(Math.max(T / 10000, 0.0005));
 
   // Lower resolution while frames come late during playback, full when paused.
+  // A frame is late when more than 25 ms (1.5 periods at 60 Hz) passed since
+  // the previous one. Two late frames within 1 s lower the render scale by
+  // 15 %; a step back up is tried after 4 s without a late frame, but not to
+  // a scale that gave late frames in the last 20 s, so the scale settles where
+  // every frame is on time instead of oscillating (each change reallocates
+  // the drawing buffer, which itself costs a frame).
   var renderScale = 1;
-  var avgInterval = 1000 / 60;  // [ms]
-  var lastScaleChange = 0;
+  var lastScaleChange = 0;  // [ms] performance.now() of the last change
+  var lateTimes = [];       // [ms] late frames in the last second
+  var lastLate = -1e9;      // [ms]
+  var failedScale = 2;      // lowest scale that gave late frames ...
+  var failedAt = -1e9;      // ... and when [ms]
 
   function setRenderScale(scale) {
     if (scale !== renderScale) {
@@ -45,22 +54,43 @@
   }
 
   function adaptResolution(now, interval) {
-    avgInterval = 0.85 * avgInterval + 0.15 * interval;
-    if (now - lastScaleChange < 300) {
+    if (interval > 25) {
+      lateTimes.push(now);
+      lastLate = now;
+    }
+    while (lateTimes.length && now - lateTimes[0] > 1000) {
+      lateTimes.shift();
+    }
+    if (now - lastScaleChange < 250) {
       return;
     }
-    if (avgInterval > 18.5 && renderScale > VV.tuning.minScale) {
-      setRenderScale(Math.max(VV.tuning.minScale, renderScale * 0.8));
+    if (lateTimes.length >= 2 && renderScale > VV.tuning.minScale) {
+      failedScale = Math.min(failedScale, renderScale);
+      failedAt = now;
+      setRenderScale(Math.max(VV.tuning.minScale, renderScale * 0.85));
       lastScaleChange = now;
-    } else if (avgInterval < 17.3 && renderScale < 1) {
-      setRenderScale(Math.min(1, renderScale * 1.1));
-      lastScaleChange = now;
+      lateTimes = [];
+    } else if (renderScale < 1 && now - lastLate > 4000 && now - lastScaleChange > 4000) {
+      var next = Math.min(1, renderScale / 0.85);
+      if (now - failedAt > 20000) {
+        failedScale = 2;
+      }
+      if (next < failedScale - 1e-6) {
+        setRenderScale(next);
+        lastScaleChange = now;
+      }
     }
   }
 
+  var playScale = 1;  // render scale of the last playback, resumed on play
+
   function setPlaying(p) {
+    if (p && !state.playing) {
+      setRenderScale(playScale);
+    }
     state.playing = p;
     if (!p) {
+      playScale = renderScale;
       setRenderScale(1);
       state.cursorsDirty = true;
       domDue = true;
