@@ -145,15 +145,16 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
   }
   // Name the joint-space families still violated (their natural units differ from the
   // family the solver calls largest).
-  for (int f = static_cast<int>(ConstraintFamily::kLegJointPosition);
-       f <= static_cast<int>(ConstraintFamily::kTorsoJointTorque) && job.solve.status != SolveStatus::kSuccess; ++f)
+  for (const FamilyInfo& fam : kFamilies) {
+    const int f = static_cast<int>(fam.family);
+    if (fam.group != FamilyGroup::kJointLimits || job.solve.status == SolveStatus::kSuccess) continue;
     if (job.solve.violations.count[f] > 0 && job.solve.violations.max[f] > config.tolerance) {
       std::ostringstream os;
-      os << "; joint limit exceeded: " << FamilyName(static_cast<ConstraintFamily>(f)) << " by "
-         << job.solve.violations.max[f] << " " << FamilyUnit(static_cast<ConstraintFamily>(f)) << " at t = "
-         << job.solve.violations.worst_time[f] << " s";
+      os << "; joint limit exceeded: " << fam.name << " by " << job.solve.violations.max[f] << " " << fam.unit
+         << " at t = " << job.solve.violations.worst_time[f] << " s";
       job.solve.message += os.str();
     }
+  }
   job.message = job.solve.message;
   job.report = ReportJson(config, *model, *job.problem, job.solve, job.dense, job.refinements, job.build_s,
                           job.dense_check_s);

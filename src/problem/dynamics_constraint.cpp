@@ -1,5 +1,8 @@
 #include "vertebra/problem/dynamics_constraint.h"
 
+#include <cmath>
+#include <limits>
+
 #include "vertebra/common/euler.h"
 
 namespace vertebra {
@@ -88,6 +91,11 @@ bool DynamicsConstraint::Evaluate(double const* const* p, double* residuals, dou
 Vec6 DynamicsConstraint::BaseAccelerationErrorAt(double const* const* p) const {
   const Vec6 g = Residual(p, false);
   return BaseAccelerationError(data_, g);
+}
+
+double DynamicsConstraint::NaturalViolation(double const* const* p) const {
+  const double v = BaseAccelerationErrorAt(p).cwiseAbs().maxCoeff();
+  return std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace vertebra

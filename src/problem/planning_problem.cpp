@@ -130,7 +130,8 @@ void PlanningProblem::SetInitialGuess() { vertebra::SetInitialGuess(guess_inputs
 
 void PlanningProblem::AddConstraint(std::unique_ptr<Constraint> c) {
   if (!c) return;
-  if (c->family() == ConstraintFamily::kDynamics) dynamics_.push_back(static_cast<const DynamicsConstraint*>(c.get()));
+  if (assembling_ != FamilyGroup::kCount && Family(c->family()).group != assembling_ && !misplaced_family_)
+    misplaced_family_ = c->family();
   std::vector<double*> blocks = c->parameters().blocks();
   auto* al = new AugmentedLagrangianResidual(std::move(c), rho_.data());
   al->AttachEvaluator(evaluator_.get());
@@ -138,69 +139,64 @@ void PlanningProblem::AddConstraint(std::unique_ptr<Constraint> c) {
   constraints_.push_back(al);
 }
 
-Status PlanningProblem::Assemble() {
-  ceres::Problem::Options opts;
-  opts.enable_fast_removal = false;
-  evaluator_ = std::make_unique<ParallelConstraintEvaluator>(&constraints_);
-  opts.evaluation_callback = evaluator_.get();
-  problem_ = std::make_unique<ceres::Problem>(opts);
+// ------------------------------------------------------------- assembly
+// One function per family group (FamilyGroup, constraint_families.h), run in
+// group order; a new family joins its group with one AddConstraint line. The
+// order of the AddConstraint calls is the order of the residual blocks, which
+// the plan depends on bit for bit.
+
+// Range-of-motion times of foot i: every rom_dt, the collocation points (positions
+// are continuous at knots, so one side of a knot suffices), the mesh-refinement
+// check times, and a quarter swing piece after lift-off and before touch-down.
+std::vector<double> PlanningProblem::RangeOfMotionTimes(int i, const std::vector<CollocationPoint>& colloc) const {
+  const double T = config_.duration;
+  std::vector<double> times = UniformSampleTimes(config_.rom_dt, T);
+  if (config_.dynamics_both_sides)
+    for (const CollocationPoint& c : colloc)
+      if (c.side == Side::kAfter) times.push_back(c.t);
+  times.insert(times.end(), mesh_.check_times.begin(), mesh_.check_times.end());
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  // Right after lift-off and before touch-down the foot is slow in I while the base
+  // moves, so it drifts fastest in its segment frame: check it there too.
+  const ContactPhases& ph = trajectory_->phases(i);
+  if (config_.dynamics_both_sides)
+    for (int k = 0; k < ph.num_phases(); ++k) {
+      if (ph.InContact(k)) continue;
+      const double a = ph.StartTime(k), b = ph.StartTime(k + 1), d = (b - a) / (4.0 * config_.swing_pieces);
+      if (a > 0.0) times.push_back(CanonicalTime(a + d));
+      if (b < T) times.push_back(CanonicalTime(b - d));
+    }
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
+
+// Dynamics at every collocation point, with the composite inertia about the CoM at
+// nominal posture.
+void PlanningProblem::AddDynamicsGroup(const std::vector<CollocationPoint>& colloc) {
+  const RigidBodyTree& tree = dynamics_tree();
+  TreeData d(tree);
+  CalcTreePositions(tree, config_.rigid ? Eigen::VectorXd(0) : model_->nominal_torso_positions(), &d);
+  const Mat3 cx = Skew(d.com_total);
+  const Mat3 I_com = d.I_sub[0].topLeftCorner<3, 3>() - d.mass * cx * cx.transpose();
+  for (const CollocationPoint& c : colloc)
+    AddConstraint(std::make_unique<DynamicsConstraint>(tree, I_com, trajectory_.get(), c.t, c.side));
+}
+
+// Range of motion of every foot.
+void PlanningProblem::AddKinematicsGroup(const std::vector<CollocationPoint>& colloc) {
+  for (int i = 0; i < kNumFeet; ++i)
+    for (double t : RangeOfMotionTimes(i, colloc))
+      AddConstraint(std::make_unique<RangeOfMotionConstraint>(*model_, i, trajectory_.get(), t));
+}
+
+// Contact: terrain and forces per phase of every foot.
+void PlanningProblem::AddContactGroup(const std::vector<CollocationPoint>& colloc) {
   Trajectory& tr = *trajectory_;
   const RobotModel& m = *model_;
   const double T = config_.duration;
   const double weight = m.total_mass() * kGravity;
-  const double h0 = m.nominal_base_height();
-  const std::vector<CollocationPoint> colloc = CollocationPoints();
-
-  // Dynamics, with the composite inertia about the CoM at nominal posture.
-  {
-    const RigidBodyTree& tree = dynamics_tree();
-    TreeData d(tree);
-    CalcTreePositions(tree, config_.rigid ? Eigen::VectorXd(0) : m.nominal_torso_positions(), &d);
-    const Mat3 cx = Skew(d.com_total);
-    const Mat3 I_com = d.I_sub[0].topLeftCorner<3, 3>() - d.mass * cx * cx.transpose();
-    for (const CollocationPoint& c : colloc)
-      AddConstraint(std::make_unique<DynamicsConstraint>(tree, I_com, &tr, c.t, c.side));
-  }
-  // Range of motion every rom_dt and at the collocation points (positions are continuous
-  // at knots, so one side of a knot suffices).
-  std::vector<double> rom_times = UniformSampleTimes(config_.rom_dt, T);
-  if (config_.dynamics_both_sides)
-    for (const CollocationPoint& c : colloc)
-      if (c.side == Side::kAfter) rom_times.push_back(c.t);
-  rom_times.insert(rom_times.end(), mesh_.check_times.begin(), mesh_.check_times.end());
-  std::sort(rom_times.begin(), rom_times.end());
-  rom_times.erase(std::unique(rom_times.begin(), rom_times.end()), rom_times.end());
-  for (int i = 0; i < kNumFeet; ++i) {
-    std::vector<double> times = rom_times;
-    // Right after lift-off and before touch-down the foot is slow in I while the base
-    // moves, so it drifts fastest in its segment frame: check it there too.
-    const ContactPhases& ph = tr.phases(i);
-    if (config_.dynamics_both_sides)
-      for (int k = 0; k < ph.num_phases(); ++k) {
-        if (ph.InContact(k)) continue;
-        const double a = ph.StartTime(k), b = ph.StartTime(k + 1), d = (b - a) / (4.0 * config_.swing_pieces);
-        if (a > 0.0) times.push_back(CanonicalTime(a + d));
-        if (b < T) times.push_back(CanonicalTime(b - d));
-      }
-    std::sort(times.begin(), times.end());
-    times.erase(std::unique(times.begin(), times.end()), times.end());
-    for (double t : times) AddConstraint(std::make_unique<RangeOfMotionConstraint>(m, i, &tr, t));
-    // Joint-space families of the leg at the same times (joint_limit_config.h);
-    // the torque only where the foot can push (stance, including its ends).
-    const JointLimitConfig& jl = config_.joint_limits;
-    if (!(jl.leg_position || jl.leg_velocity || jl.leg_torque)) continue;
-    std::optional<LegJointModel> leg_model = LegJointModel::Make(m, i, jl);
-    if (!leg_model) continue;
-    const auto leg = std::make_shared<const LegJointModel>(std::move(*leg_model));
-    for (double t : times) {
-      if (jl.leg_position) AddConstraint(std::make_unique<LegJointPositionConstraint>(m, leg, &tr, t));
-      if (jl.leg_velocity) AddConstraint(LegJointVelocityConstraint::Make(m, leg, &tr, t));
-      if (jl.leg_torque && (ph.InContact(ph.PhaseAt(t, Side::kAfter)) || ph.InContact(ph.PhaseAt(t, Side::kBefore))))
-        AddConstraint(LegJointTorqueConstraint::Make(
-            m, leg, &tr, t, ph.InContact(ph.PhaseAt(t, Side::kAfter)) ? Side::kAfter : Side::kBefore));
-    }
-  }
-  // Contact: terrain and forces per phase.
   for (int i = 0; i < kNumFeet; ++i) {
     const ContactPhases& ph = tr.phases(i);
     for (int k = 0; k < ph.num_phases(); ++k) {
@@ -242,32 +238,99 @@ Status PlanningProblem::Assemble() {
       }
     }
   }
-  // Torso limits and base bounds at the collocation points. Positions and rates are
-  // continuous at knots, so a left-hand limit adds only the acceleration limit.
+}
+
+// Bounds: torso limits and base bounds at the collocation points (positions and rates
+// are continuous at knots, so a left-hand limit adds only the acceleration limit);
+// torso limits and swing clearance again at the mesh-refinement check times; foot
+// separation every rom_dt.
+void PlanningProblem::AddBoundsGroup(const std::vector<CollocationPoint>& colloc) {
+  Trajectory& tr = *trajectory_;
+  const RobotModel& m = *model_;
+  const double T = config_.duration;
+  const double h0 = m.nominal_base_height();
   for (const CollocationPoint& c : colloc) {
     const bool left_of_knot = c.side == Side::kBefore && c.t < T;
     for (int order = left_of_knot ? 2 : 0; order < 3; ++order)
       AddConstraint(TorsoLimitConstraint::Make(m, order, &tr, c.t, c.side));
-    // Torso joint torque depends on accelerations: both sides of a knot.
-    if (config_.joint_limits.torso_torque)
-      AddConstraint(TorsoJointTorqueConstraint::Make(m, config_.joint_limits, &tr, c.t, c.side));
     if (left_of_knot) continue;
     AddConstraint(std::make_unique<BaseHeightConstraint>(*terrain_, config_.base_height_min * h0,
                                                          config_.base_height_max * h0, &tr, c.t));
     AddConstraint(std::make_unique<BaseAttitudeConstraint>(config_.roll_max, config_.pitch_max, &tr, c.t));
   }
+  // The mesh-refinement check points re-check two groups (torso limits, swing
+  // clearance) at the worst times of the failed dense check; they stay here, where
+  // they always were, because the residual order fixes the plan bit for bit.
+  assembling_ = FamilyGroup::kCount;  // any group
   for (double t : mesh_.check_times) {
     for (int order = 0; order < 3; ++order) AddConstraint(TorsoLimitConstraint::Make(m, order, &tr, t));
-    if (config_.joint_limits.torso_torque)
-      AddConstraint(TorsoJointTorqueConstraint::Make(m, config_.joint_limits, &tr, t, Side::kAfter));
     for (int i = 0; i < kNumFeet; ++i)
       if (!tr.phases(i).InContact(tr.phases(i).PhaseAt(t)))
         AddConstraint(std::make_unique<TerrainSwingConstraint>(*terrain_, config_.swing_clearance, &tr, i, t));
   }
+  assembling_ = FamilyGroup::kBounds;
   for (double t : UniformSampleTimes(config_.rom_dt, T)) {
     AddConstraint(std::make_unique<FootSeparationConstraint>(forward_B_, config_.foot_separation_min, kLF, kLH, &tr, t));
     AddConstraint(std::make_unique<FootSeparationConstraint>(forward_B_, config_.foot_separation_min, kRF, kRH, &tr, t));
   }
+}
+
+// Joint limits (joint_limit_config.h, off by default): the leg families at the leg's
+// range-of-motion times (the torque only where the foot can push: stance, including
+// its ends), the torso joint torque at every collocation point (both sides of a knot:
+// it depends on accelerations) and mesh-refinement check time.
+void PlanningProblem::AddJointLimitsGroup(const std::vector<CollocationPoint>& colloc) {
+  Trajectory& tr = *trajectory_;
+  const RobotModel& m = *model_;
+  const JointLimitConfig& jl = config_.joint_limits;
+  if (jl.leg_position || jl.leg_velocity || jl.leg_torque)
+    for (int i = 0; i < kNumFeet; ++i) {
+      std::optional<LegJointModel> leg_model = LegJointModel::Make(m, i, jl);
+      if (!leg_model) continue;
+      const auto leg = std::make_shared<const LegJointModel>(std::move(*leg_model));
+      const ContactPhases& ph = tr.phases(i);
+      for (double t : RangeOfMotionTimes(i, colloc)) {
+        if (jl.leg_position) AddConstraint(std::make_unique<LegJointPositionConstraint>(m, leg, &tr, t));
+        if (jl.leg_velocity) AddConstraint(LegJointVelocityConstraint::Make(m, leg, &tr, t));
+        const bool after = ph.InContact(ph.PhaseAt(t, Side::kAfter));
+        if (jl.leg_torque && (after || ph.InContact(ph.PhaseAt(t, Side::kBefore))))
+          AddConstraint(LegJointTorqueConstraint::Make(m, leg, &tr, t, after ? Side::kAfter : Side::kBefore));
+      }
+    }
+  if (jl.torso_torque) {
+    for (const CollocationPoint& c : colloc)
+      AddConstraint(TorsoJointTorqueConstraint::Make(m, jl, &tr, c.t, c.side));
+    for (double t : mesh_.check_times) AddConstraint(TorsoJointTorqueConstraint::Make(m, jl, &tr, t, Side::kAfter));
+  }
+}
+
+Status PlanningProblem::Assemble() {
+  ceres::Problem::Options opts;
+  opts.enable_fast_removal = false;
+  evaluator_ = std::make_unique<ParallelConstraintEvaluator>(&constraints_);
+  opts.evaluation_callback = evaluator_.get();
+  problem_ = std::make_unique<ceres::Problem>(opts);
+  Trajectory& tr = *trajectory_;
+  const RobotModel& m = *model_;
+  const double T = config_.duration;
+  const double weight = m.total_mass() * kGravity;
+  const double h0 = m.nominal_base_height();
+  const std::vector<CollocationPoint> colloc = CollocationPoints();
+
+  // The constraint families, group by group (FamilyGroup order).
+  using Group = void (PlanningProblem::*)(const std::vector<CollocationPoint>&);
+  constexpr Group kGroups[] = {&PlanningProblem::AddDynamicsGroup, &PlanningProblem::AddKinematicsGroup,
+                               &PlanningProblem::AddContactGroup, &PlanningProblem::AddBoundsGroup,
+                               &PlanningProblem::AddJointLimitsGroup};
+  static_assert(std::size(kGroups) == static_cast<std::size_t>(FamilyGroup::kCount), "one function per FamilyGroup");
+  for (int g = 0; g < static_cast<int>(FamilyGroup::kCount); ++g) {
+    assembling_ = static_cast<FamilyGroup>(g);
+    (this->*kGroups[g])(colloc);
+  }
+  if (misplaced_family_)
+    return Internal(std::string("PlanningProblem: family '") + FamilyName(*misplaced_family_) +
+                    "' was added outside its group '" + FamilyGroupName(Family(*misplaced_family_).group) +
+                    "' (constraint_families.h)");
 
   // Costs.
   if (config_.force_smoothness > 0.0)

@@ -6,13 +6,13 @@ namespace vertebra {
 namespace {
 
 constexpr double kScales[3] = {0.1, 1.0, 10.0};
-constexpr ConstraintFamily kFamilies[3] = {ConstraintFamily::kTorsoPosition, ConstraintFamily::kTorsoVelocity,
+constexpr ConstraintFamily kOrderFamilies[3] = {ConstraintFamily::kTorsoPosition, ConstraintFamily::kTorsoVelocity,
                                            ConstraintFamily::kTorsoAcceleration};
 
 }  // namespace
 
 TorsoLimitConstraint::TorsoLimitConstraint(int order, double scale, Trajectory* traj, double t, Side side)
-    : Constraint(kFamilies[order], t, scale), order_(order), n_(traj->num_torso_joints()) {
+    : Constraint(kOrderFamilies[order], t, scale), order_(order), n_(traj->num_torso_joints()) {
   torso_ = NodeSample::Make(*traj->torso(), t, &params_, side);
   x_.setZero(n_);
 }

@@ -16,21 +16,6 @@ namespace {
 
 using F = DenseFamily;
 
-struct FamilyInfo {
-  const char* name;
-  const char* unit;
-};
-
-constexpr FamilyInfo kInfo[kNumDenseFamilies] = {
-    {"dynamics_linear", "m/s^2"},   {"dynamics_angular", "rad/s^2"}, {"range_of_motion", "m"},
-    {"terrain_stance", "m"},        {"terrain_swing", "m"},          {"terrain_slope", "rad"},
-    {"stance_slip", "m"},           {"unilateral_force", "N"},       {"friction", "N"},
-    {"max_normal_force", "N"},      {"torso_position", "rad | m"},   {"torso_velocity", "rad/s | m/s"},
-    {"torso_acceleration", "rad/s^2 | m/s^2"}, {"base_height", "m"}, {"base_attitude", "rad"},
-    {"foot_separation", "m"},       {"leg_joint_position", "rad | m"}, {"leg_joint_velocity", "rad/s"},
-    {"leg_joint_torque", "N m"},    {"torso_joint_torque", "N m | N"},
-};
-
 double Excess(double v, double lo, double hi) { return std::max({0.0, v - hi, lo - v}); }
 
 }  // namespace
@@ -46,28 +31,7 @@ const char* JointRatioName(JointRatioKind kind) {
   return "unknown";
 }
 
-const char* DenseFamilyName(DenseFamily f) { return kInfo[static_cast<int>(f)].name; }
-const char* DenseFamilyUnit(DenseFamily f) { return kInfo[static_cast<int>(f)].unit; }
-
-double DenseTolerance(const ProblemConfig& c, DenseFamily f) {
-  switch (f) {
-    case F::kDynamicsLinear: return c.dense_tol_dynamics_linear;
-    case F::kDynamicsAngular: return c.dense_tol_dynamics_angular;
-    case F::kUnilateralForce:
-    case F::kFriction:
-    case F::kMaxNormalForce: return c.dense_tol_force;
-    case F::kTorsoPosition:
-    case F::kBaseAttitude:
-    case F::kTerrainSlope: return c.dense_tol_angle;
-    case F::kTorsoVelocity: return c.dense_tol_torso_velocity;
-    case F::kTorsoAcceleration: return c.dense_tol_torso_acceleration;
-    case F::kLegJointPosition: return c.joint_limits.dense_tol_position;
-    case F::kLegJointVelocity: return c.joint_limits.dense_tol_velocity;
-    case F::kLegJointTorque:
-    case F::kTorsoJointTorque: return c.joint_limits.dense_tol_torque;
-    default: return c.dense_tol_position;
-  }
-}
+double DenseTolerance(const ProblemConfig& c, DenseFamily f) { return Dense(f).tolerance(c); }
 
 bool DenseCheck::passed() const {
   for (const DenseFamilyResult& r : families)

@@ -9,7 +9,6 @@
 
 #include <ceres/ceres.h>
 
-#include "vertebra/problem/dynamics_constraint.h"
 
 namespace vertebra {
 namespace {
@@ -25,13 +24,8 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-// Natural-unit violation of one block (dynamics: the base-acceleration error).
-double BlockViolation(const Constraint& c) {
-  if (c.family() != ConstraintFamily::kDynamics) return c.CurrentViolation();
-  const auto& dc = static_cast<const DynamicsConstraint&>(c);
-  const double v = dc.BaseAccelerationErrorAt(c.parameters().blocks().data()).cwiseAbs().maxCoeff();
-  return std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
-}
+// Natural-unit violation of one block (Constraint::NaturalViolation).
+double BlockViolation(const Constraint& c) { return c.CurrentNaturalViolation(); }
 
 // Whether every block is within `tol`; stops at the first one that is not (the
 // answer does not depend on the order or the thread count).

@@ -3,6 +3,7 @@
 // relative to max(1, ||block||_F).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 
@@ -77,7 +78,14 @@ struct Case {
   const char* terrain;
   bool rigid;
   bool hfe_kfe_legs = true;  // three-joint HAA-HFE-KFE legs: the leg joint families exist
+  // Registered families this problem has no constraint of (with the reason in the
+  // instantiation); every other family of kFamilies must be checked.
+  std::vector<ConstraintFamily> absent = {};
 };
+
+const std::vector<ConstraintFamily> kTorsoFamilies = {ConstraintFamily::kTorsoPosition, ConstraintFamily::kTorsoVelocity,
+                                                      ConstraintFamily::kTorsoAcceleration,
+                                                      ConstraintFamily::kTorsoJointTorque};
 
 class ConstraintJacobians : public ::testing::TestWithParam<Case> {};
 
@@ -129,6 +137,15 @@ TEST_P(ConstraintJacobians, MatchCentralDifferences) {
     EXPECT_LT(e, 1e-6) << c.name << ": " << FamilyName(con.family()) << " at t = " << con.time();
   }
   for (const auto& [f, e] : worst) RecordProperty(FamilyName(f), std::to_string(e));
+  // Every registered family (constraint_families.h) was checked, unless the case says
+  // why the problem has none.
+  for (const FamilyInfo& fam : kFamilies) {
+    const bool expected_absent = std::count(c.absent.begin(), c.absent.end(), fam.family) > 0;
+    if (expected_absent)
+      EXPECT_EQ(checked[fam.family], 0) << c.name << ": " << fam.name << " is listed as absent but was built";
+    else
+      EXPECT_GT(checked[fam.family], 0) << c.name << ": registered family " << fam.name << " was not checked";
+  }
   // Every robot here has HAA-HFE-KFE legs: the leg joint families exist and most
   // of their points are checked.
   for (ConstraintFamily f : {ConstraintFamily::kLegJointPosition, ConstraintFamily::kLegJointVelocity,
@@ -177,9 +194,14 @@ INSTANTIATE_TEST_SUITE_P(
     Problems, ConstraintJacobians,
     ::testing::Values(Case{"spot_bound_flat", "spot_articulated", "bound", "flat", false},
                       Case{"spot_trot_slope", "spot_articulated", "trot", "slope", false},
-                      Case{"spot_rigid_gallop_gap", "spot_articulated", "gallop", "gap", true},
-                      Case{"sparc_walk_block", "sparc_spined_dog", "walk", "block", false, false},
-                      Case{"anymal_pace_stairs", "anymal_c", "pace", "stairs", false},
+                      // Rigid: no torso-joint variables, so no torso families.
+                      Case{"spot_rigid_gallop_gap", "spot_articulated", "gallop", "gap", true, true, kTorsoFamilies},
+                      // Its legs are not HAA-HFE-KFE: no leg joint families.
+                      Case{"sparc_walk_block", "sparc_spined_dog", "walk", "block", false, false,
+                           {ConstraintFamily::kLegJointPosition, ConstraintFamily::kLegJointVelocity,
+                            ConstraintFamily::kLegJointTorque}},
+                      // ANYmal C has a rigid trunk: no torso joints.
+                      Case{"anymal_pace_stairs", "anymal_c", "pace", "stairs", false, true, kTorsoFamilies},
                       Case{"prismatic_bound_flat", "../../test/data/robots/spot_prismatic", "bound", "flat", false}),
     [](const auto& info) { return std::string(info.param.name); });
 

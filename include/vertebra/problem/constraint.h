@@ -13,35 +13,12 @@
 
 #include <ceres/cost_function.h>
 
+#include "vertebra/problem/constraint_families.h"
 #include "vertebra/problem/spline_access.h"
 
 namespace vertebra {
 
-enum class ConstraintFamily : int {
-  kDynamics = 0,        // TRBD g_d as base-acceleration error [m/s^2, rad/s^2]
-  kRangeOfMotion,       // foot inside its box in the segment frame [m]
-  kTerrainStance,       // stance foot on the terrain [m]
-  kTerrainSwing,        // swing foot above the terrain [m]
-  kTerrainSlope,        // stance foot on ground no steeper than the bound [rad]
-  kUnilateralForce,     // normal force >= 0 [N]
-  kFriction,            // inside the friction pyramid [N]
-  kMaxNormalForce,      // normal force <= max [N]
-  kTorsoPosition,       // torso joint position limits [rad or m]
-  kTorsoVelocity,       // torso joint velocity limits [rad/s or m/s]
-  kTorsoAcceleration,   // torso joint acceleration limits [rad/s^2 or m/s^2]
-  kBaseHeight,          // base height above the terrain within bounds [m]
-  kBaseAttitude,        // |roll|, |pitch| within bounds [rad]
-  kFootSeparation,      // front foot ahead of hind foot on each side [m]
-  kLegJointPosition,    // leg joint position limits and reach, through the leg IK [rad | m]
-  kLegJointVelocity,    // leg joint velocity limits [rad/s]
-  kLegJointTorque,      // leg joint torque limits, massless legs [N m]
-  kTorsoJointTorque,    // torso joint torque limits, Newton-Euler over the segments [N m | N]
-  kCount
-};
-constexpr int kNumConstraintFamilies = static_cast<int>(ConstraintFamily::kCount);
-
-const char* FamilyName(ConstraintFamily family);  // e.g. "dynamics"
-const char* FamilyUnit(ConstraintFamily family);  // e.g. "m/s^2"
+// ConstraintFamily, its name and unit, and the families table: constraint_families.h.
 
 enum class RowType { kEquality, kInequality };  // inequality rows mean c <= 0
 
@@ -61,6 +38,13 @@ class Constraint : public ceres::CostFunction {
   double Violation(double const* const* parameters) const;
   // The same at the current values of its own parameter blocks.
   double CurrentViolation() const { return Violation(params_.blocks().data()); }
+
+  // The violation the report, the progress line and the stopping test use, in
+  // the family's natural unit (FamilyInfo::violation). By default Violation;
+  // a family whose residual is a scaled proxy (dynamics) measures the true
+  // quantity instead. +inf when not finite.
+  virtual double NaturalViolation(double const* const* parameters) const { return Violation(parameters); }
+  double CurrentNaturalViolation() const { return NaturalViolation(params_.blocks().data()); }
 
  protected:
   // Call once the parameter list is complete: sets Ceres' block sizes.

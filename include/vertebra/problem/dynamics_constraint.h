@@ -32,6 +32,9 @@ class DynamicsConstraint final : public Constraint {
   // Exact base-acceleration error (rad/s^2; m/s^2) at the given parameters.
   Vec6 BaseAccelerationErrorAt(double const* const* parameters) const;
 
+  // max |BaseAccelerationErrorAt| over the 6 components (+inf when not finite).
+  double NaturalViolation(double const* const* parameters) const override;
+
  private:
   Vec6 Residual(double const* const* parameters, bool with_jacobians) const;
 

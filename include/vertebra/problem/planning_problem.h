@@ -9,6 +9,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <ceres/problem.h>
@@ -23,8 +24,6 @@
 #include "vertebra/terrain/terrain.h"
 
 namespace vertebra {
-
-class DynamicsConstraint;
 
 // Whether force-spline block `block` is the node at a touch-down or lift-off (a stance
 // boundary strictly inside (0, T)), whose force is zero with continuous forces.
@@ -71,7 +70,6 @@ class PlanningProblem {
   double cycle_scale() const { return cycle_scale_; }
 
   const std::vector<AugmentedLagrangianResidual*>& constraints() const { return constraints_; }
-  const std::vector<const DynamicsConstraint*>& dynamics_constraints() const { return dynamics_; }
   double* rho() { return rho_.data(); }
   // Evaluates the constraint blocks ahead of Ceres on a fixed number of threads
   // (the plan does not depend on that number).
@@ -96,6 +94,13 @@ class PlanningProblem {
  private:
   PlanningProblem() = default;
   Status Assemble();
+  // One function per FamilyGroup (constraint_families.h), called by Assemble in order.
+  void AddDynamicsGroup(const std::vector<CollocationPoint>& colloc);
+  void AddKinematicsGroup(const std::vector<CollocationPoint>& colloc);
+  void AddContactGroup(const std::vector<CollocationPoint>& colloc);
+  void AddBoundsGroup(const std::vector<CollocationPoint>& colloc);
+  void AddJointLimitsGroup(const std::vector<CollocationPoint>& colloc);
+  std::vector<double> RangeOfMotionTimes(int foot, const std::vector<CollocationPoint>& colloc) const;
   void AddConstraint(std::unique_ptr<Constraint> c);
   InitialGuessInputs guess_inputs() const;
 
@@ -108,8 +113,11 @@ class PlanningProblem {
   // Declared before problem_, which refers to it: destroyed after it.
   std::unique_ptr<ParallelConstraintEvaluator> evaluator_;
   std::unique_ptr<ceres::Problem> problem_;
-  std::vector<const DynamicsConstraint*> dynamics_;
   std::array<double, kNumConstraintFamilies> rho_{};
+  // The group Assemble is adding, and the first family added outside its
+  // table group (kFamilies), which Assemble reports as an internal error.
+  FamilyGroup assembling_ = FamilyGroup::kDynamics;
+  std::optional<ConstraintFamily> misplaced_family_;
   double mu_ = 0.8;
   double cycle_scale_ = 1.0;
   Mesh mesh_;

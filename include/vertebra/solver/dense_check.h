@@ -4,27 +4,10 @@
 // kAfter, common/time_grid.h). A plan succeeds only when every family is
 // within its dense tolerance (ProblemConfig::dense_tol_*).
 //
-// Per family, the value at one sample (>= 0, 0 = satisfied):
-//   dynamics_linear    |e_lin|, e = (A_G base columns)^-1 g_d   [m/s^2]
-//   dynamics_angular   |e_ang|                                   [rad/s^2]
-//   range_of_motion    box excess of the foot in its segment frame [m]
-//   terrain_stance     |p_z - h(p_x, p_y)| of a stance foot      [m]
-//   terrain_swing      max(0, h + clearance - p_z) of a swing foot [m]
-//   terrain_slope      max(0, atan |grad h| - max_stance_slope)  [rad]
-//   stance_slip        |p(t) - p(touch-down)| of a stance foot   [m]
-//   unilateral_force   max(0, -f.n)                              [N]
-//   friction           max(0, |f_t| - mu f.n), the true cone     [N]
-//   max_normal_force   max(0, f.n - f_max)                       [N]
-//   torso_position / _velocity / _acceleration   excess over the joint limit
-//   base_height        excess of z - h outside [h_min, h_max]    [m]
-//   base_attitude      excess of |roll|, |pitch| over the bounds [rad]
-//   foot_separation    max(0, d_min - u . (p_front - p_hind))    [m]
-//   leg_joint_position excess of the IK joint positions over their limits, and
-//                      of the planar reach over its bounds (leg_joint_model.h) [rad | m]
-//   leg_joint_velocity max(0, |qd_i| - limit), qd = J^-1 v_SF_S  [rad/s]
-//   leg_joint_torque   max(0, |tau_i| - limit), tau = -J^T f_S   [N m]
-//   torso_joint_torque max(0, |tau_j| - limit), Newton-Euler     [N m | N]
-// (the leg families only for HAA-HFE-KFE legs; tolerances joint_limits.dense_tolerance)
+// Per family (DenseFamily, kDenseFamilies in problem/constraint_families.h:
+// name, unit, the value at one sample, tolerance), the value at one sample
+// (>= 0, 0 = satisfied), e.g. dynamics_linear |e_lin|, e = (A_G base
+// columns)^-1 g_d [m/s^2]; the leg families only for HAA-HFE-KFE legs.
 // Each value is the worst over feet, joints and components at that sample.
 #pragma once
 
@@ -36,33 +19,8 @@
 
 namespace vertebra {
 
-enum class DenseFamily : int {
-  kDynamicsLinear = 0,
-  kDynamicsAngular,
-  kRangeOfMotion,
-  kTerrainStance,
-  kTerrainSwing,
-  kTerrainSlope,
-  kStanceSlip,
-  kUnilateralForce,
-  kFriction,
-  kMaxNormalForce,
-  kTorsoPosition,
-  kTorsoVelocity,
-  kTorsoAcceleration,
-  kBaseHeight,
-  kBaseAttitude,
-  kFootSeparation,
-  kLegJointPosition,
-  kLegJointVelocity,
-  kLegJointTorque,
-  kTorsoJointTorque,
-  kCount
-};
-constexpr int kNumDenseFamilies = static_cast<int>(DenseFamily::kCount);
+// DenseFamily, DenseFamilyName, DenseFamilyUnit: problem/constraint_families.h.
 
-const char* DenseFamilyName(DenseFamily f);  // e.g. "dynamics_linear"
-const char* DenseFamilyUnit(DenseFamily f);  // e.g. "m/s^2"
 // The family's dense tolerance in `config` (natural units).
 double DenseTolerance(const ProblemConfig& config, DenseFamily f);
 
