@@ -14,6 +14,7 @@ option(VERTEBRA_BUILD_BENCH "Build vertebra-bench (Google Benchmark)" ON)
 option(VERTEBRA_BUILD_SERVICE "Build the Fast DDS service layer (needs fastddsgen and fastrtps)" ON)
 option(VERTEBRA_BUILD_FUZZERS "Build the libFuzzer harnesses in test/fuzz (needs clang)" OFF)
 option(VERTEBRA_BUILD_SERVICE_TESTS "Build the service tests (with VERTEBRA_BUILD_SERVICE)" ON)
+option(VERTEBRA_WERROR "Treat compiler warnings as errors (on in CI: tools/setup-and-test.sh)" OFF)
 
 include(GNUInstallDirs)
 
@@ -31,6 +32,14 @@ find_package(tinyxml2 REQUIRED CONFIG)
 # default search path, overridable at run time with VERTEBRA_CONFIG_DIR.
 set(VERTEBRA_SOURCE_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config")
 set(VERTEBRA_INSTALL_CONFIG_DIR "${CMAKE_INSTALL_FULL_DATADIR}/vertebra/config")
+
+# ------------------------------------------------------------------- warnings
+# One warnings target, linked by every library, tool, bench, test and fuzzer
+# (build interface only: nothing of it is installed or exported). Generated
+# code (fastddsgen output in the service library) is compiled without warnings
+# (-w, see below): it is not ours to fix.
+add_library(vertebra_warnings INTERFACE)
+target_compile_options(vertebra_warnings INTERFACE -Wall -Wextra -Wshadow $<$<BOOL:${VERTEBRA_WERROR}>:-Werror>)
 
 # ---------------------------------------------------------------- core library
 # One library for the layers common -> model -> splines/terrain -> problem ->
@@ -56,7 +65,7 @@ target_compile_definitions(vertebra PRIVATE
   VERTEBRA_INSTALL_CONFIG_DIR="${VERTEBRA_INSTALL_CONFIG_DIR}"
   VERTEBRA_LIB_TO_CONFIG_DIR="${VERTEBRA_LIB_TO_CONFIG_DIR}"
   VERTEBRA_BUILD_LIBRARY_DIR="$<TARGET_FILE_DIR:vertebra>")
-target_compile_options(vertebra PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(vertebra PRIVATE $<BUILD_INTERFACE:vertebra_warnings>)
 set_target_properties(vertebra PROPERTIES EXPORT_NAME vertebra)
 
 # -------------------------------------------------------------------- service
@@ -117,20 +126,21 @@ if(VERTEBRA_HAVE_SERVICE)
   target_compile_definitions(vertebra_service PRIVATE
     VERTEBRA_SOURCE_CONFIG_DIR="${VERTEBRA_SOURCE_CONFIG_DIR}"
     VERTEBRA_INSTALL_CONFIG_DIR="${VERTEBRA_INSTALL_CONFIG_DIR}")
-  set_source_files_properties(${VERTEBRA_SERVICE_SOURCES} PROPERTIES
-    COMPILE_OPTIONS "-Wall;-Wextra;-Wno-unused-parameter")
+  target_link_libraries(vertebra_service PRIVATE $<BUILD_INTERFACE:vertebra_warnings>)
+  # fastddsgen's output (from rosidl's .idl): no warnings, so none can fail a -Werror build.
+  set_source_files_properties(${VERTEBRA_IDL_SOURCES} PROPERTIES COMPILE_OPTIONS "-w")
   set_target_properties(vertebra_service PROPERTIES EXPORT_NAME vertebra_service)
 
   add_executable(vertebra-echo-server tools/service/vertebra-echo-server.cpp)
-  target_link_libraries(vertebra-echo-server PRIVATE vertebra_service CLI11::CLI11)
+  target_link_libraries(vertebra-echo-server PRIVATE vertebra_service CLI11::CLI11 vertebra_warnings)
   install(TARGETS vertebra-echo-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
   # The planner server and client (tools/service/, not tools/vertebra-*.cpp:
   # those are core tools that do not link the service library).
   foreach(tool vertebra-server vertebra-client)
     add_executable(${tool} tools/service/${tool}.cpp)
-    target_link_libraries(${tool} PRIVATE vertebra_service vertebra CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json)
-    target_compile_options(${tool} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+    target_link_libraries(${tool} PRIVATE vertebra_service vertebra CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json
+      vertebra_warnings)
     install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endforeach()
 endif()
@@ -151,7 +161,7 @@ target_link_libraries(vertebra_view PUBLIC vertebra nlohmann_json::nlohmann_json
 target_compile_definitions(vertebra_view PRIVATE
   VERTEBRA_SOURCE_VIEW_DIR="${VERTEBRA_SOURCE_VIEW_DIR}"
   VERTEBRA_INSTALL_VIEW_DIR="${VERTEBRA_INSTALL_VIEW_DIR}")
-target_compile_options(vertebra_view PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(vertebra_view PRIVATE vertebra_warnings)
 file(GLOB VERTEBRA_VIEW_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/view/viewer-*.js)
 install(FILES ${VERTEBRA_VIEW_SCRIPTS} tools/view/viewer.css tools/view/template.html
   tools/view/vertebra-view-browser.py DESTINATION ${CMAKE_INSTALL_DATADIR}/vertebra/view)
@@ -159,7 +169,7 @@ install(FILES ${VERTEBRA_VIEW_SCRIPTS} tools/view/viewer.css tools/view/template
 # ---------------------------------------------------------------------- tools
 function(vertebra_tool name)
   add_executable(${name} tools/${name}.cpp ${ARGN})
-  target_link_libraries(${name} PRIVATE vertebra CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE vertebra CLI11::CLI11 nlohmann_json::nlohmann_json vertebra_warnings)
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 file(GLOB VERTEBRA_TOOL_SOURCES CONFIGURE_DEPENDS tools/vertebra-*.cpp)
@@ -185,7 +195,7 @@ if(VERTEBRA_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/vertebra-be
   endif()
   add_executable(vertebra-bench tools/vertebra-bench.cpp ${VERTEBRA_BENCH_SOURCES})
   target_link_libraries(vertebra-bench PRIVATE vertebra benchmark::benchmark
-    CLI11::CLI11 nlohmann_json::nlohmann_json)
+    CLI11::CLI11 nlohmann_json::nlohmann_json vertebra_warnings)
   target_include_directories(vertebra-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools)
   if(VERTEBRA_HAVE_SERVICE)
     target_link_libraries(vertebra-bench PRIVATE vertebra_service)

@@ -26,7 +26,7 @@ foreach(layer ${VERTEBRA_TEST_LAYERS})
     set(target vertebra_${layer}_tests)
     add_executable(${target} ${layer_sources})
     target_link_libraries(${target} PRIVATE vertebra GTest::gtest GTest::gtest_main
-      nlohmann_json::nlohmann_json yaml-cpp)
+      nlohmann_json::nlohmann_json yaml-cpp vertebra_warnings)
     target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${target} PRIVATE
       VERTEBRA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

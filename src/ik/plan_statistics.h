@@ -70,10 +70,10 @@ struct AccuracyStats {
 // Per-sample IK and singularity bookkeeping (times are capped and reserved:
 // no allocation per sample).
 struct SampleStats {
-  explicit SampleStats(int max_listed) : max_listed(max_listed) {
-    singular_times.reserve(max_listed);
-    unreachable_times.reserve(max_listed);
-    clamped_times.reserve(max_listed);
+  explicit SampleStats(int max_listed_times) : max_listed(max_listed_times) {
+    singular_times.reserve(max_listed_times);
+    unreachable_times.reserve(max_listed_times);
+    clamped_times.reserve(max_listed_times);
   }
   int max_listed;
   int singular_samples = 0, unreachable_samples = 0, clamped_samples = 0;

@@ -195,7 +195,7 @@ Status CheckString(const OptionInfo& o, const std::string& v) {
 
 struct CheckOption {
   Status* status;
-  void operator()(const OptionInfo& o, bool) const {}
+  void operator()(const OptionInfo&, bool) const {}
   void operator()(const OptionInfo& o, int v) const { Set(CheckNumber(o, o.path, v, true)); }
   void operator()(const OptionInfo& o, double v) const { Set(CheckNumber(o, o.path, v, false)); }
   void operator()(const OptionInfo& o, const std::optional<double>& v) const {

@@ -5,7 +5,7 @@
 #   build-asan/test/fuzz/fuzz_problem -max_total_time=60 corpus/ seeds/
 foreach(name fuzz_robot fuzz_problem fuzz_plan_json fuzz_trajectory_csv)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE vertebra)
+  target_link_libraries(${name} PRIVATE vertebra vertebra_warnings)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
@@ -14,7 +14,7 @@ endforeach()
 # service layer: tools/fuzz-and-sanitize.sh builds it without its tests).
 if(TARGET vertebra_service)
   add_executable(fuzz_dds_request fuzz_dds_request.cpp)
-  target_link_libraries(fuzz_dds_request PRIVATE vertebra_service vertebra)
+  target_link_libraries(fuzz_dds_request PRIVATE vertebra_service vertebra vertebra_warnings)
   target_compile_options(fuzz_dds_request PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_dds_request PRIVATE -fsanitize=fuzzer)
 endif()

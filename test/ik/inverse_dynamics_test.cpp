@@ -332,10 +332,12 @@ TEST_P(KdlInverseDynamics, LegJointsWithFixedBaseMatchKdlChainRne) {
 
 INSTANTIATE_TEST_SUITE_P(Robots, KdlInverseDynamics,
                          ::testing::Values("spot_articulated", "anymal_c", "spot_prismatic", "mini_cheetah", "solo12"),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& param_info) { return param_info.param; });
 
 #else
-TEST(KdlInverseDynamics, DISABLED_KdlNotAvailable) {}
+TEST(KdlInverseDynamics, KdlNotAvailable) {
+  GTEST_SKIP() << "built without KDL (orocos-kdl and kdl_parser not found): the inverse-dynamics cross-check did not run";
+}
 #endif  // VERTEBRA_HAVE_KDL
 
 }  // namespace

@@ -34,8 +34,9 @@ TEST_P(BadInput, IsRejectedWithAMessageNamingFileAndField) {
   const std::string& msg = r.status().message();
   EXPECT_NE(r.status().code(), StatusCode::kInternal) << msg;  // a user error, not a bug
   EXPECT_NE(msg.find(path), std::string::npos) << "message does not name the role file:\n" << msg;
-  if (c.urdf_file)
+  if (c.urdf_file) {
     EXPECT_NE(msg.find(kBad + c.urdf_file), std::string::npos) << "message does not name the URDF:\n" << msg;
+  }
   for (const std::string& s : c.must_name) EXPECT_NE(msg.find(s), std::string::npos) << "'" << s << "' missing in:\n" << msg;
   std::printf("[ msg ] %s\n", msg.c_str());
 }
@@ -82,8 +83,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"garbage.yaml", nullptr, {"not valid YAML", "line 1"}},
         BadCase{"scalar.yaml", nullptr, {"expected a YAML mapping"}},
         BadCase{"empty.yaml", nullptr, {"expected a YAML mapping"}}),
-    [](const auto& info) {
-      std::string n = info.param.role_file;
+    [](const auto& param_info) {
+      std::string n = param_info.param.role_file;
       return n.substr(0, n.size() - 5);
     });
 

@@ -48,7 +48,7 @@ INSTANTIATE_TEST_SUITE_P(Trees, DynamicsJacobianTest,
                                            TreeCase{"three_joint_chain", 3, 0u, true},
                                            TreeCase{"prismatic", 2, 1u, false},
                                            TreeCase{"mixed_tree", 5, 0b01010u, false}),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
 
 // The checker itself must be able to fail: corrupt one entry.
 TEST(DynamicsJacobianChecker, DetectsAWrongEntry) {

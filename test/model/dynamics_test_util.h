@@ -14,7 +14,7 @@ namespace vertebra::testing {
 // Packed inputs: theta, theta_d, theta_dd, r, r_d, r_dd (3 each), q, q_d, q_dd
 // (n each), p (3 x 4), f (3 x 4).
 struct PackedState {
-  explicit PackedState(int n) : n(n), x(18 + 3 * n + 24) {}
+  explicit PackedState(int num_q) : n(num_q), x(18 + 3 * num_q + 24) {}
   int n;
   Eigen::VectorXd x;
   int offset_q() const { return 18; }

@@ -165,7 +165,9 @@ TEST_P(KdlCrossCheck, FootPositionsAndLegJacobiansMatchKdl) {
     }
     // A reversed (upward) segment may only be a torso joint: legs hang from the torso.
     for (const ChainJoint& cj : leg.joints)
-      if (cj.reversed) EXPECT_LT(cj.q, model->num_torso_joints()) << cj.name;
+      if (cj.reversed) {
+        EXPECT_LT(cj.q, model->num_torso_joints()) << cj.name;
+      }
   }
 
   KinematicsData data(*model);
@@ -217,18 +219,21 @@ TEST_P(KdlCrossCheck, FootPositionsAndLegJacobiansMatchKdl) {
       }
       // Joints off the chain do not move the foot.
       for (int j = 0; j < model->num_joints(); ++j)
-        if (!on_chain[j])
+        if (!on_chain[j]) {
           EXPECT_EQ(J.col(6 + j).norm(), 0.0) << FootName(foot) << " joint " << model->joint(j).name;
+        }
     }
   }
-  if (GetParam() == "sparc_spined_dog") EXPECT_GT(reversed_seen, 0) << "expected reversed segments";
+  if (GetParam() == "sparc_spined_dog") {
+    EXPECT_GT(reversed_seen, 0) << "expected reversed segments";
+  }
   RecordProperty("worst_foot_position_error_m", std::to_string(worst_p));
   RecordProperty("worst_jacobian_error", std::to_string(worst_J));
   std::printf("[ kdl ] %-18s worst |dp| = %.3g m, worst |dJ| = %.3g\n", GetParam().c_str(), worst_p, worst_J);
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, KdlCrossCheck, ::testing::ValuesIn(testing::AllRobots()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& param_info) { return param_info.param; });
 
 // KDL's reversed segments: the foot pose from getChain(base, foot) with the
 // reversed joint at +q must agree with the composition of the two forward
@@ -280,8 +285,9 @@ TEST(KdlCrossCheck, KdlReversedChainKeepsJointSign) {
     const Eigen::Isometry3d X_BF_plus = fk(up_down, j_ud, 1.0);
     EXPECT_LT((X_BF_plus.matrix() - X_BF_composed.matrix()).norm(), 1e-12) << s.label;
     const double q_spine = s.q[model->FindJoint("joint_hind_spine")];
-    if (std::abs(q_spine) > 1e-3)
+    if (std::abs(q_spine) > 1e-3) {
       EXPECT_GT((X_BF_minus.matrix() - X_BF_composed.matrix()).norm(), 1e-6) << s.label;
+    }
     // And Vertebra (which keeps the URDF meaning on reversed joints) agrees with
     // the composition directly.
     CalcForwardKinematics(*model, Vec3::Zero(), Vec3::Zero(), s.q, &data);

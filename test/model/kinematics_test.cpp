@@ -183,7 +183,7 @@ TEST_P(FootJacobianTest, BiasIsFootAccelerationAtZeroQdd) {
 
 INSTANTIATE_TEST_SUITE_P(Robots, FootJacobianTest,
                          ::testing::Values("spot_articulated", "sparc_spined_dog", "a1", "mini_cheetah"),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& param_info) { return param_info.param; });
 
 // d r_BP_B / dq of a point fixed in a body, against central differences.
 double CheckPointJacobian(const RigidBodyTree& tree, std::mt19937& rng, int trials) {

@@ -72,7 +72,7 @@ TEST_P(TrbdVsCd, AgreeWithLegsLockedAtNominal) {
 INSTANTIATE_TEST_SUITE_P(Robots, TrbdVsCd,
                          ::testing::Values("spot_articulated", "spot_rigid", "sparc_spined_dog", "a1",
                                            "anymal_b", "anymal_c", "go1", "hyq", "mini_cheetah", "solo12"),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& param_info) { return param_info.param; });
 
 TEST(SrbdVsTrbd, AgreeWithTorsoLocked) {
   for (const char* id : {"spot_articulated", "sparc_spined_dog"}) {

@@ -203,7 +203,7 @@ INSTANTIATE_TEST_SUITE_P(
                       // ANYmal C has a rigid trunk: no torso joints.
                       Case{"anymal_pace_stairs", "anymal_c", "pace", "stairs", false, true, kTorsoFamilies},
                       Case{"prismatic_bound_flat", "../../test/data/robots/spot_prismatic", "bound", "flat", false}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& param_info) { return std::string(param_info.param.name); });
 
 // The check catches a wrong Jacobian: an AL residual with a corrupted
 // multiplier scale is fine, but a deliberately wrong entry is not.

@@ -50,7 +50,9 @@ TEST_P(LegJointModelTest, InverseKinematicsAndDerivatives) {
       leg->Solve(r, &s);
       if (!s.exact) continue;
       ++checked;
-      if (trial % 3 == 1) EXPECT_NEAR(s.reach.value, leg->reach_max, 0.02) << "near the straight leg";
+      if (trial % 3 == 1) {
+        EXPECT_NEAR(s.reach.value, leg->reach_max, 0.02) << "near the straight leg";
+      }
       EXPECT_LT((leg->kin.CalcFootPosition(s.q) - r).norm(), 1e-9);
       // dq/dr and d|y|/dr by central differences.
       const double h = 1e-6;
@@ -95,7 +97,7 @@ TEST_P(LegJointModelTest, InverseKinematicsAndDerivatives) {
 
 INSTANTIATE_TEST_SUITE_P(Robots, LegJointModelTest,
                          ::testing::Values("spot_articulated", "anymal_c", "../../test/data/robots/spot_prismatic"),
-                         [](const auto& info) { return std::string(info.index == 0 ? "spot" : info.index == 1 ? "anymal" : "prismatic"); });
+                         [](const auto& param_info) { return std::string(param_info.index == 0 ? "spot" : param_info.index == 1 ? "anymal" : "prismatic"); });
 
 }  // namespace
 }  // namespace vertebra

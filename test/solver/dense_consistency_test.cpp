@@ -195,7 +195,7 @@ INSTANTIATE_TEST_SUITE_P(
                       PlanCase{"rigid_trot", "spot_rigid", "trot", 2.0, false},
                       PlanCase{"anymal_c_trot", "anymal_c", "trot", 2.0, false},
                       PlanCase{"prismatic_bound", "robots/spot_prismatic.yaml", "bound", 2.5, false}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& param_info) { return std::string(param_info.param.name); });
 
 // A dense tolerance no plan can meet: the solve succeeds at its points, the mesh is
 // refined up to the limit, and the job exits 3 naming the family, its value and time.

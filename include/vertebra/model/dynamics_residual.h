@@ -48,9 +48,9 @@ struct DynamicsJacobians {
 
 // Workspace for one tree.
 struct DynamicsData {
-  explicit DynamicsData(const RigidBodyTree& tree)
-      : tree(tree), wrench(tree.num_joints()), q(tree.num_joints()), q_d(tree.num_joints()),
-        q_dd(tree.num_joints()) {}
+  explicit DynamicsData(const RigidBodyTree& body_tree)
+      : tree(body_tree), wrench(body_tree.num_joints()), q(body_tree.num_joints()), q_d(body_tree.num_joints()),
+        q_dd(body_tree.num_joints()) {}
   TreeData tree;
   BaseWrenchDerivatives wrench;
   Eigen::VectorXd q, q_d, q_dd;

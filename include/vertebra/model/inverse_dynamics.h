@@ -41,8 +41,8 @@ struct PointForce {
 
 // Workspace for one tree; sized once, no allocation in CalcInverseDynamics.
 struct InverseDynamicsData {
-  explicit InverseDynamicsData(const RigidBodyTree& tree)
-      : tree(tree), F(tree.num_bodies(), Vec6::Zero()) {}
+  explicit InverseDynamicsData(const RigidBodyTree& body_tree)
+      : tree(body_tree), F(body_tree.num_bodies(), Vec6::Zero()) {}
   TreeData tree;         // positions (CalcTreePositions) and V, A scratch
   std::vector<Vec6> F;   // [N m; N] net wrench carried by the joint above each body, in B about B's origin
 };
