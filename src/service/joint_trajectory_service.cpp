@@ -177,8 +177,8 @@ Rejection Convert(const std::map<std::string, RobotModelPtr>& robots, const Join
   out->qdd(flat(jt->qdd));
   out->tau(flat(jt->tau));
   std::vector<bool> contact(static_cast<size_t>(N) * kNumFeet);
-  for (int k = 0; k < N; ++k)
-    for (int f = 0; f < kNumFeet; ++f) contact[static_cast<size_t>(k) * kNumFeet + f] = jt->contact[k][f];
+  for (int s = 0; s < N; ++s)
+    for (int f = 0; f < kNumFeet; ++f) contact[static_cast<size_t>(s) * kNumFeet + f] = jt->contact[s][f];
   out->contact(std::move(contact));
   out->summary_json(jt->summary.dump(2));
 

@@ -128,7 +128,7 @@ TEST(RobotIkTest, RecoversLegJointsOnShippedRobots) {
       // at the answer equal to forward kinematics of it.
       {
         std::vector<SegmentMotion> seg(X_IS.size());
-        for (size_t k = 0; k < X_IS.size(); ++k) seg[k].X_IS = X_IS[k];
+        for (size_t s = 0; s < X_IS.size(); ++s) seg[s].X_IS = X_IS[s];
         Eigen::VectorXd q_w = Eigen::VectorXd::Constant(model->num_joints(), 7.0);
         std::array<LegFrames, kNumFeet> frames;
         ASSERT_TRUE(ik->CalcLegJointPositions(seg, feet, &q_w, nullptr, &frames).ok());

@@ -47,7 +47,7 @@ TEST(SingularityTest, StraightLegTrajectoryPlainInverseBlowsUpDlsStaysBounded) {
     const Vec3 p = hfe_S + d * dir;
     const LegIkResult res = ik->Solve(p, &q);
     ASSERT_TRUE(res.reached()) << "d = " << d;
-    const DifferentialIkReport rp = plain->Calc(q, v, Vec3::Zero(), &qd_plain, nullptr);
+    [[maybe_unused]] const DifferentialIkReport rp = plain->Calc(q, v, Vec3::Zero(), &qd_plain, nullptr);
     const DifferentialIkReport rd = dls->Calc(q, v, Vec3::Zero(), &qd_dls, nullptr);
     ASSERT_TRUE(qd_dls.allFinite() && qd_plain.allFinite());
     plain_max = std::max(plain_max, qd_plain.cwiseAbs().maxCoeff());

@@ -51,8 +51,11 @@ TEST(ConstraintFamilies, NamesAreUniqueAndEveryDenseMetricChecksAFamily) {
     EXPECT_NE(std::string(f.unit), "");
     EXPECT_NE(std::string(f.violation), "");
     EXPECT_NE(f.dense[0], kNoDense) << f.name << " has no dense metric";
-    for (DenseFamily d : f.dense)
-      if (d != kNoDense) EXPECT_TRUE(dense_used.insert(DenseFamilyName(d)).second) << DenseFamilyName(d);
+    for (DenseFamily d : f.dense) {
+      if (d != kNoDense) {
+        EXPECT_TRUE(dense_used.insert(DenseFamilyName(d)).second) << DenseFamilyName(d);
+      }
+    }
   }
   for (const DenseFamilyInfo& d : kDenseFamilies) {
     EXPECT_TRUE(dense_names.insert(d.name).second) << d.name;

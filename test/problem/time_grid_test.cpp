@@ -51,7 +51,9 @@ TEST(TimeGrid, KnotsPhaseSwitchesAndCollocationPointsCoincide) {
         // A CSV row at the same instant (k / rate) is the same double.
         for (double rate : {100.0, 1000.0, 10000.0}) {
           const double k_rate = std::round(s * rate);
-          if (std::abs(k_rate / rate - s) < 1e-9) EXPECT_EQ(CanonicalTime(k_rate / rate), s);
+          if (std::abs(k_rate / rate - s) < 1e-9) {
+            EXPECT_EQ(CanonicalTime(k_rate / rate), s);
+          }
         }
         // The two sides of a switch are different phases and different base pieces.
         EXPECT_NE(ph.PhaseAt(s, Side::kBefore), ph.PhaseAt(s, Side::kAfter));

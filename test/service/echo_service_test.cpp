@@ -17,6 +17,16 @@
 namespace vertebra::service {
 namespace {
 
+// ServerOptions with the three fields these tests set; the rest keep their defaults.
+ServerOptions EchoOptions(const std::string& name, std::chrono::milliseconds announce,
+                          std::chrono::milliseconds reply_match) {
+  ServerOptions o;
+  o.server_name = name;
+  o.announce_period = announce;
+  o.reply_match_timeout = reply_match;
+  return o;
+}
+
 using std::chrono::milliseconds;
 using Clock = std::chrono::steady_clock;
 using vertebra::test::ChildProcess;
@@ -280,10 +290,10 @@ TEST_F(EchoServiceTest, SlowReplyTimesOutAndLateReplyIsDropped) {
 
 TEST_F(EchoServiceTest, InProcessServerAndClientShareANode) {
   auto node = MakeNode();
-  auto server = EchoServer::Create(node, ServerOptions{"local", milliseconds(100), milliseconds(3000)},
+  auto server = EchoServer::Create(node, EchoOptions("local", milliseconds(100), milliseconds(3000)),
                                    MakeEchoHandler());
   ASSERT_TRUE(server.ok()) << server.status().message();
-  auto duplicate = EchoServer::Create(node, ServerOptions{"local", milliseconds(100), milliseconds(3000)},
+  auto duplicate = EchoServer::Create(node, EchoOptions("local", milliseconds(100), milliseconds(3000)),
                                       MakeEchoHandler());
   EXPECT_EQ(duplicate.status().code(), StatusCode::kFailedPrecondition);
   auto client = MakeClient(node);
@@ -297,7 +307,7 @@ TEST_F(EchoServiceTest, InProcessServerAndClientShareANode) {
 // with the number zeroed, and the server counts it.
 TEST_F(EchoServiceTest, NonFiniteReplyIsReplacedByAnErrorNamingTheField) {
   auto node = MakeNode();
-  auto server = EchoServer::Create(node, ServerOptions{"nan-server", milliseconds(100), milliseconds(3000)},
+  auto server = EchoServer::Create(node, EchoOptions("nan-server", milliseconds(100), milliseconds(3000)),
                                    [](const EchoService::Request& rq, EchoService::Response& rs) {
                                      rs.text(rq.text());
                                      rs.number(rq.text() == "inf" ? -INFINITY : rq.text() == "nan" ? std::nan("") : 1.5);

@@ -139,7 +139,9 @@ TEST_F(JointTrajectoryServiceTest, RoundTripWritesTheFilesVertebraIkWrites) {
   // The same verdict: vertebra-ik's one-line message is in the reply's.
   const JointLimitVerdict verdict = JointLimitVerdictOf(nlohmann::json::parse(ik_summary));
   EXPECT_EQ(verdict.within, ik_code == 0);
-  if (!verdict.within) EXPECT_NE(reply.message().find(verdict.message), std::string::npos) << reply.message();
+  if (!verdict.within) {
+    EXPECT_NE(reply.message().find(verdict.message), std::string::npos) << reply.message();
+  }
   EXPECT_EQ(reply.info().server_name(), "jt");
   ASSERT_TRUE(WriteJointTrajectoryReply(reply, csv, summary, plan).ok());
   EXPECT_TRUE(ReadFile(csv) == ik_csv);

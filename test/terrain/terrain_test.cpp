@@ -71,7 +71,7 @@ TEST(Terrain, DerivativesMatchFiniteDifferencesForEveryTerrain) {
 }
 
 TEST(Terrain, DefaultGeometry) {
-  EXPECT_EQ(Make("flat", {{{"height", 0.3}}, ""})->Height(5.0, -2.0), 0.3);
+  EXPECT_EQ(Make("flat", {{{"height", 0.3}}, "", nullptr})->Height(5.0, -2.0), 0.3);
   const auto block = Make("block");
   EXPECT_EQ(block->Height(0.5, 0.0), 0.0);
   EXPECT_NEAR(block->Height(1.5, 0.0), 0.25, 1e-15);
@@ -115,7 +115,7 @@ TEST(Terrain, SmoothStepIsC2) {
 
 TEST(Terrain, FrictionIsOptional) {
   EXPECT_FALSE(Make("flat")->friction_coefficient().has_value());
-  const auto t = Make("gap", {{{"friction_coefficient", 0.6}}, ""});
+  const auto t = Make("gap", {{{"friction_coefficient", 0.6}}, "", nullptr});
   ASSERT_TRUE(t->friction_coefficient().has_value());
   EXPECT_EQ(*t->friction_coefficient(), 0.6);
   TerrainParams p;
@@ -202,38 +202,38 @@ TEST(TerrainFactory, BadInputNamesTheField) {
   EXPECT_NE(unknown.status().message().find("'lava'"), std::string::npos);
   EXPECT_NE(unknown.status().message().find("stairs"), std::string::npos);  // lists the choices
 
-  auto nan = MakeTerrain("gap", {{{"width", std::nan("")}}, ""});
+  auto nan = MakeTerrain("gap", {{{"width", std::nan("")}}, "", nullptr});
   ASSERT_FALSE(nan.ok());
   EXPECT_NE(nan.status().message().find("'width'"), std::string::npos) << nan.status().message();
 
-  auto field = MakeTerrain("block", {{{"heigth", 0.2}}, ""});
+  auto field = MakeTerrain("block", {{{"heigth", 0.2}}, "", nullptr});
   ASSERT_FALSE(field.ok());
   EXPECT_NE(field.status().message().find("'heigth'"), std::string::npos);
 
-  auto negative = MakeTerrain("gap", {{{"depth", -0.1}}, ""});
+  auto negative = MakeTerrain("gap", {{{"depth", -0.1}}, "", nullptr});
   ASSERT_FALSE(negative.ok());
   EXPECT_NE(negative.status().message().find("'depth'"), std::string::npos);
 
-  auto steps = MakeTerrain("stairs", {{{"num_steps", 2.5}}, ""});
+  auto steps = MakeTerrain("stairs", {{{"num_steps", 2.5}}, "", nullptr});
   ASSERT_FALSE(steps.ok());
   EXPECT_NE(steps.status().message().find("'num_steps'"), std::string::npos);
 
-  auto narrow = MakeTerrain("gap", {{{"width", 0.01}}, ""});
+  auto narrow = MakeTerrain("gap", {{{"width", 0.01}}, "", nullptr});
   ASSERT_FALSE(narrow.ok());
   EXPECT_NE(narrow.status().message().find("'width'"), std::string::npos);
 
-  auto steep = MakeTerrain("slope", {{{"angle", 2.0}}, ""});
+  auto steep = MakeTerrain("slope", {{{"angle", 2.0}}, "", nullptr});
   ASSERT_FALSE(steep.ok());
   EXPECT_NE(steep.status().message().find("'angle'"), std::string::npos);
 
-  auto mu = MakeTerrain("flat", {{{"friction_coefficient", 0.0}}, ""});
+  auto mu = MakeTerrain("flat", {{{"friction_coefficient", 0.0}}, "", nullptr});
   ASSERT_FALSE(mu.ok());
   EXPECT_NE(mu.status().message().find("friction_coefficient"), std::string::npos);
 
-  auto file = MakeTerrain("flat", {{}, kMound});
+  auto file = MakeTerrain("flat", {{}, kMound, nullptr});
   EXPECT_FALSE(file.ok());
 
-  auto custom = MakeTerrain("stairs", {{{"num_steps", 5}, {"step_height", 0.1}}, ""});
+  auto custom = MakeTerrain("stairs", {{{"num_steps", 5}, {"step_height", 0.1}}, "", nullptr});
   ASSERT_TRUE(custom.ok());
   EXPECT_NEAR((*custom)->Height(10.0, 0.0), 0.5, 1e-12);
 }
