@@ -85,33 +85,28 @@ Result<PlanMeasures> ComputeMeasures(const CsvTable& trajectory, const CsvTable&
   if (!dpitch.ok()) return dpitch.status();
   for (double v : *dpitch) m.peak_pitch_rate = std::max(m.peak_pitch_rate, std::abs(v));
 
-  // Positive leg work: trapezoid over joints.csv rows of max(0, tau qd).
+  // Positive work [J] of a set of joints: trapezoid over joints.csv rows of
+  // max(0, tau qd), tau the full-body inverse-dynamics torque (tau_<j>, N m or N)
+  // and qd the joint rate (d_<j>, rad/s or m/s), summed over the joints.
   auto t = col(joints, "t");
   if (!t.ok()) return t.status();
-  for (const std::string& j : leg_joints) {
-    auto tau = col(joints, "tau_" + j), qd = col(joints, "d_" + j);
-    if (!tau.ok()) return tau.status();
-    if (!qd.ok()) return qd.status();
-    for (int k = 0; k + 1 < n; ++k) {
-      const double p0 = std::max(0.0, (*tau)[k] * (*qd)[k]);
-      const double p1 = std::max(0.0, (*tau)[k + 1] * (*qd)[k + 1]);
-      m.leg_positive_work += 0.5 * (p0 + p1) * ((*t)[k + 1] - (*t)[k]);
+  auto positive_work = [&](const std::vector<std::string>& names, double* work) -> Status {
+    *work = 0.0;
+    for (const std::string& j : names) {
+      auto tau = col(joints, "tau_" + j), qd = col(joints, "d_" + j);
+      if (!tau.ok()) return tau.status();
+      if (!qd.ok()) return qd.status();
+      for (int k = 0; k + 1 < n; ++k) {
+        const double p0 = std::max(0.0, (*tau)[k] * (*qd)[k]);
+        const double p1 = std::max(0.0, (*tau)[k + 1] * (*qd)[k + 1]);
+        *work += 0.5 * (p0 + p1) * ((*t)[k + 1] - (*t)[k]);
+      }
     }
-  }
-  // Positive torso-joint work, the same integral over the torso joints' full-body
-  // inverse-dynamics torques (joints.csv tau_<j> [N m or N], d_<j> [rad/s or m/s]).
-  // A rigid torso has no torso joints: 0 J.
-  m.torso_positive_work = 0.0;
-  for (const std::string& j : torso_joints) {
-    auto tau = col(joints, "tau_" + j), qd = col(joints, "d_" + j);
-    if (!tau.ok()) return tau.status();
-    if (!qd.ok()) return qd.status();
-    for (int k = 0; k + 1 < n; ++k) {
-      const double p0 = std::max(0.0, (*tau)[k] * (*qd)[k]);
-      const double p1 = std::max(0.0, (*tau)[k + 1] * (*qd)[k + 1]);
-      m.torso_positive_work += 0.5 * (p0 + p1) * ((*t)[k + 1] - (*t)[k]);
-    }
-  }
+    return Status::Ok();
+  };
+  VERTEBRA_RETURN_IF_ERROR(positive_work(leg_joints, &m.leg_positive_work));
+  // A rigid plan holds its torso joints still (qd = 0): 0 J.
+  VERTEBRA_RETURN_IF_ERROR(positive_work(torso_joints, &m.torso_positive_work));
 
   m.torso_joints = torso_joints;
   for (std::size_t i = 0; i < torso_joints.size(); ++i) {
