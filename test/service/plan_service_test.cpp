@@ -39,7 +39,7 @@ using vertebra::test::RunCommand;
 using vertebra::test::ServerArgs;
 const char* kProfile = vertebra::test::kUdpProfile;
 
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+using vertebra::test::Since;
 
 // Small, fast problems (well under a second each on one thread).
 ProblemConfig Stand() {

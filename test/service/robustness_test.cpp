@@ -26,7 +26,7 @@ using vertebra::test::ClientArgs;
 using vertebra::test::ReadFile;
 using vertebra::test::ServerArgs;
 
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+using vertebra::test::Since;
 
 class RobustnessTest : public ::testing::Test {
  protected:

@@ -26,6 +26,11 @@ inline constexpr const char* kUdpProfile = "vertebra_udp_loopback";
 // The shipped default: shared memory plus UDP loopback.
 inline constexpr const char* kShmUdpProfile = "vertebra_loopback";
 
+// Seconds of the steady clock since t.
+inline double Since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
 inline std::string ConfigDir() { return VERTEBRA_CONFIG_DIR_FOR_TESTS; }
 inline std::string ProfilesFile() { return ConfigDir() + "/fastdds_profiles.xml"; }
 
