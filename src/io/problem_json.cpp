@@ -46,13 +46,6 @@ nlohmann::json ProblemConfigToJson(const ProblemConfig& c) {
     terrain["grid"] = {{"origin", {g->origin_x, g->origin_y}}, {"resolution", g->resolution}, {"heights", rows}};
   }
   j["terrain"] = terrain;
-  const JointLimitConfig& jl = c.joint_limits;
-  j["joint_limits"] = {{"leg_position", jl.leg_position}, {"leg_velocity", jl.leg_velocity},
-                       {"leg_torque", jl.leg_torque}, {"torso_torque", jl.torso_torque},
-                       {"effort_scale", jl.effort_scale}, {"velocity_scale", jl.velocity_scale},
-                       {"position_margin", jl.position_margin}, {"min_knee_bend", jl.min_knee_bend},
-                       {"dense_tolerance", {{"position", jl.dense_tol_position}, {"velocity", jl.dense_tol_velocity},
-                                            {"torque", jl.dense_tol_torque}}}};
   // The reference block (weights included) only with points, as plan.json always had it.
   if (c.reference.empty()) {
     j.erase("reference");

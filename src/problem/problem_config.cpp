@@ -64,13 +64,17 @@ const std::vector<OptionInfo>& ProblemOptions() {
   {path, &ProblemConfig::member, unit, bounds, doc, TypeName<type>()},
       VERTEBRA_PROBLEM_OPTIONS(VERTEBRA_OPTION_INFO)
 #undef VERTEBRA_OPTION_INFO
+#define VERTEBRA_JOINT_LIMIT_INFO(type, member, path, default_value, unit, bounds, doc) \
+  {path, JointLimitMember<type>{&JointLimitConfig::member}, unit, bounds, doc, TypeName<type>()},
+      VERTEBRA_JOINT_LIMIT_OPTIONS(VERTEBRA_JOINT_LIMIT_INFO)
+#undef VERTEBRA_JOINT_LIMIT_INFO
   };
   return table;
 }
 
 const std::vector<std::string>& StructuredProblemKeys() {
   static const std::vector<std::string> keys = {"schema_version", "description", "goal.x", "goal.y",
-                                                "terrain", "reference.points", "joint_limits"};
+                                                "terrain", "reference.points"};
   return keys;
 }
 
@@ -267,7 +271,6 @@ Status ProblemConfig::Validate() const {
   Status s;
   VisitOptions(*this, CheckOption{&s});
   VERTEBRA_RETURN_IF_ERROR(s);
-  VERTEBRA_RETURN_IF_ERROR(joint_limits.Validate());
   return ValidateRelations(*this);
 }
 
@@ -438,8 +441,6 @@ Status ParseProblemYaml(const std::string& text, const std::string& path, Proble
     }
     if (const auto n = Find(root, "terrain")) VERTEBRA_RETURN_IF_ERROR(ReadTerrain(r, *n, path, c));
     if (const auto n = Find(root, "reference.points")) VERTEBRA_RETURN_IF_ERROR(ReadReferencePoints(r, *n, c));
-    if (const auto n = Find(root, "joint_limits"))
-      VERTEBRA_RETURN_IF_ERROR(ParseJointLimitConfig(*n, path, &c->joint_limits));
   } catch (const YAML::Exception& e) {
     return InvalidArgument(path + ": malformed problem file: " + e.what());
   }
@@ -517,22 +518,6 @@ std::string ProblemConfigToYaml(const ProblemConfig& c) {
   YamlOut root;
   root.At("schema_version").leaf = [](YAML::Emitter& e) { e << "1"; };
   VisitOptions(c, EmitOption{&root});
-  {
-    const JointLimitConfig& jl = c.joint_limits;
-    auto flag = [&root](const char* k, bool v) { root.At(std::string("joint_limits.") + k).leaf = [v](YAML::Emitter& e) { e << (v ? "true" : "false"); }; };
-    auto num = [&root](const char* k, double v) { root.At(std::string("joint_limits.") + k).leaf = [v](YAML::Emitter& e) { e << Num(v); }; };
-    flag("leg_position", jl.leg_position);
-    flag("leg_velocity", jl.leg_velocity);
-    flag("leg_torque", jl.leg_torque);
-    flag("torso_torque", jl.torso_torque);
-    num("effort_scale", jl.effort_scale);
-    num("velocity_scale", jl.velocity_scale);
-    num("position_margin", jl.position_margin);
-    num("min_knee_bend", jl.min_knee_bend);
-    num("dense_tolerance.position", jl.dense_tol_position);
-    num("dense_tolerance.velocity", jl.dense_tol_velocity);
-    num("dense_tolerance.torque", jl.dense_tol_torque);
-  }
   if (c.goal_xy) {
     const Eigen::Vector2d g = *c.goal_xy;
     root.At("goal.x").leaf = [g](YAML::Emitter& e) { e << Num(g.x()); };
@@ -622,7 +607,7 @@ std::string BoundsText(const OptionInfo& o) {
       return std::string("> 0, ") + (b.hi_open ? "< " : "<= ") + DocNum(b.hi);
     case K::kAtLeast: return ">= " + DocNum(b.lo);
     case K::kWithin: return "\\|v\\| <= " + DocNum(b.hi);
-    case K::kRange: return (std::holds_alternative<int ProblemConfig::*>(o.member) ? DocNum(b.lo) + ".." + DocNum(b.hi)
+    case K::kRange: return (IsIntegerOption(o) ? DocNum(b.lo) + ".." + DocNum(b.hi)
                                                                               : "[" + DocNum(b.lo) + ", " + DocNum(b.hi) + "]");
     default: return "-";
   }
@@ -636,7 +621,7 @@ std::string OptionsMarkdownTable() {
   os << "| key | type | unit | default | bounds | meaning |\n|---|---|---|---|---|---|\n";
   for (const OptionInfo& o : ProblemOptions()) {
     std::string def;
-    std::visit([&](auto member) { def = DefaultText{}(defaults.*member); }, o.member);
+    VisitOption(o, defaults, [&](const auto& value) { def = DefaultText{}(value); });
     os << "| `" << o.path << "` | " << o.type_name << " | " << (*o.unit ? o.unit : "-") << " | " << def << " | "
        << BoundsText(o) << " | " << o.doc << " |\n";
   }

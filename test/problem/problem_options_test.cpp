@@ -128,17 +128,15 @@ TEST(ProblemOptions, ValidationRefusesOutOfBoundsValuesNamingTheField) {
     for (double v : bad) {
       ProblemConfig c;
       bool set = true;
-      std::visit(
-          [&](auto member) {
-            auto& field = c.*member;
+      VisitOption(
+          o, c, [&](auto& field) {
             using T = std::decay_t<decltype(field)>;
             if constexpr (std::is_same_v<T, double> || std::is_same_v<T, std::optional<double>>) field = v;
             else if constexpr (std::is_same_v<T, int>) field = static_cast<int>(v);
             else if constexpr (std::is_same_v<T, Vec3>) field = Vec3(0.0, v, 0.0);
             else set = false;
-          },
-          o.member);
-      if (!set || (std::holds_alternative<int ProblemConfig::*>(o.member) && !std::isfinite(v))) continue;
+          });
+      if (!set || (IsIntegerOption(o) && !std::isfinite(v))) continue;
       const Status s = c.Validate();
       EXPECT_FALSE(s.ok()) << o.path << " = " << v;
       EXPECT_TRUE(Contains(s.message(), "field '" + std::string(o.path) + "': ")) << s.message();
@@ -146,11 +144,9 @@ TEST(ProblemOptions, ValidationRefusesOutOfBoundsValuesNamingTheField) {
     }
     for (const std::string& v : bad_strings) {
       ProblemConfig c;
-      std::visit(
-          [&](auto member) {
-            if constexpr (std::is_same_v<std::decay_t<decltype(c.*member)>, std::string>) c.*member = v;
-          },
-          o.member);
+      VisitOption(o, c, [&](auto& field) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(field)>, std::string>) field = v;
+      });
       const Status s = c.Validate();
       EXPECT_FALSE(s.ok()) << o.path << " = '" << v << "'";
       EXPECT_TRUE(Contains(s.message(), "field '" + std::string(o.path) + "': ")) << s.message();

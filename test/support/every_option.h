@@ -52,7 +52,11 @@ inline bool IsLocalOnly(const OptionInfo& o) { return o.bounds.kind == OptionBou
 inline bool AtDefault(const OptionInfo& o, const ProblemConfig& c) {
   static const ProblemConfig defaults;
   bool same = false;
-  std::visit([&](auto member) { same = c.*member == defaults.*member; }, o.member);
+  VisitOption(o, c, [&](const auto& value) {
+    VisitOption(o, defaults, [&](const auto& d) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(value)>, std::decay_t<decltype(d)>>) same = value == d;
+    });
+  });
   return same;
 }
 
@@ -70,9 +74,8 @@ inline void NudgeDefaults(ProblemConfig* c) {
   };
   for (const OptionInfo& o : ProblemOptions()) {
     if (!AtDefault(o, *c) || IsLocalOnly(o)) continue;
-    std::visit(
-        [&](auto member) {
-          auto& v = c->*member;
+    VisitOption(
+        o, *c, [&](auto& v) {
           using T = std::decay_t<decltype(v)>;
           if constexpr (std::is_same_v<T, bool>) {
             v = !v;
@@ -92,8 +95,7 @@ inline void NudgeDefaults(ProblemConfig* c) {
               v = v == first ? rest.substr(0, rest.find('|')) : first;
             }
           }
-        },
-        o.member);
+        });
   }
 }
 

@@ -1,51 +1,57 @@
 // Options of the joint-space constraint families (problem file block
-// `joint_limits:`, documented in config/problems/README.md). Each family applies
-// wherever the URDF gives the limit once turned on. They are OFF by default for
-// now: with them on, the headline bound, the rigid bound 1.5 m, the rigid and
-// ANYmal trots of the dense-consistency tests and a service deadline test stop
-// converging within their budgets (measured; see config/problems/README.md). Kept in one struct with one loader so that the option table
-// can take it over as a unit.
+// `joint_limits:`). Each family applies wherever the URDF gives the limit once
+// turned on. They are OFF by default for now: with them on, the headline bound,
+// the rigid bound 1.5 m, the rigid and ANYmal trots of the dense-consistency
+// tests and a service deadline test stop converging within their budgets
+// (measured; see config/problems/README.md).
+//
+// The options are rows of the one option table (problem_options.h includes
+// VERTEBRA_JOINT_LIMIT_OPTIONS after VERTEBRA_PROBLEM_OPTIONS): the loader,
+// validation, YAML emitter, plan.json echo and README table all come from it.
+// Adding one: one line below, then regenerate the README table.
 #pragma once
-
-#include <string>
-
-#include "vertebra/common/status.h"
-
-namespace YAML {
-class Node;
-}
 
 namespace vertebra {
 
+// Units: rad, rad/s, N m; "" = dimensionless. Bounds are option_bounds constructors
+// (problem_options.h). Reachability: the thigh-shank angle beta stays in
+// [min_knee_bend, pi - min_knee_bend] (|beta|), i.e. the planar hip-foot distance |y| in
+// [sqrt(l1^2 + l2^2 - 2 l1 l2 cos b), sqrt(l1^2 + l2^2 + 2 l1 l2 cos b)], b = min_knee_bend;
+// away from the straight leg the IK Jacobian J is invertible: |J^-1| grows like
+// 1 / (l sin beta), so 0.2 rad bounds it by about 5 / l. Dense tolerances are
+// absolute, in natural units.
+// clang-format off
+#define VERTEBRA_JOINT_LIMIT_OPTIONS(X) \
+  X(bool, leg_position, "joint_limits.leg_position", false, "", Any(), \
+    "`leg_joint_position`: q = IK(r_SF_S) inside the URDF position limits, and the planar hip-foot reach inside its bounds") \
+  X(bool, leg_velocity, "joint_limits.leg_velocity", false, "", Any(), \
+    "`leg_joint_velocity`: \\|J(q)^-1 v_SF_S\\| <= URDF velocity * `velocity_scale`") \
+  X(bool, leg_torque, "joint_limits.leg_torque", false, "", Any(), \
+    "`leg_joint_torque`: \\|J(q)^T f_S\\| <= URDF effort * `effort_scale` (legs massless)") \
+  X(bool, torso_torque, "joint_limits.torso_torque", false, "", Any(), \
+    "`torso_joint_torque`: Newton-Euler torque of each torso joint over the segments it carries <= effort * `effort_scale`") \
+  X(double, effort_scale, "joint_limits.effort_scale", 1.0, "", PositiveAtMost(100.0), \
+    "multiplies every URDF effort (leg and torso); > 1 allows more torque than the URDF") \
+  X(double, velocity_scale, "joint_limits.velocity_scale", 1.0, "", PositiveAtMost(100.0), \
+    "multiplies every leg URDF velocity") \
+  X(double, position_margin, "joint_limits.position_margin", 0.0, "rad", Range(0.0, 0.5), \
+    "kept inside each leg URDF position limit") \
+  X(double, min_knee_bend, "joint_limits.min_knee_bend", 0.2, "rad", Range(0.01, 1.0), \
+    "reach bound: the thigh-shank angle stays in [b, pi - b], away from the straight-leg singularity where J^-1 grows like 1 / sin(angle)") \
+  X(double, dense_tol_position, "joint_limits.dense_tolerance.position", 5e-3, "rad", PositiveAtMost(1.0), \
+    "dense-check tolerance of `leg_joint_position` (m for the reach)") \
+  X(double, dense_tol_velocity, "joint_limits.dense_tolerance.velocity", 0.1, "rad/s", PositiveAtMost(100.0), \
+    "dense-check tolerance of `leg_joint_velocity` (about 1 % of spot_articulated's 12 rad/s)") \
+  X(double, dense_tol_torque, "joint_limits.dense_tolerance.torque", 1.0, "N m", PositiveAtMost(1e4), \
+    "dense-check tolerance of `leg_joint_torque` and `torso_joint_torque` (about 2 % of the 45 N m hip effort, 1 % of the 115 N m knee; bound 1.5 m / 3 s overshoots by 0.53 N m between points after 4 mesh refinements)")
+// clang-format on
+
 struct JointLimitConfig {
-  bool leg_position = false;   // leg joint position limits and reachability (family leg_joint_position)
-  bool leg_velocity = false;   // leg joint velocity limits (leg_joint_velocity)
-  bool leg_torque = false;     // leg joint torque limits, massless legs (leg_joint_torque)
-  bool torso_torque = false;   // torso joint torque limits, Newton-Euler (torso_joint_torque)
-  double effort_scale = 1.0;     // limit = URDF effort * effort_scale (> 1 allows more torque)
-  double velocity_scale = 1.0;   // limit = URDF velocity * velocity_scale
-  double position_margin = 0.0;  // [rad] kept inside each URDF leg position limit
-  // Reachability: the thigh-shank angle beta stays in [min_knee_bend, pi - min_knee_bend]
-  // (|beta|), i.e. the planar hip-foot distance |y| in
-  // [sqrt(l1^2 + l2^2 - 2 l1 l2 cos b), sqrt(l1^2 + l2^2 + 2 l1 l2 cos b)], b = min_knee_bend.
-  // Away from the straight leg the IK Jacobian J is invertible: |J^-1| grows
-  // like 1 / (l sin beta), so 0.2 rad bounds it by about 5 / l.
-  double min_knee_bend = 0.2;    // [rad]
-  // Dense check tolerances (natural units, absolute): about 1% of spot_articulated's
-  // smallest velocity limit (12 rad/s) and 2% of its smallest effort (45 N m; 1% of
-  // the 115 N m knee). Measured: bound 1.5 m / 3 s overshoots the hip effort by
-  // 0.53 N m between constraint points after 4 mesh refinements.
-  double dense_tol_position = 5e-3;  // [rad] joint position (and [m] reach) excess
-  double dense_tol_velocity = 0.1;   // [rad/s]
-  double dense_tol_torque = 1.0;     // [N m] leg and torso joints
+#define VERTEBRA_JOINT_LIMIT_FIELD(type, member, path, default_value, unit, bounds, doc) type member = default_value;
+  VERTEBRA_JOINT_LIMIT_OPTIONS(VERTEBRA_JOINT_LIMIT_FIELD)
+#undef VERTEBRA_JOINT_LIMIT_FIELD
 
   bool any() const { return leg_position || leg_velocity || leg_torque || torso_torque; }
-  // Messages name the field (joint_limits.<key>).
-  Status Validate() const;
 };
-
-// Applies a `joint_limits:` mapping on top of `config`; `file` names the
-// source in errors. Unknown keys are errors.
-Status ParseJointLimitConfig(const YAML::Node& node, const std::string& file, JointLimitConfig* config);
 
 }  // namespace vertebra

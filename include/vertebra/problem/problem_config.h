@@ -37,7 +37,8 @@ struct ProblemConfig {
   std::string terrain = "flat";
   TerrainParams terrain_params;
   std::vector<ReferencePoint> reference;  // key reference.points: optional reference base path
-  // Key `joint_limits`: the joint-space families (joint_limit_config.h, its own loader).
+  // Key `joint_limits`: the options of the joint-space families, rows of the
+  // option table like the scalars above (VERTEBRA_JOINT_LIMIT_OPTIONS).
   JointLimitConfig joint_limits;
 
   // Checks every field; messages name the field.

@@ -22,17 +22,21 @@
 // Nothing else: no loader, validation, echo, DDS or IDL edit. Checks that relate
 // two fields (a spacing <= duration, min < max) stay in ValidateRelations
 // (problem_config.cpp). Structured keys (goal.x/goal.y, terrain,
-// reference.points) are handled by hand next to the visitor.
+// reference.points) are handled by hand next to the visitor. Options of the
+// joint-space families are the same kind of line in VERTEBRA_JOINT_LIMIT_OPTIONS
+// (joint_limit_config.h), stored in ProblemConfig::joint_limits.
 #pragma once
 
 #include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
 #include "vertebra/common/limits.h"
 #include "vertebra/common/spatial.h"
+#include "vertebra/problem/joint_limit_config.h"
 
 namespace vertebra {
 
@@ -181,10 +185,18 @@ constexpr OptionBounds Range(double lo, double hi) { return {OptionBounds::Kind:
     "`torso_acceleration` (m/s^2 for a prismatic joint)")
 // clang-format on
 
-// A pointer to the ProblemConfig member an option lives in.
+// A joint-limit option (VERTEBRA_JOINT_LIMIT_OPTIONS): a member of the
+// JointLimitConfig that ProblemConfig::joint_limits holds.
+template <class T>
+struct JointLimitMember {
+  T JointLimitConfig::*field;
+};
+
+// Where an option lives: a ProblemConfig member, or a joint_limits member.
 using OptionMember = std::variant<bool ProblemConfig::*, int ProblemConfig::*, double ProblemConfig::*,
                                   std::string ProblemConfig::*, Vec3 ProblemConfig::*,
-                                  std::optional<double> ProblemConfig::*>;
+                                  std::optional<double> ProblemConfig::*, JointLimitMember<bool>,
+                                  JointLimitMember<double>>;
 
 struct OptionInfo {
   const char* path;    // problem-file key, dotted ("discretization.dynamics_dt")
@@ -195,16 +207,32 @@ struct OptionInfo {
   const char* type_name;  // "number", "integer", "bool", "string", "[x, y, z]", "number (optional)"
 };
 
-// Every option, in the table's order.
+// Every option, in the table's order: VERTEBRA_PROBLEM_OPTIONS, then
+// VERTEBRA_JOINT_LIMIT_OPTIONS.
 const std::vector<OptionInfo>& ProblemOptions();
 
-// Calls f(info, value) for every option with value = config.*member (a
-// reference, const if `config` is const). The one visitor every consumer uses.
+// Calls f(value) with value = the member of `config` that option `o` names (a
+// reference, const if `config` is const).
+template <class Config, class F>
+void VisitOption(const OptionInfo& o, Config& config, F&& f) {
+  std::visit(
+      [&](auto member) {
+        if constexpr (std::is_same_v<decltype(member), JointLimitMember<bool>> ||
+                      std::is_same_v<decltype(member), JointLimitMember<double>>)
+          f(config.joint_limits.*(member.field));
+        else
+          f(config.*member);
+      },
+      o.member);
+}
+
+// Calls f(info, value) for every option (VisitOption). The one visitor every consumer uses.
 template <class Config, class F>
 void VisitOptions(Config& config, F&& f) {
-  for (const OptionInfo& o : ProblemOptions())
-    std::visit([&](auto member) { f(o, config.*member); }, o.member);
+  for (const OptionInfo& o : ProblemOptions()) VisitOption(o, config, [&](auto& value) { f(o, value); });
 }
+
+inline bool IsIntegerOption(const OptionInfo& o) { return std::holds_alternative<int ProblemConfig::*>(o.member); }
 
 // The keys the problem file has besides the table (handled by hand).
 // schema_version, description, goal.x, goal.y, terrain, reference.points.
