@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "vertebra/problem/augmented_lagrangian.h"
 #include "vertebra/problem/planning_problem.h"
@@ -289,3 +290,22 @@ TEST(AugmentedLagrangian, ParallelEvaluationCacheEqualsDirectEvaluation) {
 }
 
 }  // namespace vertebra
+
+// The persistent worker pool of ParallelConstraintEvaluator: every index is
+// visited exactly once per loop, over many loops (the pool is reused), loop
+// sizes around the chunk size, a thread-count change (the pool restarts) and
+// destruction with live workers (joins them).
+TEST(ParallelConstraintEvaluator, PoolVisitsEveryIndexOnceInEveryLoop) {
+  std::vector<vertebra::AugmentedLagrangianResidual*> none;
+  for (int threads : {2, 3, 1, 4}) {
+    vertebra::ParallelConstraintEvaluator evaluator(&none);
+    evaluator.set_threads(threads);
+    for (int loop = 0; loop < 300; ++loop) {
+      const int n = (loop * 37) % 500;
+      std::vector<int> hits(n, 0);
+      evaluator.ParallelFor(n, [&](int i) { ++hits[i]; });
+      for (int i = 0; i < n; ++i) ASSERT_EQ(hits[i], 1) << "threads " << threads << " loop " << loop << " i " << i;
+      if (loop == 150) evaluator.set_threads(threads + 1);
+    }
+  }
+}

@@ -16,8 +16,12 @@
 // and evaluates directly otherwise (tests, multiplier updates, violations).
 #pragma once
 
+#include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <mutex>
+#include <thread>
 #include <vector>
 
 #include <ceres/evaluation_callback.h>
@@ -31,7 +35,14 @@ class ParallelConstraintEvaluator final : public ceres::EvaluationCallback {
   // `blocks` is the problem's list; it may grow until the first evaluation.
   explicit ParallelConstraintEvaluator(const std::vector<AugmentedLagrangianResidual*>* blocks)
       : blocks_(blocks) {}
-  void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
+  ~ParallelConstraintEvaluator() override;
+  ParallelConstraintEvaluator(const ParallelConstraintEvaluator&) = delete;
+  ParallelConstraintEvaluator& operator=(const ParallelConstraintEvaluator&) = delete;
+  // Workers are started on the first ParallelFor that needs them and kept
+  // until the thread count changes or the evaluator is destroyed (a solve makes
+  // thousands of parallel loops; starting threads for each cost about 10 % of
+  // an iteration).
+  void set_threads(int threads);
   int threads() const { return threads_; }
   // Drops every cached result (the penalties or multipliers changed, or the
   // parameters are about to be read or written outside a Ceres evaluation).
@@ -44,9 +55,26 @@ class ParallelConstraintEvaluator final : public ceres::EvaluationCallback {
 
   // fn(i) for i in [0, n) on threads() threads, in chunks; fn must write only
   // to slots of its own i, so the result does not depend on the thread count.
+  // Not reentrant: one ParallelFor at a time per evaluator.
   void ParallelFor(int n, const std::function<void(int)>& fn) const;
 
  private:
+  // A pool of threads() - 1 workers that join the calling thread on each ParallelFor.
+  struct Pool {
+    std::vector<std::thread> workers;
+    std::mutex mutex;
+    std::condition_variable wake, done;
+    const std::function<void(int)>* fn = nullptr;  // the loop being run
+    int n = 0;
+    std::atomic<int> next{0};
+    std::uint64_t job = 0;  // incremented per loop; workers run each job once
+    int busy = 0;           // workers still inside the current job
+    bool stop = false;
+  };
+  void StopPool() const;
+  void RunChunks(const std::function<void(int)>& fn, int n) const;
+  mutable Pool pool_;
+
   const std::vector<AugmentedLagrangianResidual*>* blocks_;
   int threads_ = 1;
   std::uint64_t generation_ = 0;
