@@ -71,8 +71,8 @@ set_target_properties(vertebra PROPERTIES EXPORT_NAME vertebra)
 # -------------------------------------------------------------------- service
 # vertebra_service: request-reply over Fast DDS (include/vertebra/service,
 # src/service). The wire types are the ROS 2 interface package
-# interfaces/vertebra_msgs (plus the standard ROS 2 packages an action needs,
-# interfaces/ros2_standard, unless a ROS 2 installation provides them),
+# idl/vertebra_msgs (plus the standard ROS 2 packages an action needs,
+# idl/ros2_standard, unless a ROS 2 installation provides them),
 # translated with rosidl's adapter and compiled by fastddsgen at build time into
 # ${PROJECT_BINARY_DIR}/generated/interfaces (cmake/VertebraInterfaces.cmake);
 # included as "vertebra_msgs/srv/<Name>PubSubTypes.h".
@@ -101,14 +101,14 @@ endif()
 if(VERTEBRA_HAVE_SERVICE)
   include(cmake/VertebraInterfaces.cmake)
   set(VERTEBRA_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
-  set(VERTEBRA_INTERFACE_PACKAGES ${CMAKE_CURRENT_SOURCE_DIR}/interfaces/vertebra_msgs)
+  set(VERTEBRA_INTERFACE_PACKAGES ${CMAKE_CURRENT_SOURCE_DIR}/idl/vertebra_msgs)
   foreach(std_package builtin_interfaces unique_identifier_msgs action_msgs)
     # A ROS 2 installation's share/<package> holds the package's .msg/.srv files.
     find_package(${std_package} QUIET)
     if(${std_package}_FOUND AND EXISTS ${${std_package}_DIR}/../msg)
       get_filename_component(std_dir ${${std_package}_DIR}/.. ABSOLUTE)
     else()
-      set(std_dir ${CMAKE_CURRENT_SOURCE_DIR}/interfaces/ros2_standard/${std_package})
+      set(std_dir ${CMAKE_CURRENT_SOURCE_DIR}/idl/ros2_standard/${std_package})
     endif()
     list(APPEND VERTEBRA_INTERFACE_PACKAGES ${std_dir})
   endforeach()

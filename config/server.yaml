@@ -18,7 +18,7 @@ threads_per_job: 1            # Ceres threads per solve (caps the request's opti
 announce_ms: 200              # server announcement period
 profiles_file: fastdds_profiles.xml   # relative to this file
 participant_profile: vertebra_loopback
-# DDS Security (builtin PKI-DH / Access-Permissions / AES-GCM-GMAC; interfaces/README.md
+# DDS Security (builtin PKI-DH / Access-Permissions / AES-GCM-GMAC; idl/README.md
 # "Security"). dir: a directory written by tools/make-test-certs.sh (relative to
 # this file); identity: the certificate name in it. Off when absent or null.
 # `--security DIR --identity NAME` on the command line override it.

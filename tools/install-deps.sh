@@ -6,7 +6,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update
 # clang + libclang-rt-14-dev: only for tools/fuzz-and-sanitize.sh (ASan/UBSan, libFuzzer).
-# python3-rosidl + rosidl-tools: rosidl's adapter translates interfaces/*/msg,srv,action
+# python3-rosidl + rosidl-tools: rosidl's adapter translates idl/*/msg,srv,action
 # to IDL for fastddsgen; python3-empy: the adapter's templates need it (Debian's
 # python3-rosidl does not depend on it).
 $SUDO apt-get install -y --no-install-recommends \

@@ -53,7 +53,7 @@ inline std::string HandleToGuidString(const eprosima::fastrtps::rtps::InstanceHa
 // profile, so they match rmw_fastrtps endpoints: history is not part of
 // request/offered matching), but keep-all (with Fast DDS's default resource
 // limits) instead of ROS 2's keep-last 10, because keep-last 10 loses
-// requests and replies under bursts (measured, interfaces/README.md "QoS"):
+// requests and replies under bursts (measured, idl/README.md "QoS"):
 // with depth 10, service.RobustnessTest.ManyConcurrentRequestsAreAllAnswered
 // got 53 of 300 simultaneous plan requests answered (247 timed out) and
 // service.PlanServiceTest.EightClientsMixedRequestsEachAnsweredOnce 176 of

@@ -1,6 +1,6 @@
 // A service client and server written the way rmw_fastrtps_cpp writes them,
 // against nothing but Fast DDS and the types fastddsgen generates from the
-// interface package (interfaces/vertebra_msgs). No Vertebra header is
+// interface package (idl/vertebra_msgs). No Vertebra header is
 // included here: this is what a ROS 2 node on rmw_fastrtps puts on the wire.
 //
 // ROS 2's mapping of service "<name>":

@@ -1,6 +1,6 @@
 // ROS 2 interoperability: a client and a server written the way rmw_fastrtps_cpp
 // writes them (service/rmw_style.h: Fast DDS plus the types generated from
-// interfaces/vertebra_msgs, no Vertebra header) talk to real vertebra-server
+// idl/vertebra_msgs, no Vertebra header) talk to real vertebra-server
 // and vertebra-client processes over loopback.
 //
 // The Vertebra helpers below (MakePlanRequest, VertebraClient, models) only

@@ -10,7 +10,7 @@
 //   - kUnavailable with a message starting kServerLostPrefix if the server
 //     went away with the call in flight (noticed within about 2.5 s);
 //   - kInvalidArgument for a bad target or timeout; kInternal if DDS refused the write.
-// The wire protocol is rmw_fastrtps's (interfaces/README.md): the request is written
+// The wire protocol is rmw_fastrtps's (idl/README.md): the request is written
 // with the client's reply-reader GUID in its related_sample_identity write
 // parameter, the server answers with related_sample_identity = the request's
 // sample identity, and replies are matched to calls by it (every client's

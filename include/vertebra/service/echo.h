@@ -1,4 +1,4 @@
-// The Echo service (interfaces/vertebra_msgs/srv/Echo.srv): the minimal real service that exercises
+// The Echo service (idl/vertebra_msgs/srv/Echo.srv): the minimal real service that exercises
 // the service layer end to end. vertebra-echo-server serves it.
 #pragma once
 

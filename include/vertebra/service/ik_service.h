@@ -1,4 +1,4 @@
-// The IK service (interfaces/vertebra_msgs/srv/Ik.srv): one whole-robot IK query per request.
+// The IK service (idl/vertebra_msgs/srv/Ik.srv): one whole-robot IK query per request.
 //   vertebra/ik  Ik_Request_ -> Ik_Response_  (IkService)
 #pragma once
 

@@ -1,4 +1,4 @@
-// The whole-plan IK service (interfaces/vertebra_msgs/srv/JointTrajectory.srv): plan.json -> joint
+// The whole-plan IK service (idl/vertebra_msgs/srv/JointTrajectory.srv): plan.json -> joint
 // trajectory, computed exactly as `vertebra-ik --plan` computes it
 // (PlanToJoints, include/vertebra/ik/plan_to_joints.h).
 //

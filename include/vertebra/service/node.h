@@ -8,7 +8,7 @@
 // or, without a file, from the equivalent built-in QoS. With shared memory,
 // Create picks the lowest participant id whose SHM ports are neither in use
 // nor left by a crashed process that a live peer still writes to
-// (ScanShmParticipantIds; interfaces/README.md, "Shared memory after a
+// (ScanShmParticipantIds; idl/README.md, "Shared memory after a
 // crash"). The participant lease is 1.5 s: a crashed peer's endpoints
 // unmatch within 1.5 s.
 #pragma once
@@ -48,7 +48,7 @@ struct NodeOptions {
   // rejects the credentials (e.g. a certificate not signed by ca.pem). Fast
   // DDS logs most security failures only to its security log: set
   // VERTEBRA_DDS_SECURITY_LOG=FILE. Secure and non-secure participants never
-  // talk. See interfaces/README.md "Security".
+  // talk. See idl/README.md "Security".
   std::string security_dir;
   std::string security_identity;      // certificate base name in security_dir, e.g. "server"
 

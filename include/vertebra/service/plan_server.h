@@ -1,7 +1,7 @@
 // PlanServer: serves vertebra/plan, vertebra/cancel, vertebra/ik and
 // vertebra/joint_trajectory on a Node, the ROS 2 action vertebra/plan
 // (send_goal / get_result / cancel_goal, feedback and status topics; goals go
-// through the same queue as plan requests, interfaces/README.md), and
+// through the same queue as plan requests, idl/README.md), and
 // publishes rt/vertebra/plan_progress (used by tools/service/vertebra-server).
 // A plan whose client's request writer leaves the domain is cancelled.
 //

@@ -1,4 +1,4 @@
-// The planner's DDS services (interfaces/vertebra_msgs/srv/Plan.srv, Cancel.srv): traits for ServiceServer /
+// The planner's DDS services (idl/vertebra_msgs/srv/Plan.srv, Cancel.srv): traits for ServiceServer /
 // ServiceClient, the conversions between ProblemConfig and Plan_Request_, and
 // the size limits a server enforces on requests.
 //
