@@ -65,6 +65,7 @@ nlohmann::json ProblemConfigToJson(const ProblemConfig& c) {
     }
     j["reference"]["points"] = pts;
   }
+  if (c.initial_state) j["initial_state"] = InitialStateToJson(*c.initial_state);
   return j;
 }
 

@@ -60,9 +60,17 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
     return job;
   }
   job.problem = std::move(problem).value();
+  if (options.warm_start) {
+    const PlanWarmStart& ws = *options.warm_start;
+    t_build = JobClock::now();
+    job.problem->WarmStartShifted(*ws.trajectory, ws.elapsed, ws.problem);
+    job.build_s += since(t_build);
+    job.warm_start_violations = MeasureViolations(*job.problem);
+  }
   SolverOptions so = SolverOptions::FromConfig(config);
   so.cancel = options.cancel;
   so.on_outer_iteration = options.on_outer_iteration;
+  so.accept_feasible_start = options.warm_start.has_value();
   job.solve = Solve(job.problem.get(), so);
   auto t_dense = JobClock::now();
   job.dense = CheckDense(*job.problem);
@@ -109,6 +117,7 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
     (*next)->WarmStartFrom(*job.problem);
     job.build_s += since(t_build);
     SolverOptions round = so;
+    round.accept_feasible_start = false;
     round.max_time_s = std::max(1e-3, config.max_time - job.solve.solve_time_s);
     // Outer iterations are numbered on from the earlier rounds (progress and history).
     const int offset = job.solve.outer_iterations;
@@ -158,6 +167,27 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
   job.message = job.solve.message;
   job.report = ReportJson(config, *model, *job.problem, job.solve, job.dense, job.refinements, job.build_s,
                           job.dense_check_s);
+  if (options.warm_start) {
+    const PlanWarmStart& ws = *options.warm_start;
+    nlohmann::json guess = nlohmann::json::object();
+    for (int f = 0; f < kNumConstraintFamilies; ++f)
+      if (job.warm_start_violations.count[f] > 0)
+        guess[FamilyName(static_cast<ConstraintFamily>(f))] = job.warm_start_violations.max[f];
+    job.report["warm_start"] = {
+        {"source", ws.source},
+        {"elapsed_s", ws.elapsed},
+        {"multipliers", ws.problem ? "carried over (in process)"
+                                   : "not carried: plan.json does not store the augmented-Lagrangian multipliers, "
+                                     "they restart at zero"},
+        {"guess_worst_violation", job.warm_start_violations.Worst()},
+        {"guess_violations", guess}};
+  }
+  if (config.initial_state) {
+    const GaitSchedule& sch = job.problem->schedule();
+    nlohmann::json feet = nlohmann::json::object();
+    for (int i = 0; i < kNumFeet; ++i) feet[FootName(i)] = sch.initial_phase_time()[i];
+    job.report["initial_state"] = {{"cycle_offset_s", sch.cycle_offset()}, {"phase_time_used_s", feet}};
+  }
   return job;
 }
 
@@ -207,7 +237,10 @@ Result<PlanOutputs> SerializePlanOutputs(const PlanJobResult& job) {
 }
 
 int RunSolveAndWrite(const ProblemConfig& config, const std::string& out_dir, std::ostream& log) {
-  PlanJobOptions opts;
+  return RunSolveAndWrite(config, out_dir, log, PlanJobOptions{});
+}
+
+int RunSolveAndWrite(const ProblemConfig& config, const std::string& out_dir, std::ostream& log, PlanJobOptions opts) {
   opts.on_outer_iteration = [&log](const OuterIteration& it) { log << ProgressLine(it) << std::endl; };
   PlanJobResult job = RunPlanJob(config, opts);
   if (job.exit_code == kExitBadInput) {

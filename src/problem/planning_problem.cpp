@@ -68,7 +68,20 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Build(RobotModelPtr mo
   }
   // Gait cycle rule (gait_cycle.h).
   p->cycle_scale_ = ApplyCycleRule(config, *p->model_, *gait, &library);
-  auto schedule = GaitSchedule::Generate(*gait, config.duration, library);
+  const std::optional<InitialState>& state = config.initial_state;
+  if (state) {
+    VERTEBRA_RETURN_IF_ERROR(CheckAgainstRobot(*state, *p->model_, *p->terrain_, config.rigid));
+    VERTEBRA_RETURN_IF_ERROR(ResolveTorso(*state, *p->model_, &p->initial_torso_q_, &p->initial_torso_qd_));
+  }
+  Result<GaitSchedule> schedule = Internal("gait schedule not generated");
+  if (state) {
+    std::array<FootPhaseState, kNumFeet> feet;
+    for (int i = 0; i < kNumFeet; ++i) feet[i] = {state->feet[i].in_contact, state->feet[i].phase_time};
+    schedule = GaitSchedule::GenerateFrom(*gait, config.duration, library, feet, config.final_at_rest);
+    if (!schedule.ok()) return schedule.status();
+  } else {
+    schedule = GaitSchedule::Generate(*gait, config.duration, library);
+  }
   if (!schedule.ok()) return schedule.status().WithContext("fields 'gait'/'duration'");
   p->schedule_ = std::make_unique<GaitSchedule>(std::move(schedule).value());
 
@@ -87,13 +100,13 @@ Result<std::unique_ptr<PlanningProblem>> PlanningProblem::Build(RobotModelPtr mo
   Eigen::Vector2d fwd = (front - hind).head<2>();
   if (fwd.norm() < 1e-6) return FailedPrecondition("robot '" + m.id() + "': front and hind feet coincide");
   p->forward_B_ = fwd.normalized();
-  const double yaw0 = config.initial_yaw;
+  const double yaw0 = state ? state->euler.z() : config.initial_yaw;
   p->heading_ = yaw0;
   const Eigen::Vector2d dir = Eigen::Rotation2Dd(yaw0) * p->forward_B_;
   const double h0 = m.nominal_base_height();
-  const Eigen::Vector2d xy0 = config.initial_position.head<2>();
+  const Eigen::Vector2d xy0 = state ? Eigen::Vector2d(state->position.head<2>()) : Eigen::Vector2d(config.initial_position.head<2>());
   const Eigen::Vector2d xyf = config.goal_xy ? *config.goal_xy : Eigen::Vector2d(xy0 + config.distance * dir);
-  p->start_ = Vec3(xy0.x(), xy0.y(), p->terrain_->Height(xy0.x(), xy0.y()) + h0);
+  p->start_ = state ? state->position : Vec3(xy0.x(), xy0.y(), p->terrain_->Height(xy0.x(), xy0.y()) + h0);
   p->goal_ = Vec3(xyf.x(), xyf.y(), p->terrain_->Height(xyf.x(), xyf.y()) + h0);
 
   if (*gait == GaitType::kStand && (p->goal_ - p->start_).head<2>().norm() > 1e-6)
@@ -135,7 +148,26 @@ InitialGuessInputs PlanningProblem::guess_inputs() const {
   return in;
 }
 
-void PlanningProblem::SetInitialGuess() { vertebra::SetInitialGuess(guess_inputs(), trajectory_.get()); }
+void PlanningProblem::SetInitialGuess() {
+  vertebra::SetInitialGuess(guess_inputs(), trajectory_.get());
+  ApplyInitialState();
+}
+
+void PlanningProblem::ApplyInitialState() {
+  if (!config_.initial_state) return;
+  const InitialState& s = *config_.initial_state;
+  Trajectory& tr = *trajectory_;
+  tr.base_position().SetNode(0, s.position, s.velocity);
+  tr.base_euler().SetNode(0, s.euler, s.euler_rates);
+  if (NodeSpline* torso = tr.torso()) torso->SetNode(0, initial_torso_q_, initial_torso_qd_);
+  for (int i = 0; i < kNumFeet; ++i) {
+    PhaseSpline& foot = tr.foot(i);
+    double* b = foot.block(0);
+    Eigen::Map<Vec3>{b} = s.feet[i].position;
+    // A foot that starts in swing: block 0 is its own [p, pd] node at t = 0.
+    if (foot.block_info(0).size == 6 && s.feet[i].has_velocity) Eigen::Map<Vec3>{b + 3} = s.feet[i].velocity;
+  }
+}
 
 void PlanningProblem::AddConstraint(std::unique_ptr<Constraint> c) {
   if (!c) return;
@@ -398,6 +430,17 @@ Status PlanningProblem::Assemble() {
   for (int i = 0; i < kNumFeet; ++i)
     if (tr.phases(i).first_in_contact && problem_->HasParameterBlock(tr.foot(i).block(0)))
       problem_->SetParameterBlockConstant(tr.foot(i).block(0));
+  // A foot that starts in swing (initial state): its position at t = 0 is fixed, and its
+  // velocity too if the state gives one.
+  if (config_.initial_state)
+    for (int i = 0; i < kNumFeet; ++i) {
+      double* b = tr.foot(i).block(0);
+      if (tr.phases(i).first_in_contact || !problem_->HasParameterBlock(b)) continue;
+      if (config_.initial_state->feet[i].has_velocity)
+        problem_->SetParameterBlockConstant(b);
+      else
+        problem_->SetManifold(b, new ceres::SubsetManifold(6, {0, 1, 2}));
+    }
   // Continuous forces: a force node at a touch-down or lift-off has its value fixed at
   // zero (its rate stays free).
   if (config_.continuous_forces)
@@ -452,6 +495,82 @@ void PlanningProblem::WarmStartFrom(const PlanningProblem& other) {
     al->SetMultipliers(lambda);
     found->second.pop_back();
   }
+}
+
+void PlanningProblem::WarmStartShifted(const Trajectory& prev, double elapsed, const PlanningProblem* prev_problem,
+                                       double multiplier_scale) {
+  Trajectory& tr = *trajectory_;
+  const double Tp = prev.duration();
+  auto shift = [&](double t) { return CanonicalTime(t + elapsed); };
+  auto resample = [&](const NodeSpline& from, NodeSpline* to) {
+    Eigen::VectorXd x(from.dim()), xd(from.dim()), xdd(from.dim());
+    for (int k = 0; k < to->num_nodes(); ++k) {
+      const double t = shift(to->node_time(k));
+      from.Evaluate(std::min(t, Tp), x, xd, xdd);
+      if (t > Tp) xd.setZero();  // past the previous horizon: hold the final state
+      to->SetNode(k, x, xd);
+    }
+  };
+  // The final boundary values (goal position, rest, goal yaw) are fixed components of
+  // the last nodes: kept from this problem's own guess.
+  NodeSpline& pos = tr.base_position();
+  NodeSpline& eul = tr.base_euler();
+  const int last = pos.num_nodes() - 1;
+  const std::vector<double> pos_last(pos.node_block(last), pos.node_block(last) + 6);
+  const std::vector<double> eul_last(eul.node_block(last), eul.node_block(last) + 6);
+  resample(prev.base_position(), &pos);
+  resample(prev.base_euler(), &eul);
+  for (int c = 0; c < 6; ++c) {
+    if (c < 3 || config_.final_at_rest) pos.node_block(last)[c] = pos_last[c];
+    if ((c < 3 && config_.goal_yaw) || (c >= 3 && config_.final_at_rest)) eul.node_block(last)[c] = eul_last[c];
+  }
+  if (tr.torso() && prev.torso() && tr.torso()->dim() == prev.torso()->dim()) resample(*prev.torso(), tr.torso());
+  for (int i = 0; i < kNumFeet; ++i) {
+    const ContactPhases& ph = tr.phases(i);
+    const ContactPhases& pph = prev.phases(i);
+    tr.foot(i).SetFromFunction([&](double t, Vec3* value, Vec3* rate) {
+      const double tp = shift(t);
+      prev.foot(i).Evaluate(std::min(tp, Tp), value, rate, nullptr);
+      if (tp > Tp) rate->setZero();
+      const bool stance = ph.InContact(ph.PhaseAt(t));
+      if (stance && (tp > Tp || !pph.InContact(pph.PhaseAt(tp)))) value->z() = terrain_->Height(value->x(), value->y());
+      if (stance) rate->setZero();
+    });
+    PhaseSpline& f = tr.force(i);
+    for (int b = 0; b < f.num_blocks(); ++b) {
+      const PhaseSplineBlockInfo& info = f.block_info(b);
+      const Side side = info.t_begin == ph.StartTime(info.phase) ? Side::kAfter : Side::kBefore;
+      const double tp = shift(info.t_begin);
+      if (tp > Tp || !pph.InContact(pph.PhaseAt(tp, side))) continue;  // keep the cold guess
+      Vec3 value, rate;
+      prev.force(i).Evaluate(tp, &value, &rate, nullptr, side);
+      Eigen::Map<Vec3>(f.block(b)) = value;
+      if (info.size == 6) Eigen::Map<Vec3>(f.block(b) + 3) = rate;
+    }
+    if (config_.continuous_forces)
+      for (int b = 0; b < f.num_blocks(); ++b)
+        if (IsZeroForceNode(f, b)) Eigen::Map<Vec3>(f.block(b)).setZero();
+  }
+  if (prev_problem) {
+    rho_ = prev_problem->rho_;
+    // Constraints of the same family at the same (shifted) time, matched in creation
+    // order; times compared to 1e-7 s.
+    auto key = [](int family, double t) { return std::make_pair(family, std::llround(t * 1e7)); };
+    std::map<std::pair<int, long long>, std::vector<const AugmentedLagrangianResidual*>> by_key;
+    for (auto it = prev_problem->constraints_.rbegin(); it != prev_problem->constraints_.rend(); ++it)
+      by_key[key(static_cast<int>((*it)->constraint().family()), (*it)->constraint().time())].push_back(*it);
+    for (AugmentedLagrangianResidual* al : constraints_) {
+      auto found = by_key.find(key(static_cast<int>(al->constraint().family()), shift(al->constraint().time())));
+      if (found == by_key.end() || found->second.empty()) continue;
+      std::vector<double> lambda = found->second.back()->multipliers();
+      found->second.pop_back();
+      if (lambda.size() != al->multipliers().size()) continue;
+      for (double& l : lambda) l *= multiplier_scale;
+      al->SetMultipliers(lambda);
+    }
+  }
+  ApplyInitialState();
+  evaluator_->Invalidate();
 }
 
 std::vector<PlanningProblem::CollocationPoint> PlanningProblem::CollocationPoints() const {

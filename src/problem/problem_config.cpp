@@ -70,7 +70,8 @@ const std::vector<OptionInfo>& ProblemOptions() {
 
 const std::vector<std::string>& StructuredProblemKeys() {
   static const std::vector<std::string> keys = {"schema_version", "description", "goal.x", "goal.y",
-                                                "terrain", "reference.points", "joint_limits"};
+                                                "terrain", "reference.points", "joint_limits",
+                                                "initial_state"};
   return keys;
 }
 
@@ -268,6 +269,7 @@ Status ProblemConfig::Validate() const {
   VisitOptions(*this, CheckOption{&s});
   VERTEBRA_RETURN_IF_ERROR(s);
   VERTEBRA_RETURN_IF_ERROR(joint_limits.Validate());
+  if (initial_state) VERTEBRA_RETURN_IF_ERROR(initial_state->Validate());
   return ValidateRelations(*this);
 }
 
@@ -440,6 +442,11 @@ Status ParseProblemYaml(const std::string& text, const std::string& path, Proble
     if (const auto n = Find(root, "reference.points")) VERTEBRA_RETURN_IF_ERROR(ReadReferencePoints(r, *n, c));
     if (const auto n = Find(root, "joint_limits"))
       VERTEBRA_RETURN_IF_ERROR(ParseJointLimitConfig(*n, path, &c->joint_limits));
+    if (const auto n = Find(root, "initial_state")) {
+      InitialState state;
+      VERTEBRA_RETURN_IF_ERROR(ParseInitialState(*n, path, &state));
+      c->initial_state = state;
+    }
   } catch (const YAML::Exception& e) {
     return InvalidArgument(path + ": malformed problem file: " + e.what());
   }
@@ -574,6 +581,10 @@ std::string ProblemConfigToYaml(const ProblemConfig& c) {
       }
       e << YAML::EndSeq;
     };
+  }
+  if (c.initial_state) {
+    const YAML::Node block = YAML::Load(InitialStateToYaml(*c.initial_state));
+    root.At("initial_state").leaf = [block](YAML::Emitter& e) { e << block; };
   }
   YAML::Emitter e;
   root.Emit(e);

@@ -181,6 +181,13 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
   snapshot(&best);
   double best_worst = prev.Worst();
   FamilyViolations best_violations = prev;
+  if (options.accept_feasible_start && prev.AllWithin(options.tolerance)) {
+    result.status = SolveStatus::kSuccess;
+    result.message = "the warm start already meets every tolerance (no iteration)";
+    result.solve_time_s = Seconds(start, Clock::now());
+    result.threads = evaluator.threads();
+    return result;
+  }
   for (int outer = 1; outer <= options.max_outer_iterations; ++outer) {
     const double remaining = options.max_time_s - Seconds(start, Clock::now());
     if (remaining <= 0.0) {

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -43,10 +44,22 @@ struct PlanJobResult {
   double dense_check_s = 0.0;                 // [s] dense checks (every round)
   nlohmann::json report;                      // report.json
   nlohmann::json problem_json;                // the problem as solved
+  FamilyViolations warm_start_violations;     // of the shifted guess (with a warm start)
+};
+
+// A replan's warm start (PlanningProblem::WarmStartShifted): the previous plan shifted
+// by `elapsed`. With `problem` (in process) its multipliers and penalties are carried
+// over; a plan read from plan.json has none (the file does not store them).
+struct PlanWarmStart {
+  const Trajectory* trajectory = nullptr;     // the previous plan (owned by the caller)
+  double elapsed = 0.0;                       // [s] time since the previous plan's start
+  const PlanningProblem* problem = nullptr;   // the previous problem, in process
+  std::string source;                         // report.json label: a path or "in-process"
 };
 
 struct PlanJobOptions {
   RobotModelPtr model;                        // preloaded robot; else LoadRobot(config.robot)
+  std::optional<PlanWarmStart> warm_start;
   const std::atomic<bool>* cancel = nullptr;
   std::function<void(const OuterIteration&)> on_outer_iteration;
 };
@@ -69,5 +82,6 @@ Result<PlanOutputs> SerializePlanOutputs(const PlanJobResult& job);
 // vertebra-solve's whole run: progress lines (one per outer iteration) and
 // messages go to `log`; returns the exit code.
 int RunSolveAndWrite(const ProblemConfig& config, const std::string& out_dir, std::ostream& log);
+int RunSolveAndWrite(const ProblemConfig& config, const std::string& out_dir, std::ostream& log, PlanJobOptions options);
 
 }  // namespace vertebra

@@ -88,12 +88,57 @@ class GaitLibrary {
   std::array<std::vector<double>, 7> durations_;  // by GaitType, ordered like DurationNames
 };
 
+// Where a foot is in its contact schedule at t = 0 of a plan that continues a motion
+// (initial_state.h): in contact or swinging, and for how long already [s].
+struct FootPhaseState {
+  bool in_contact = true;
+  double phase_time = 0.0;
+};
+
+// A phase-time misfit up to this is accepted when fitting a state to the cycle [s].
+constexpr double kPhaseFitTolerance = 0.01;
+// A last segment cut by the horizon shorter than this joins the segment before it [s].
+constexpr double kMinTailSegment = 0.02;
+
 // Per-foot contact phases of one gait over [0, T].
 class GaitSchedule {
  public:
   // Errors: T not finite or <= 0; T <= initial_stance + final_stance for a moving gait.
   static Result<GaitSchedule> Generate(GaitType gait, double total_duration,
                                        const GaitLibrary& library = GaitLibrary::Defaults());
+
+  // Mid-phase schedule (replanning from a state). The rule:
+  //   - stand: every foot must be in contact; one stance of T.
+  //   - cycle offset: the point tau of the gait's nominal cycle (segment ends rounded to
+  //     the 0.1 ms grid, not scaled) where every foot has the given contact state and
+  //     its phase_time fits within kPhaseFitTolerance, read either inside the repeating
+  //     cycle or in the first cycle after a start stance (a foot that has not switched
+  //     since that cycle began has stood at least tau); the smallest largest misfit wins
+  //     (ties: the smaller sum, then the earliest tau). The schedule is the cycle from tau
+  //     on, repeated; each foot's first phase is the rest of its phase at tau.
+  //   - start stance: when all four feet are in contact and no four-foot segment fits,
+  //     the robot is in its initial stance: it stands for
+  //     max(kMinTailSegment, initial_stance - min phase_time), then the cycle from its start.
+  //     (Pronk lands all four feet together, so a state in its start stance fits the
+  //     cycle's stance and is read as that.)
+  //   - the end: with `final_stance`, the cycle stops at the last segment end at or before
+  //     T - final_stance and all feet stand to T (the current segment is always kept; T
+  //     must leave room after it); without, the cycle runs to T, a last segment cut to
+  //     less than kMinTailSegment joining the one before.
+  // Errors name the field (initial_state.feet.<foot>.phase_time / .in_contact): a
+  // phase_time not shorter than the foot's longest phase of that kind in the cycle, a
+  // contact set no segment has, phase times that fit no offset, a swing foot with stand.
+  static Result<GaitSchedule> GenerateFrom(GaitType gait, double total_duration, const GaitLibrary& library,
+                                           const std::array<FootPhaseState, kNumFeet>& feet, bool final_stance);
+
+  // Time foot `foot` has spent in its phase at t [s]: t - the phase start, plus the
+  // phase time it already had at t = 0 if that is its first phase.
+  double PhaseTimeAt(int foot, double t, Side side = Side::kAfter) const;
+  // Time each foot had already spent in its first phase at t = 0 [s] (0 for Generate).
+  const std::array<double, kNumFeet>& initial_phase_time() const { return initial_phase_time_; }
+  // Offset into the nominal cycle at t = 0 [s] (GenerateFrom), -1 when it starts in the
+  // initial stance or from Generate.
+  double cycle_offset() const { return cycle_offset_; }
 
   GaitType gait() const { return gait_; }
   double total_duration() const { return total_; }
@@ -113,6 +158,8 @@ class GaitSchedule {
   int num_cycles_ = 0;
   double cycle_ = 0.0;
   std::array<ContactPhases, kNumFeet> phases_;
+  std::array<double, kNumFeet> initial_phase_time_{};
+  double cycle_offset_ = -1.0;
 };
 
 }  // namespace vertebra

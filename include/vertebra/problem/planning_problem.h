@@ -52,6 +52,21 @@ class PlanningProblem {
   // has a counterpart at the same family and time (matched in creation order).
   void WarmStartFrom(const PlanningProblem& other);
 
+  // Warm start for a replan (receding horizon): every curve of `previous` shifted by
+  // `elapsed` [s] (this plan's t is the previous plan's t + elapsed), held at its final
+  // value (rates zero) past the previous horizon, re-sampled on this problem's knots and
+  // blocks; a stance foot past the previous horizon is put on the terrain, and a force
+  // node where the previous plan has no stance keeps the cold guess. If
+  // `previous_problem` is given (in process), its penalty weights and the multipliers of
+  // every constraint of the same family at the shifted time are carried over, times
+  // `multiplier_scale`. The initial state (config().initial_state) is re-applied last.
+  void WarmStartShifted(const Trajectory& previous, double elapsed, const PlanningProblem* previous_problem = nullptr,
+                        double multiplier_scale = 1.0);
+
+  // Writes config().initial_state into the pinned first-node blocks (base, Euler angles,
+  // torso, each foot's first block); nothing without an initial state.
+  void ApplyInitialState();
+
   ceres::Problem& ceres_problem() { return *problem_; }
   Trajectory& trajectory() { return *trajectory_; }
   const Trajectory& trajectory() const { return *trajectory_; }
@@ -123,6 +138,8 @@ class PlanningProblem {
   Mesh mesh_;
   Vec3 start_ = Vec3::Zero(), goal_ = Vec3::Zero();
   double heading_ = 0.0;
+  // Torso positions and rates of the initial state (role-file order), resolved at Build.
+  Eigen::VectorXd initial_torso_q_, initial_torso_qd_;
   Eigen::Vector2d forward_B_ = Eigen::Vector2d::UnitX();
 };
 

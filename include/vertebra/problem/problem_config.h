@@ -10,6 +10,7 @@
 
 #include "vertebra/common/spatial.h"
 #include "vertebra/common/status.h"
+#include "vertebra/problem/initial_state.h"
 #include "vertebra/problem/joint_limit_config.h"
 #include "vertebra/problem/problem_options.h"
 #include "vertebra/terrain/terrain_factory.h"
@@ -39,6 +40,9 @@ struct ProblemConfig {
   std::vector<ReferencePoint> reference;  // key reference.points: optional reference base path
   // Key `joint_limits`: the joint-space families (joint_limit_config.h, its own loader).
   JointLimitConfig joint_limits;
+  // Key `initial_state` (initial_state.h, its own loader): plan from this state instead
+  // of the rest pose of `initial.*`; the gait schedule continues from its phase times.
+  std::optional<InitialState> initial_state;
 
   // Checks every field; messages name the field.
   Status Validate() const;

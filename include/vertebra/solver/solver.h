@@ -74,6 +74,10 @@ struct SolverOptions {
   double max_time_s = 60.0;
   int threads = 0;                     // 0: hardware concurrency
   bool use_suite_sparse = true;        // else Eigen's sparse Cholesky
+  // Return at once (success, no iteration, the plan unchanged) when the starting point
+  // already meets every family's tolerance: for warm starts (a replan whose shifted
+  // guess is already feasible). Off for cold solves and mesh-refinement rounds.
+  bool accept_feasible_start = false;
   std::function<void(const OuterIteration&)> on_outer_iteration;  // progress
   const std::atomic<bool>* cancel = nullptr;
   static SolverOptions FromConfig(const ProblemConfig& config);
