@@ -5,12 +5,15 @@
 // or along a velocity command (--velocity), each replan warm-started from the previous
 // plan shifted by the period (multipliers carried over, in process), and "executes" the
 // first period of every plan: the robot follows the planned TRBD motion exactly, and
-// the state at the end of the period is the next plan's initial_state. --push-time T
+// the state at the end of the period is the next plan's initial_state. A replan that
+// does not succeed is recorded and the robot goes on along the last plan that did
+// (warm starts then come from that plan, shifted by the time since it started). --push-time T
 // --push-velocity vx,vy adds a base velocity jump at the first replan at or after T.
 //
 // Each replan's goal: the final goal when it is within reach of the horizon
-// (--speed * (horizon - final stance)), planned to rest there (final_at_rest); else the
-// point --speed * horizon ahead toward it, with the final velocity free. The gait's
+// (--speed * (horizon - 0.3 s)), planned to rest there (final_at_rest); else the point
+// (|v| + --speed) / 2 * horizon ahead toward it (|v| the current speed, at most 1.5
+// --speed), with the final velocity free. The gait's
 // durations are used as they are (gait_cycle.rule: fixed), so the schedules of
 // consecutive replans agree.
 //
@@ -173,11 +176,15 @@ int main(int argc, char** argv) {
     exec << ",replan\n";
 
     InitialState state = RestInitialState(**model, **terrain, start_x, start_y, base.initial_yaw);
-    PlanJobResult prev;
+    // The plan being executed: the last replan that succeeded at its constraint points
+    // (a failed replan is reported, and the robot goes on along this one), and its start.
+    PlanJobResult good;
+    double good_start = 0.0;
     std::vector<ReplanRecord> records;
     bool reached = false, pushed = false;
     double reached_time = NAN;
     int push_replan = -1;
+    std::string stop_reason;
     const int steps = static_cast<int>(std::ceil(max_sim_time / period - 1e-9));
     for (int k = 0; k < steps; ++k) {
       const double t = CanonicalTime(k * period);
@@ -188,9 +195,11 @@ int main(int argc, char** argv) {
       }
       ProblemConfig cfg = base;
       const Vec2 here = state.position.head<2>();
+      // Distance planned over the horizon: the mean of the current and the commanded speed.
+      const double v_now = state.velocity.head<2>().norm();
       Vec2 target;
       if (velocity_mode) {
-        target = here + Vec2(velocity * horizon, 0.0);
+        target = here + Vec2(0.5 * (state.velocity.x() + velocity) * horizon, 0.0);
         cfg.final_at_rest = false;
       } else {
         const Vec2 to_goal = goal - here;
@@ -199,7 +208,7 @@ int main(int argc, char** argv) {
           target = goal;
           cfg.final_at_rest = true;
         } else {
-          target = here + to_goal.normalized() * speed * horizon;
+          target = here + to_goal.normalized() * 0.5 * (std::min(v_now, 1.5 * speed) + speed) * horizon;
           cfg.final_at_rest = false;
         }
       }
@@ -207,8 +216,9 @@ int main(int argc, char** argv) {
       cfg.initial_state = state;
       PlanJobOptions opts;
       opts.model = *model;
-      if (prev.problem && !cold)
-        opts.warm_start = PlanWarmStart{&prev.problem->trajectory(), period, prev.problem.get(), "in-process"};
+      const double elapsed = CanonicalTime(t - good_start);
+      if (good.problem && !cold)
+        opts.warm_start = PlanWarmStart{&good.problem->trajectory(), elapsed, good.problem.get(), "in-process"};
       const auto wall0 = std::chrono::steady_clock::now();
       PlanJobResult job = RunPlanJob(cfg, opts);
       const double wall_ms =
@@ -221,38 +231,49 @@ int main(int argc, char** argv) {
       rec.goal_y = target.y();
       rec.final_at_rest = cfg.final_at_rest;
       rec.warm = opts.warm_start.has_value();
-      if (!job.problem) {
-        // Rejected (bad state or infeasible up front): the loop cannot go on.
+      if (job.problem) {
+        rec.inner = job.solve.inner_iterations;
+        rec.outer = job.solve.outer_iterations;
+        rec.refinements = static_cast<int>(job.refinements.size());
+        rec.status = SolveStatusName(job.solve.status);
+        rec.dense_success = job.dense.passed();
+        if (rec.warm) rec.guess_violation = job.warm_start_violations.Worst();
+      } else {
         rec.status = "rejected: " + job.message;
-        records.push_back(rec);
-        std::cerr << "vertebra-mpc: replan " << k << " at t = " << t << " s rejected: " << job.message << "\n";
+      }
+      records.push_back(rec);
+      if (job.problem && job.solve.status == SolveStatus::kSuccess) {
+        good = std::move(job);
+        good_start = t;
+      } else if (!good.problem) {
+        stop_reason = "replan " + std::to_string(k) + " at t = " + std::to_string(t) + " s failed with nothing to fall back on: " +
+                      (job.problem ? job.message : rec.status);
+        std::cerr << "vertebra-mpc: " << stop_reason << "\n";
         break;
       }
-      rec.inner = job.solve.inner_iterations;
-      rec.outer = job.solve.outer_iterations;
-      rec.refinements = static_cast<int>(job.refinements.size());
-      rec.status = SolveStatusName(job.solve.status);
-      rec.dense_success = job.dense.passed();
-      if (rec.warm) rec.guess_violation = job.warm_start_violations.Worst();
-      records.push_back(rec);
-      // Execute the first period of the plan.
-      const Trajectory& tr = job.problem->trajectory();
+      // Execute one period of the plan in force.
+      const double from = CanonicalTime(t - good_start), to = CanonicalTime(from + period);
+      const Trajectory& tr = good.problem->trajectory();
+      if (to > tr.duration() + 1e-9) {
+        stop_reason = "the last successful plan (from t = " + std::to_string(good_start) + " s) ran out";
+        std::cerr << "vertebra-mpc: " << stop_reason << "\n";
+        break;
+      }
       const int rows = std::max(1, static_cast<int>(std::llround(period * rate)));
       for (int r = 0; r < rows; ++r) {
-        const double tl = CanonicalTime(period * r / rows);
+        const double tl = CanonicalTime(from + period * r / rows);
         TrajectorySample smp;
         tr.Sample(tl, &smp);
-        exec << t + tl << "," << smp.r.x() << "," << smp.r.y() << "," << smp.r.z() << "," << smp.theta.x() << ","
-             << smp.theta.y() << "," << smp.theta.z() << "," << smp.r_d.x() << "," << smp.r_d.y() << ","
+        exec << t + (tl - from) << "," << smp.r.x() << "," << smp.r.y() << "," << smp.r.z() << "," << smp.theta.x()
+             << "," << smp.theta.y() << "," << smp.theta.z() << "," << smp.r_d.x() << "," << smp.r_d.y() << ","
              << smp.r_d.z();
         for (int i = 0; i < kNumFeet; ++i)
           exec << "," << smp.p[i].x() << "," << smp.p[i].y() << "," << smp.p[i].z() << "," << (smp.contact[i] ? 1 : 0);
         exec << "," << k << "\n";
       }
-      state = InitialStateFromTrajectory(tr, job.problem->schedule().initial_phase_time(), period);
-      prev = std::move(job);
+      state = InitialStateFromTrajectory(tr, good.problem->schedule().initial_phase_time(), to);
       std::cerr << "vertebra-mpc: t " << std::fixed << std::setprecision(2) << t << " s  x " << std::setprecision(3)
-                << state.position.x() << " y " << state.position.y() << "  " << rec.status
+                << state.position.x() << " y " << state.position.y() << "  " << rec.status.substr(0, 60)
                 << (rec.dense_success ? " dense" : " not-dense") << "  " << std::setprecision(1) << wall_ms
                 << " ms  inner " << rec.inner << std::defaultfloat << "\n";
       if (!velocity_mode && (state.position.head<2>() - goal).norm() <= goal_tolerance &&
@@ -301,6 +322,7 @@ int main(int argc, char** argv) {
     if (!velocity_mode) summary["final_goal_error_m"] = (state.position.head<2>() - goal).norm();
     summary["replans"] = records.size();
     summary["replans_not_successful_or_not_dense"] = failures;
+    if (!stop_reason.empty()) summary["stopped"] = stop_reason;
     summary["warm_start"] = !cold;
     summary["wall_ms"] = {{"median_warm", Percentile(warm_ms, 0.5)}, {"p99_warm", Percentile(warm_ms, 0.99)},
                           {"median_cold", Percentile(cold_ms, 0.5)}, {"max", Percentile(warm_ms.empty() ? cold_ms : warm_ms, 1.0)}};

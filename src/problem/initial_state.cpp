@@ -325,12 +325,13 @@ Status CheckAgainstRobot(const InitialState& s, const RobotModel& m, const Terra
     const Vec3 y = R.transpose() * (f.position - s.position);
     const Vec3 r_SF = seg.R_BS[segment].transpose() * (y - seg.r_BS[segment]);
     const Vec3 d = (r_SF - leg.rom.center).cwiseAbs() - leg.rom.half_extents;
-    if (d.maxCoeff() > 0.0) {
+    if (d.maxCoeff() > kInitialRangeOfMotionTolerance) {
       int a = 0;
       d.maxCoeff(&a);
       return FieldError(field, std::string("outside the foot's range of motion: ") + "xyz"[a] + " in its segment frame is " +
                                    Num(r_SF[a]) + " m, the box is " + Num(leg.rom.center[a]) + " +- " +
-                                   Num(leg.rom.half_extents[a]) + " m (role file range_of_motion)");
+                                   Num(leg.rom.half_extents[a]) + " m (role file range_of_motion; " +
+                                   Num(kInitialRangeOfMotionTolerance) + " m tolerance)");
     }
   }
   return Status::Ok();

@@ -502,15 +502,27 @@ void PlanningProblem::WarmStartShifted(const Trajectory& prev, double elapsed, c
   Trajectory& tr = *trajectory_;
   const double Tp = prev.duration();
   auto shift = [&](double t) { return CanonicalTime(t + elapsed); };
-  auto resample = [&](const NodeSpline& from, NodeSpline* to) {
+  // Past the previous horizon: the base position goes on at its final velocity, every
+  // other curve holds its final value (rates zero).
+  auto resample = [&](const NodeSpline& from, NodeSpline* to, bool extrapolate) {
     Eigen::VectorXd x(from.dim()), xd(from.dim()), xdd(from.dim());
     for (int k = 0; k < to->num_nodes(); ++k) {
       const double t = shift(to->node_time(k));
       from.Evaluate(std::min(t, Tp), x, xd, xdd);
-      if (t > Tp) xd.setZero();  // past the previous horizon: hold the final state
+      if (t > Tp) {
+        if (extrapolate) x += (t - Tp) * xd;
+        else xd.setZero();
+      }
       to->SetNode(k, x, xd);
     }
   };
+  Vec3 r_end, v_end;
+  {
+    Eigen::VectorXd x(3), xd(3), xdd(3);
+    prev.base_position().Evaluate(Tp, x, xd, xdd);
+    r_end = x;
+    v_end = xd;
+  }
   // The final boundary values (goal position, rest, goal yaw) are fixed components of
   // the last nodes: kept from this problem's own guess.
   NodeSpline& pos = tr.base_position();
@@ -518,20 +530,23 @@ void PlanningProblem::WarmStartShifted(const Trajectory& prev, double elapsed, c
   const int last = pos.num_nodes() - 1;
   const std::vector<double> pos_last(pos.node_block(last), pos.node_block(last) + 6);
   const std::vector<double> eul_last(eul.node_block(last), eul.node_block(last) + 6);
-  resample(prev.base_position(), &pos);
-  resample(prev.base_euler(), &eul);
+  resample(prev.base_position(), &pos, true);
+  resample(prev.base_euler(), &eul, false);
   for (int c = 0; c < 6; ++c) {
     if (c < 3 || config_.final_at_rest) pos.node_block(last)[c] = pos_last[c];
     if ((c < 3 && config_.goal_yaw) || (c >= 3 && config_.final_at_rest)) eul.node_block(last)[c] = eul_last[c];
   }
-  if (tr.torso() && prev.torso() && tr.torso()->dim() == prev.torso()->dim()) resample(*prev.torso(), tr.torso());
+  if (tr.torso() && prev.torso() && tr.torso()->dim() == prev.torso()->dim()) resample(*prev.torso(), tr.torso(), false);
   for (int i = 0; i < kNumFeet; ++i) {
     const ContactPhases& ph = tr.phases(i);
     const ContactPhases& pph = prev.phases(i);
     tr.foot(i).SetFromFunction([&](double t, Vec3* value, Vec3* rate) {
       const double tp = shift(t);
       prev.foot(i).Evaluate(std::min(tp, Tp), value, rate, nullptr);
-      if (tp > Tp) rate->setZero();
+      if (tp > Tp) {  // moved along with the base
+        *value += (tp - Tp) * Vec3(v_end.x(), v_end.y(), 0.0);
+        *rate = Vec3(v_end.x(), v_end.y(), 0.0);
+      }
       const bool stance = ph.InContact(ph.PhaseAt(t));
       if (stance && (tp > Tp || !pph.InContact(pph.PhaseAt(tp)))) value->z() = terrain_->Height(value->x(), value->y());
       if (stance) rate->setZero();

@@ -95,12 +95,14 @@ nlohmann::json InitialStateToJson(const InitialState& state);
 // when not given. Errors: wrong vector length, unknown or repeated joint name.
 Status ResolveTorso(const InitialState& state, const RobotModel& model, Eigen::VectorXd* q, Eigen::VectorXd* qd);
 
-// A stance foot farther than this from the terrain is rejected [m].
+// A stance foot farther than this from the terrain, or a foot farther than this outside
+// its range-of-motion box, is rejected [m].
 constexpr double kInitialStanceTerrainTolerance = 0.01;
+constexpr double kInitialRangeOfMotionTolerance = 0.01;
 
 // Checks the state against the robot and the terrain: torso (ResolveTorso), each stance
 // foot within kInitialStanceTerrainTolerance of the terrain height, each foot inside its
-// range-of-motion box (RomBox) at the given base pose and torso positions. `rigid`: the
+// range-of-motion box (RomBox, to kInitialRangeOfMotionTolerance) at the given base pose and torso positions. `rigid`: the
 // torso is at its nominal posture whatever the state says.
 Status CheckAgainstRobot(const InitialState& state, const RobotModel& model, const Terrain& terrain, bool rigid);
 

@@ -53,9 +53,11 @@ class PlanningProblem {
   void WarmStartFrom(const PlanningProblem& other);
 
   // Warm start for a replan (receding horizon): every curve of `previous` shifted by
-  // `elapsed` [s] (this plan's t is the previous plan's t + elapsed), held at its final
-  // value (rates zero) past the previous horizon, re-sampled on this problem's knots and
-  // blocks; a stance foot past the previous horizon is put on the terrain, and a force
+  // `elapsed` [s] (this plan's t is the previous plan's t + elapsed), extended past the
+  // previous horizon (the base position and the feet go on at the base's final velocity,
+  // the Euler angles and torso hold their final values), re-sampled on this problem's
+  // knots and blocks; a stance foot past the previous horizon is put on the terrain, the
+  // fixed final boundary values stay this problem's own, and a force
   // node where the previous plan has no stance keeps the cold guess. If
   // `previous_problem` is given (in process), its penalty weights and the multipliers of
   // every constraint of the same family at the shifted time are carried over, times
