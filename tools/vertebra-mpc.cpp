@@ -10,8 +10,9 @@
 // (warm starts then come from that plan, shifted by the time since it started). --push-time T
 // --push-velocity vx,vy adds a base velocity jump at the first replan at or after T.
 //
-// Each replan's goal: the final goal when it is within reach of the horizon
-// (--speed * (horizon - 0.3 s)), planned to rest there (final_at_rest); else the point
+// Each replan's goal: the final goal, planned to rest there (final_at_rest), from the
+// first replan where a uniform stop fits in the horizon (distance <= |v| / 2 *
+// (horizon - 0.3 s) + 2 cm, |v| at least 0.2 m/s) on; before that the point
 // (|v| + --speed) / 2 * horizon ahead toward it (|v| the current speed, at most 1.5
 // --speed), with the final velocity free. The gait's
 // durations are used as they are (gait_cycle.rule: fixed), so the schedules of
@@ -181,16 +182,17 @@ int main(int argc, char** argv) {
     PlanJobResult good;
     double good_start = 0.0;
     std::vector<ReplanRecord> records;
-    bool reached = false, pushed = false;
+    bool reached = false, pushed = false, stopping = false;
     double reached_time = NAN;
     int push_replan = -1;
     std::string stop_reason;
     const int steps = static_cast<int>(std::ceil(max_sim_time / period - 1e-9));
     for (int k = 0; k < steps; ++k) {
       const double t = CanonicalTime(k * period);
+      bool pushed_now = false;
       if (!pushed && !push_text.empty() && t >= push_time - 1e-9) {
         state.velocity += push;
-        pushed = true;
+        pushed = pushed_now = true;
         push_replan = k;
       }
       ProblemConfig cfg = base;
@@ -203,8 +205,11 @@ int main(int argc, char** argv) {
         cfg.final_at_rest = false;
       } else {
         const Vec2 to_goal = goal - here;
-        const double reach = speed * std::max(period, horizon - 0.3);
-        if (to_goal.norm() <= reach) {
+        // A uniform stop from the current speed within the horizon less the final
+        // stance covers half the speed times that time; once stopping, keep stopping.
+        const double reach = 0.5 * std::max(v_now, 0.2) * std::max(period, horizon - 0.3) + 0.02;
+        stopping = stopping || to_goal.norm() <= reach;
+        if (stopping) {
           target = goal;
           cfg.final_at_rest = true;
         } else {
@@ -242,7 +247,9 @@ int main(int argc, char** argv) {
         rec.status = "rejected: " + job.message;
       }
       records.push_back(rec);
-      if (job.problem && job.solve.status == SolveStatus::kSuccess) {
+      // Right after a push no earlier plan starts at the robot's state: the replan's best
+      // iterate (which does) is executed even if it did not converge.
+      if (job.problem && (job.solve.status == SolveStatus::kSuccess || pushed_now)) {
         good = std::move(job);
         good_start = t;
       } else if (!good.problem) {

@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# vertebra-mpc (issue 14): bad flags exit 2 naming the flag; a straight trot to a goal
+# 1 m ahead at 0.5 m/s with a replan every 50 ms reaches the goal, without and with a sideways
+# push of 0.2 m/s; the executed motion is continuous and starts at rest. No timing
+# assertions: the replan budget (--replan-time 30) is far above what a replan takes, so
+# the iteration limits, not the clock, end a failing replan and the run is the same on
+# a loaded machine. (A 0.5 m/s push is not recovered reliably yet: issue 14 notes.)
+#
+# Usage (ctest): mpc_cli.sh <dir of the vertebra binaries> <source dir>
+set -u
+set -o pipefail
+
+if [[ $# -ne 2 ]]; then
+  echo "usage: $0 <bin dir> <source dir>" >&2
+  exit 2
+fi
+MPC="$1/vertebra-mpc"
+if [[ ! -x "$MPC" ]]; then
+  echo "FATAL: $MPC is not an executable" >&2
+  exit 1
+fi
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/mpc_cli.XXXXXX")
+trap 'rm -rf "$TMP"' EXIT
+failures=0
+fail() {
+  echo "FAIL: $*" >&2
+  failures=$((failures + 1))
+}
+
+expect() {
+  local name=$1 want=$2 text=$3
+  shift 3
+  [[ "$1" == "--" ]] && shift
+  local err="$TMP/$name.stderr" code
+  timeout 600 "$MPC" "$@" >"$TMP/$name.stdout" 2>"$err"
+  code=$?
+  if [[ $code -ne $want ]]; then
+    fail "$name: exit status $code, expected $want (args: $*); stderr:"
+    tail -n 5 "$err" | sed 's/^/    /' >&2
+    return 1
+  fi
+  if ! grep -qF -- "$text" "$err" "$TMP/$name.stdout"; then
+    fail "$name: output does not contain '$text'"
+    return 1
+  fi
+  echo "ok: $name (exit $code)"
+}
+
+expect period_zero 2 "--period" -- --period 0 --out "$TMP/o"
+expect period_off_grid 2 "--period" -- --period 0.00005 --out "$TMP/o"
+expect push_alone 2 "--push-time" -- --push-velocity 0,0.5 --out "$TMP/o"
+expect push_malformed 2 "--push-velocity" -- --push-time 1 --push-velocity 0.5 --out "$TMP/o"
+expect velocity_and_goal 2 "--velocity" -- --velocity 0.5 --goal-x 1 --out "$TMP/o"
+expect bad_robot 2 "no_such_robot" -- --robot no_such_robot --out "$TMP/o"
+
+# check_run <dir> <push: 0|1>
+check_run() {
+  python3 - "$1" "$2" <<'PY'
+import csv, json, math, sys
+d, push = sys.argv[1], sys.argv[2] == "1"
+s = json.load(open(d + "/summary.json"))
+assert s["goal_reached"] is True, s
+assert s["final_goal_error_m"] <= 0.05, s
+rows = list(csv.DictReader(open(d + "/executed.csv")))
+assert len(rows) > 50, len(rows)
+assert abs(float(rows[0]["x"])) < 1e-9 and abs(float(rows[0]["vx"])) < 1e-9, rows[0]
+# Continuous: at 100 Hz the base moves less than 3 cm per row (and the rows are in time order).
+for a, b in zip(rows, rows[1:]):
+    assert float(b["t"]) > float(a["t"]), (a["t"], b["t"])
+    dx = math.hypot(float(b["x"]) - float(a["x"]), float(b["y"]) - float(a["y"]))
+    assert dx < 0.03, (a["t"], dx)
+replans = list(csv.DictReader(open(d + "/replans.csv")))
+assert len(replans) == s["replans"] and len(replans) >= 20, len(replans)
+assert sum(r["warm"] == "1" for r in replans) == len(replans) - 1
+assert sum(r["status"] == "success" for r in replans) >= len(replans) // 2
+if push:
+    assert s["push"]["replan"] >= 0 and len(s["push"]["replans_around"]) > 0, s["push"]
+    # The push shows in the executed motion: a lateral velocity of about 0.2 m/s right after it.
+    t_push = s["push"]["time_s"]
+    after = [r for r in rows if t_push <= float(r["t"]) < t_push + 0.06]
+    assert max(abs(float(r["vy"])) for r in after) > 0.15, "no push visible"
+print("summary:", json.dumps({k: s[k] for k in ("goal_reached", "reached_time_s", "replans", "wall_ms")}))
+PY
+}
+
+if expect straight 0 "goal_reached" -- --goal-x 1.0 --speed 0.5 --period 0.05 --horizon 1 --replan-time 30 --out "$TMP/straight"; then
+  check_run "$TMP/straight" 0 || fail "straight: outputs"
+fi
+if expect push 0 "goal_reached" -- --goal-x 1.0 --speed 0.5 --period 0.05 --horizon 1 --replan-time 30 \
+    --push-time 1.0 --push-velocity 0,0.2 --out "$TMP/push"; then
+  check_run "$TMP/push" 1 || fail "push: outputs"
+fi
+
+if [[ $failures -ne 0 ]]; then
+  echo "$failures check(s) failed" >&2
+  exit 1
+fi
+echo "all vertebra-mpc checks passed"
