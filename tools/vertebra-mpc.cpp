@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   std::string config_file, robot = "spot_articulated", gait = "trot", out_dir, push_text;
   double period = 0.05, horizon = 1.0, goal_x = NAN, goal_y = 0.0, velocity = NAN, speed = 0.8;
   double push_time = NAN, max_sim_time = NAN, replan_time = 2.0, rate = 100.0, goal_tolerance = 0.05;
-  bool cold = false;
+  bool cold = false, no_multipliers = false;
   app.add_option("--config", config_file, "YAML problem file for everything else (terrain, tolerances, ...)");
   app.add_option("--robot", robot, "robot id or role-file path (default spot_articulated)");
   app.add_option("--gait", gait, "gait (default trot)");
@@ -106,6 +106,8 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate, "executed.csv sample rate [Hz] (default 100)");
   app.add_option("--goal-tolerance", goal_tolerance, "goal reached: base within this [m] of the goal, at rest (default 0.05)");
   app.add_flag("--cold", cold, "no warm start: every replan from the cold initial guess (for comparison)");
+  app.add_flag("--no-multipliers", no_multipliers,
+               "warm start the curves only: multipliers restart at zero and penalties at 1 (for comparison)");
   app.add_option("--out", out_dir, "output directory")->required();
   try {
     app.parse(argc, argv);
@@ -223,7 +225,7 @@ int main(int argc, char** argv) {
       opts.model = *model;
       const double elapsed = CanonicalTime(t - good_start);
       if (good.problem && !cold)
-        opts.warm_start = PlanWarmStart{&good.problem->trajectory(), elapsed, good.problem.get(), "in-process"};
+        opts.warm_start = PlanWarmStart{&good.problem->trajectory(), elapsed, no_multipliers ? nullptr : good.problem.get(), "in-process"};
       const auto wall0 = std::chrono::steady_clock::now();
       PlanJobResult job = RunPlanJob(cfg, opts);
       const double wall_ms =

@@ -567,7 +567,8 @@ void PlanningProblem::WarmStartShifted(const Trajectory& prev, double elapsed, c
         if (IsZeroForceNode(f, b)) Eigen::Map<Vec3>(f.block(b)).setZero();
   }
   if (prev_problem) {
-    rho_ = prev_problem->rho_;
+    // Penalties restart moderate (as after a mesh refinement).
+    for (int f = 0; f < kNumConstraintFamilies; ++f) rho_[f] = std::min(prev_problem->rho_[f], kWarmStartRhoMax);
     // Constraints of the same family at the same (shifted) time, matched in creation
     // order; times compared to 1e-7 s.
     auto key = [](int family, double t) { return std::make_pair(family, std::llround(t * 1e7)); };

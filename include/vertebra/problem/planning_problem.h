@@ -59,9 +59,9 @@ class PlanningProblem {
   // knots and blocks; a stance foot past the previous horizon is put on the terrain, the
   // fixed final boundary values stay this problem's own, and a force
   // node where the previous plan has no stance keeps the cold guess. If
-  // `previous_problem` is given (in process), its penalty weights and the multipliers of
-  // every constraint of the same family at the shifted time are carried over, times
-  // `multiplier_scale`. The initial state (config().initial_state) is re-applied last.
+  // `previous_problem` is given (in process), its penalty weights (capped at 1e4, as
+  // after a mesh refinement) and the multipliers of every constraint of the same family
+  // at the shifted time are carried over, times `multiplier_scale`. The initial state (config().initial_state) is re-applied last.
   void WarmStartShifted(const Trajectory& previous, double elapsed, const PlanningProblem* previous_problem = nullptr,
                         double multiplier_scale = 1.0);
 
