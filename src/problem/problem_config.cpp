@@ -74,7 +74,7 @@ const std::vector<OptionInfo>& ProblemOptions() {
 
 const std::vector<std::string>& StructuredProblemKeys() {
   static const std::vector<std::string> keys = {"schema_version", "description", "goal.x", "goal.y",
-                                                "terrain", "reference.points"};
+                                                "terrain", "reference.points", "initial_state"};
   return keys;
 }
 
@@ -271,6 +271,7 @@ Status ProblemConfig::Validate() const {
   Status s;
   VisitOptions(*this, CheckOption{&s});
   VERTEBRA_RETURN_IF_ERROR(s);
+  if (initial_state) VERTEBRA_RETURN_IF_ERROR(initial_state->Validate());
   return ValidateRelations(*this);
 }
 
@@ -441,6 +442,11 @@ Status ParseProblemYaml(const std::string& text, const std::string& path, Proble
     }
     if (const auto n = Find(root, "terrain")) VERTEBRA_RETURN_IF_ERROR(ReadTerrain(r, *n, path, c));
     if (const auto n = Find(root, "reference.points")) VERTEBRA_RETURN_IF_ERROR(ReadReferencePoints(r, *n, c));
+    if (const auto n = Find(root, "initial_state")) {
+      InitialState state;
+      VERTEBRA_RETURN_IF_ERROR(ParseInitialState(*n, path, &state));
+      c->initial_state = state;
+    }
   } catch (const YAML::Exception& e) {
     return InvalidArgument(path + ": malformed problem file: " + e.what());
   }
@@ -559,6 +565,10 @@ std::string ProblemConfigToYaml(const ProblemConfig& c) {
       }
       e << YAML::EndSeq;
     };
+  }
+  if (c.initial_state) {
+    const YAML::Node block = YAML::Load(InitialStateToYaml(*c.initial_state));
+    root.At("initial_state").leaf = [block](YAML::Emitter& e) { e << block; };
   }
   YAML::Emitter e;
   root.Emit(e);
