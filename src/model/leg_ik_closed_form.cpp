@@ -173,6 +173,7 @@ LegClosedFormIk::Reach LegClosedFormIk::CalcReach(const Vec3& r_SF_S) const {
   E.row(1) = p.e2.transpose();
   Vec3 r_AF = r_SF_S;
   Mat3 d_rAF = Mat3::Identity();
+  Mat3 M = Mat3::Identity();  // r_AF = M (r_SF_S - origin), a rotation
   if (kind_ == LegClosedFormKind::kHaaHfeKfe) {
     LegVector q(3);
     double cs[6];
@@ -180,7 +181,7 @@ LegClosedFormIk::Reach LegClosedFormIk::CalcReach(const Vec3& r_SF_S) const {
     const double c0 = cs[0], s0 = -cs[1];  // cos(q0), -sin(q0)
     const Vec3& a0 = haa_.axis;
     const Mat3 Rm = c0 * Mat3::Identity() + s0 * Skew(a0) + (1.0 - c0) * a0 * a0.transpose();  // Rot(a0, -q0)
-    const Mat3 M = Rm * haa_.X_S_J0.linear().transpose();
+    M = Rm * haa_.X_S_J0.linear().transpose();
     r_AF = M * (r_SF_S - haa_.X_S_J0.translation());
     const Vec3 a_x_r = a0.cross(r_AF);
     const double den = p.n.dot(a_x_r);
@@ -189,7 +190,10 @@ LegClosedFormIk::Reach LegClosedFormIk::CalcReach(const Vec3& r_SF_S) const {
   }
   const Eigen::Vector2d y = E * (r_AF - p.c);
   out.value = y.norm();
-  if (out.value > 1e-12) out.d_r = (y.transpose() / out.value) * E * d_rAF;
+  if (out.value > 1e-12) {
+    out.d_r = (y.transpose() / out.value) * E * d_rAF;
+    if (!out.d_r.isZero()) out.radial = M.transpose() * (E.transpose() * (y / out.value));
+  }
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "vertebra/problem/leg_joint_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/LU>
@@ -43,7 +44,11 @@ std::optional<LegJointModel> LegJointModel::Make(const RobotModel& model, int fo
 }
 
 void LegJointModel::Solve(const Vec3& r_SF_S, State* s) const {
-  const bool clamped = ik.Solve(r_SF_S, &s->q);
+  s->reach = ik.CalcReach(r_SF_S);
+  const double reach_bound = std::clamp(s->reach.value, reach_min, reach_max);
+  s->projected = reach_bound != s->reach.value && !s->reach.radial.isZero();
+  const Vec3 target = s->projected ? Vec3(r_SF_S - (s->reach.value - reach_bound) * s->reach.radial) : r_SF_S;
+  const bool clamped = ik.Solve(target, &s->q);
   for (int i = 0; i < n; ++i) {
     const double d = s->q[i] - nominal[i];
     if (!(std::abs(d) <= M_PI)) s->q[i] = nominal[i] + std::remainder(d, 2.0 * M_PI);
@@ -53,13 +58,18 @@ void LegJointModel::Solve(const Vec3& r_SF_S, State* s) const {
   const Mat3 J = s->J;
   const double det = J.determinant();
   const double sigma_min_bound = 2.0 * std::abs(det) / std::max(1e-300, J.squaredNorm());
-  s->exact = !clamped && sigma_min_bound >= kMinSingular && (s->frames.r_SF_S - r_SF_S).norm() <= 1e-6 + kReachedTol;
-  if (s->exact) {
+  const bool invertible =
+      !clamped && sigma_min_bound >= kMinSingular && (s->frames.r_SF_S - target).norm() <= 1e-6 + kReachedTol;
+  s->exact = invertible && !s->projected;
+  if (invertible) {
     s->J_inv = J.inverse();
   } else {
     s->J_inv = J.transpose() * (J * J.transpose() + kDamping * kDamping * Mat3::Identity()).inverse();
   }
-  s->reach = ik.CalcReach(r_SF_S);
+  s->dq_dr = s->J_inv;
+  // P = 1 - w (d|y|/dr at the projected target): with it the KFE row of dq/dr is
+  // exactly zero (on the bound the knee angle is fixed); w is the same at r and r'.
+  if (s->projected) s->dq_dr -= (s->J_inv * s->reach.radial) * ik.CalcReach(target).d_r;
 }
 
 }  // namespace vertebra

@@ -34,7 +34,7 @@ bool LegJointPositionConstraint::Evaluate(double const* const* p, double* residu
   double D[FootInSegment::kMaxRows * 3];
   for (int k = 0; k < nr; ++k) {
     const LimitRow& row = rows_[k];
-    const Eigen::RowVector3d d = row.index >= 0 ? Eigen::RowVector3d(state_.J_inv.row(row.index)) : state_.reach.d_r;
+    const Eigen::RowVector3d d = row.index >= 0 ? Eigen::RowVector3d(state_.dq_dr.row(row.index)) : state_.reach.d_r;
     for (int c = 0; c < 3; ++c) D[3 * k + c] = s * row.sign * d[c];
   }
   kin_.AddJacobian(nr, D, nullptr, nullptr, jacobians);

@@ -39,7 +39,7 @@ bool LegJointTorqueConstraint::Evaluate(double const* const* p, double* residual
   ZeroJacobians(nr, parameter_block_sizes(), jacobians);
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxLegJoints, kMaxLegJoints> N;
   CalcJacobianForceMatrix(state_.frames, state_.J, f, &N);
-  const Mat3 dtau_dr = -Mat3(N) * state_.J_inv;
+  const Mat3 dtau_dr = -Mat3(N) * state_.dq_dr;
   const Mat3 dtau_df = -Mat3(state_.J.transpose());
   double Dr[FootInSegment::kMaxRows * 3], Df[FootInSegment::kMaxRows * 3];
   for (int k = 0; k < nr; ++k)

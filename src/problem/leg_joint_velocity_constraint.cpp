@@ -39,7 +39,7 @@ bool LegJointVelocityConstraint::Evaluate(double const* const* p, double* residu
   ZeroJacobians(nr, parameter_block_sizes(), jacobians);
   LegJacobian M;
   CalcJacobianRateMatrix(state_.frames, state_.J, qd, &M);
-  const Mat3 Dr_q = -state_.J_inv * Mat3(M) * state_.J_inv;  // dqd/dr
+  const Mat3 Dr_q = -state_.J_inv * Mat3(M) * state_.dq_dr;  // dqd/dr
   double Dr[FootInSegment::kMaxRows * 3], Dv[FootInSegment::kMaxRows * 3];
   for (int k = 0; k < nr; ++k)
     for (int c = 0; c < 3; ++c) {

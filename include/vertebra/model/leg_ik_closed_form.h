@@ -69,6 +69,9 @@ class LegClosedFormIk {
   struct Reach {
     double value = 0.0;            // [m] |y|, unclamped (also beyond the workspace)
     Eigen::RowVector3d d_r = Eigen::RowVector3d::Zero();  // d|y| / d r_SF_S [m/m]
+    // Radial direction in S [m/m]: r_SF_S + lambda * radial keeps q0 and moves y
+    // to y + lambda y / |y| exactly, so d_r . radial = 1 (zero where d_r is).
+    Vec3 radial = Vec3::Zero();
   };
 
   LegClosedFormIk() = default;
@@ -102,7 +105,9 @@ class LegClosedFormIk {
   //   dq0 / dr = n^T M / (n . (a0 x r_AF)),
   //   d|y| / d r = (y / |y|)^T (e1, e2)^T d r_AF / d r;
   // it is set to zero where it is undefined (|y| = 0, or the lateral circle
-  // tangent, n . (a0 x r_AF) = 0).
+  // tangent, n . (a0 x r_AF) = 0). radial = M^T (e1, e2) y / |y|: a move along it
+  // changes r_AF by (e1, e2) y / |y|, which is normal to n, so the lateral-circle
+  // equation (hence q0) is unchanged and y moves along itself.
   Reach CalcReach(const Vec3& r_SF_S) const;
 
  private:

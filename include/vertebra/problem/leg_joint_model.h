@@ -13,6 +13,18 @@
 // approximation (the reach rows, whose own Jacobian stays exact, are what
 // pulls such a point back).
 //
+// Beyond the reach bounds. A target whose planar reach |y| is outside
+// [reach_min, reach_max] is first moved along the reach's radial direction w
+// (leg_ik_closed_form.h: q0 and the direction of y stay, |y| becomes the
+// nearest bound R) to r' = r - (|y| - R) w, and q = IK(r') with J, J^-1 at q.
+// The leg is then bent by min_knee_bend, J is invertible and the q-dependent
+// rows stay finite and continuous across the bound. Their derivative is
+//   dq/dr = J^-1 P,  P = 1 - w (d|y|/dr)(r')   (d|y|/dr w = 1),
+// i.e. the radial part is removed and the knee row is exactly zero (on the bound
+// the knee angle is fixed); the other rows leave out terms of first order in
+// |y| - R (exact on the bound). The reach rows, exact everywhere, pull the foot
+// back. Inside the bounds P = 1 and dq/dr = J^-1 exactly.
+//
 // Only three-joint HAA-HFE-KFE legs (square J) get the families; Make returns
 // nothing for other legs (the leg IK in ik/ still handles them after the plan).
 #pragma once
@@ -52,10 +64,13 @@ struct LegJointModel {
     LegFrames frames;
     LegJacobian J;
     Mat3 J_inv = Mat3::Identity();  // exact or damped inverse (see above)
-    bool exact = true;              // J_inv is the exact inverse at a reached target
+    Mat3 dq_dr = Mat3::Identity();  // J_inv P: dq / d r_SF_S [rad/m] (P = 1 within the reach bounds)
+    bool projected = false;         // the target was moved onto a reach bound first (above)
+    bool exact = true;              // J_inv is the exact inverse at the target, within the reach bounds
     LegClosedFormIk::Reach reach;
   };
-  // q (each angle wrapped to within pi of nominal), frames, J, J^-1 and the reach.
+  // q (each angle wrapped to within pi of nominal), frames, J, J^-1, dq/dr and
+  // the reach (of r_SF_S itself, unprojected).
   void Solve(const Vec3& r_SF_S, State* state) const;
 
  private:

@@ -5,7 +5,8 @@
 //       (|y| - reach_max) / s, (reach_min - |y|) / s        <= 0,  s = 0.1 rad | m
 // q_min/max: the URDF limits moved inward by joint_limits.position_margin;
 // reach bounds from joint_limits.min_knee_bend (joint_limit_config.h).
-// Jacobian: dq/dx = J^-1 dr/dx (implicit function theorem on FK(q) = r),
+// Jacobian: dq/dx = J^-1 dr/dx (implicit function theorem on FK(q) = r; beyond
+// the reach bounds J^-1 P, leg_joint_model.h),
 // d|y|/dx = (d|y|/dr) dr/dx with d|y|/dr from LegClosedFormIk::CalcReach;
 // dr/dx from FootInSegment. Blocks: base position and Euler nodes, torso
 // nodes, the foot's blocks at t. No allocation in Evaluate.

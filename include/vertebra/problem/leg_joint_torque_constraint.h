@@ -7,7 +7,8 @@
 //   c = (tau_i - tau_max,i) / s,  (-tau_i - tau_max,i) / s  <= 0,   s = 10 N m.
 // Jacobian: d(J^T f) = N dq + J^T df with N = d(J^T f)/dq at fixed f
 // (leg_chain.h: N_ik = f . a_min(i,k) x col_max(i,k)), so
-//   dtau/dx = -N J^-1 dr/dx - J^T df_S/dx.
+//   dtau/dx = -N J^-1 dr/dx - J^T df_S/dx
+// (beyond the reach bounds J^-1 P in place of J^-1, leg_joint_model.h).
 // Placed at stance times only (the force is zero in swing). Blocks: base
 // position and Euler nodes, torso nodes, the foot's and the force's blocks at t.
 #pragma once

@@ -6,7 +6,8 @@
 //   c = (qd_i - qd_max,i) / s,  (-qd_i - qd_max,i) / s  <= 0,   s = 1 rad/s.
 // Jacobian: from J qd = v, dJ qd + J dqd = dv, and dJ qd = M dq with
 // M = d(J qd)/dq at fixed qd (leg_chain.h: column k = sum_i qd_i a_min(i,k) x col_max(i,k)),
-//   dqd/dx = J^-1 (dv/dx - M J^-1 dr/dx).
+//   dqd/dx = J^-1 (dv/dx - M J^-1 dr/dx)
+// (beyond the reach bounds J^-1 P in place of the second J^-1, leg_joint_model.h).
 // Blocks: base position and Euler nodes, torso nodes, the foot's blocks at t.
 #pragma once
 
