@@ -38,7 +38,9 @@ std::string FamiliesMarkdownTable() {
       dense += (dense.empty() ? "`" : ", `") + std::string(DenseFamilyName(d)) + "`";
     }
     out += "| `" + std::string(f.name) + "` | " + Cell(f.unit) + " | " + FamilyGroupName(f.group) + " | " +
-           (f.on_by_default ? "yes" : "no (`joint_limits`)") + " | " + Cell(f.violation) + " | " + dense + " |\n";
+           (f.on_by_default ? (f.group == FamilyGroup::kJointLimits ? "yes (`joint_limits` can turn it off)" : "yes")
+                            : "no (`joint_limits`)") +
+           " | " + Cell(f.violation) + " | " + dense + " |\n";
   }
   out += "\n| dense metric (`dense` key) | unit | value at one sample | tolerance |\n|---|---|---|---|\n";
   // The option that sets each tolerance, found by probing a config: the field

@@ -5,6 +5,8 @@
 
 #include <Eigen/LU>
 
+#include "vertebra/model/dynamics_residual.h"
+
 namespace vertebra {
 
 namespace {
@@ -15,6 +17,10 @@ constexpr double kDamping = 0.02;    // [m/rad] lambda of the damped inverse
 constexpr double kMinSingular = 0.01;  // [m/rad]
 constexpr double kReachedTol = 1e-9; // [m]
 }  // namespace
+
+double JointTorqueScale(const RobotModel& model) {
+  return model.total_mass() * kGravity * model.nominal_base_height();
+}
 
 std::optional<LegJointModel> LegJointModel::Make(const RobotModel& model, int foot, const JointLimitConfig& cfg) {
   const LegInfo& leg = model.leg(foot);

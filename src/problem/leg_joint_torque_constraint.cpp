@@ -20,7 +20,7 @@ std::unique_ptr<LegJointTorqueConstraint> LegJointTorqueConstraint::Make(const R
 
 LegJointTorqueConstraint::LegJointTorqueConstraint(const RobotModel& model, std::shared_ptr<const LegJointModel> leg,
                                                    std::vector<LimitRow> rows, Trajectory* traj, double t, Side side)
-    : Constraint(ConstraintFamily::kLegJointTorque, t, kScale),
+    : Constraint(ConstraintFamily::kLegJointTorque, t, JointTorqueScale(model)),
       leg_(std::move(leg)),
       rows_(std::move(rows)),
       kin_(model, leg_->foot, traj, t, &params_, FootInSegment::kForce, side) {
@@ -32,7 +32,7 @@ bool LegJointTorqueConstraint::Evaluate(double const* const* p, double* residual
   leg_->Solve(kin_.r_SF_S(), &state_);
   const Vec3& f = kin_.f_S();
   const Vec3 tau = -(state_.J.transpose() * f);
-  const double s = 1.0 / kScale;
+  const double s = 1.0 / scale();
   const int nr = static_cast<int>(rows_.size());
   for (int k = 0; k < nr; ++k) residuals[k] = s * (rows_[k].sign * tau[rows_[k].index] + rows_[k].offset);
   if (jacobians == nullptr) return true;

@@ -27,7 +27,7 @@ std::unique_ptr<TorsoJointTorqueConstraint> TorsoJointTorqueConstraint::Make(con
 TorsoJointTorqueConstraint::TorsoJointTorqueConstraint(const RobotModel& model, std::vector<int> joints,
                                                        std::vector<double> effort, Trajectory* traj, double t,
                                                        Side side)
-    : Constraint(ConstraintFamily::kTorsoJointTorque, t, kScale),
+    : Constraint(ConstraintFamily::kTorsoJointTorque, t, JointTorqueScale(model)),
       tree_(model.trbd_tree()),
       joint_(std::move(joints)),
       effort_(std::move(effort)),
@@ -79,7 +79,7 @@ bool TorsoJointTorqueConstraint::Evaluate(double const* const* p, double* residu
     W_[segment_[k]].tail<3>() += fB[k];
   }
   CalcJointTorques(tree_, data_, bm.V, &W_, tau_, jac ? &der_ : nullptr);
-  const double s = 1.0 / kScale;
+  const double s = 1.0 / scale();
   const int np = static_cast<int>(joint_.size());
   for (int r = 0; r < np; ++r) {
     residuals[2 * r] = s * (tau_[joint_[r]] - effort_[r]);

@@ -62,10 +62,11 @@ TEST(ConstraintFamilies, NamesAreUniqueAndEveryDenseMetricChecksAFamily) {
     EXPECT_TRUE(dense_used.count(d.name)) << "dense metric " << d.name << " re-checks no family";
     EXPECT_GT(d.tolerance(ProblemConfig{}), 0.0) << d.name;
   }
-  // The table's off-by-default families are the joint_limits switches, all off by default.
+  // Every family is on by default, the joint_limits ones through their switches
+  // (a problem file can turn each off).
   const JointLimitConfig jl;
-  EXPECT_FALSE(jl.leg_position || jl.leg_velocity || jl.leg_torque || jl.torso_torque);
-  for (const FamilyInfo& f : kFamilies) EXPECT_EQ(f.on_by_default, f.group != FamilyGroup::kJointLimits) << f.name;
+  EXPECT_TRUE(jl.leg_position && jl.leg_velocity && jl.leg_torque && jl.torso_torque);
+  for (const FamilyInfo& f : kFamilies) EXPECT_TRUE(f.on_by_default) << f.name;
 }
 
 }  // namespace

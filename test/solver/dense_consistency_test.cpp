@@ -39,6 +39,7 @@ struct PlanCase {
   const char* gait;
   double distance;
   bool rigid;
+  int max_inner_iterations = 0;  // 0: the default (solver.max_inner_iterations)
 };
 
 std::string RobotArg(const PlanCase& c) {
@@ -130,6 +131,7 @@ TEST_P(DenseConsistency, TrajectoryCsvHoldsTheDynamicsAndForcesVanishAtSwitches)
   config.rigid = c.rigid;
   config.output_rate = 1000.0;
   config.max_time = 600.0;  // consistency is checked here, not speed (vertebra-bench measures that)
+  if (c.max_inner_iterations > 0) config.max_inner_iterations = c.max_inner_iterations;
   auto model = LoadRobot(config.robot);
   ASSERT_TRUE(model.ok()) << model.status().message();
   PlanJobOptions o;
@@ -191,7 +193,11 @@ TEST_P(DenseConsistency, TrajectoryCsvHoldsTheDynamicsAndForcesVanishAtSwitches)
 INSTANTIATE_TEST_SUITE_P(
     Plans, DenseConsistency,
     ::testing::Values(PlanCase{"default_bound", "spot_articulated", "bound", 2.5, false},
-                      PlanCase{"headline_bound", "spot_articulated", "bound", 4.0, false},
+                      // With the joint-space families on (their default) the headline needs
+                      // longer inner solves (measured, threads 1: 30 inner iterations per outer
+                      // end infeasible after 40/1200 outer/inner with leg_joint_torque 1.09 N m
+                      // left; 60 succeed in 11/437).
+                      PlanCase{"headline_bound", "spot_articulated", "bound", 4.0, false, 60},
                       PlanCase{"rigid_trot", "spot_rigid", "trot", 2.0, false},
                       PlanCase{"anymal_c_trot", "anymal_c", "trot", 2.0, false},
                       PlanCase{"prismatic_bound", "robots/spot_prismatic.yaml", "bound", 2.5, false}),

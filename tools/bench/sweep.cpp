@@ -69,8 +69,9 @@ std::string Now() {
 using Run = vertebra::bench::SweepRun;
 
 Run Solve(const vertebra::RobotModelPtr& model, const std::string& robot, const std::string& gait, double distance,
-          double duration, bool rigid, double max_time, int threads) {
-  const ProblemConfig c = vertebra::bench::SweepProblem(robot, gait, distance, duration, rigid, max_time, threads);
+          double duration, bool rigid, double max_time, int threads, bool joint_limits) {
+  ProblemConfig c = vertebra::bench::SweepProblem(robot, gait, distance, duration, rigid, max_time, threads);
+  vertebra::bench::SetJointLimitFamilies(joint_limits, &c);
   vertebra::PlanJobOptions o;
   o.model = model;
   Run r;
@@ -78,6 +79,7 @@ Run Solve(const vertebra::RobotModelPtr& model, const std::string& robot, const 
   r.distance = distance;
   r.duration = duration;
   r.rigid = rigid;
+  r.joint_limits = joint_limits;
   const auto t0 = Clock::now();
   vertebra::PlanJobResult job = vertebra::RunPlanJob(c, o);
   r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -116,6 +118,7 @@ json ToJson(const Run& r) {
             {"distance_m", r.distance},
             {"duration_s", r.duration},
             {"mode", r.rigid ? "rigid" : "articulated"},
+            {"joint_limits", r.joint_limits},
             {"exit_code", r.exit_code},
             {"status", r.status},
             {"success", r.exit_code == vertebra::kExitSuccess},
@@ -246,6 +249,12 @@ int RunSweep(int argc, char** argv) {
   app.add_option("--max-time", max_time, "wall-clock budget per solve [s]")->capture_default_str();
   app.add_option("--headline-runs", headline_runs, "runs of the headline case (median reported); 0 skips it")
       ->capture_default_str();
+  std::string joint_limits = "on";
+  app.add_option("--joint-limits", joint_limits,
+                 "the four joint-space families (joint_limits.leg_position, leg_velocity, leg_torque, torso_torque): "
+                 "on (their default) or off in every solve, or both: the headline alternates runs with them on and "
+                 "off and reports both medians and their ratio (the grid and horizon runs then have them on)")
+      ->capture_default_str();
   app.add_flag("--horizon-scaling", horizon_scaling, "also run trot at 0.8 m/s for T = 1.5, 3, 6, 12 s");
   app.add_flag("--no-grid", no_grid, "skip the gait x distance grid");
   bool profile = false;
@@ -293,6 +302,9 @@ int RunSweep(int argc, char** argv) {
   if (!std::isfinite(max_time) || !(max_time > 0.0)) return bad("--max-time: must be a finite number > 0");
   if (headline_runs < 0 || headline_runs > 1000) return bad("--headline-runs: must be in 0..1000");
   if (threads < 0 || threads > 256) return bad("--threads: must be in 0..256");
+  if (joint_limits != "on" && joint_limits != "off" && joint_limits != "both")
+    return bad("--joint-limits: must be on, off or both, got '" + joint_limits + "'");
+  const bool families = joint_limits != "off";
   const bool remote = app.count("--servers") > 0;
   int servers = 0, domain = 0, in_flight = 0;
   double server_timeout_s = 10.0;
@@ -355,7 +367,7 @@ int RunSweep(int argc, char** argv) {
       for (const std::string& g : gaits)
         for (double d : distances)
           for (bool rigid : {true, false}) {
-            const Run r = Solve(*model, robot, g, d, duration, rigid, max_time, threads);
+            const Run r = Solve(*model, robot, g, d, duration, rigid, max_time, threads, families);
             PrintRow(r);
             grid.push_back(ToJson(r));
             results["grid"] = grid;
@@ -367,8 +379,10 @@ int RunSweep(int argc, char** argv) {
       std::vector<ProblemConfig> problems;
       for (const std::string& g : gaits)
         for (double d : distances)
-          for (bool rigid : {true, false})
+          for (bool rigid : {true, false}) {
             problems.push_back(vertebra::bench::SweepProblem(robot, g, d, duration, rigid, max_time, threads));
+            vertebra::bench::SetJointLimitFamilies(families, &problems.back());
+          }
       vertebra::bench::RemoteSweepOptions ro;
       ro.servers = servers;
       ro.domain = domain;
@@ -436,52 +450,72 @@ int RunSweep(int argc, char** argv) {
     std::fflush(stdout);
   }
 
-  // Headline case alone: articulated bound, 4 m in 3 s.
+  // Headline case alone: articulated bound, 4 m in 3 s. With --joint-limits both,
+  // runs with the joint-space families on and off alternate (on, off, on, ...), so
+  // that both see the same machine load.
   if (headline_runs > 0) {
-    std::printf("\n== headline: articulated bound, 4 m in 3 s, %d runs%s\n", headline_runs,
-                remote ? " (in this process: a timing)" : "");
+    std::vector<bool> modes = {families};
+    if (joint_limits == "both") modes = {true, false};
+    std::printf("\n== headline: articulated bound, 4 m in 3 s, %d runs%s, joint-space families %s\n", headline_runs,
+                remote ? " (in this process: a timing)" : "",
+                modes.size() == 2 ? "on and off, alternating" : (families ? "on" : "off"));
     PrintHeader();
-    json runs = json::array();
-    std::vector<double> solve_times, wall_times;
-    std::vector<Run> headline;
-    int successes = 0;
-    for (int i = 0; i < headline_runs; ++i) {
-      const Run r = Solve(*model, robot, "bound", 4.0, 3.0, false, max_time, threads);
-      PrintRow(r);
-      headline.push_back(r);
-      runs.push_back(ToJson(r));
-      solve_times.push_back(r.solve_time_s);
-      wall_times.push_back(r.wall_s);
-      successes += r.exit_code == vertebra::kExitSuccess ? 1 : 0;
+    std::vector<std::vector<Run>> by_mode(modes.size());
+    for (int i = 0; i < headline_runs; ++i)
+      for (std::size_t k = 0; k < modes.size(); ++k) {
+        const Run r = Solve(*model, robot, "bound", 4.0, 3.0, false, max_time, threads, modes[k]);
+        PrintRow(r);
+        by_mode[k].push_back(r);
+      }
+    std::vector<double> medians;
+    for (std::size_t k = 0; k < modes.size(); ++k) {
+      const std::vector<Run>& headline = by_mode[k];
+      json runs = json::array();
+      std::vector<double> solve_times, wall_times;
+      int successes = 0;
+      for (const Run& r : headline) {
+        runs.push_back(ToJson(r));
+        solve_times.push_back(r.solve_time_s);
+        wall_times.push_back(r.wall_s);
+        successes += r.exit_code == vertebra::kExitSuccess ? 1 : 0;
+      }
+      const double med = Median(solve_times), med_wall = Median(wall_times);
+      medians.push_back(med);
+      const char* label = modes[k] ? "joint-space families on" : "joint-space families off";
+      if (profile && !headline.empty()) {
+        // The run whose solve time is closest to the median.
+        const Run* m = &headline[0];
+        for (const Run& r : headline)
+          if (std::abs(r.solve_time_s - med) < std::abs(m->solve_time_s - med)) m = &r;
+        const double other = m->solve_time_s - m->evaluation_s - m->linear_solver_s - m->preprocess_s - m->check_s;
+        auto line = [&](const char* what, double sec) {
+          std::printf("  %-44s %8.3f s %6.1f %%\n", what, sec, 100.0 * sec / m->wall_s);
+        };
+        std::printf("profile of the median headline run, %s (%d outer, %d inner iterations, %d refinement rounds, "
+                    "%.2f ms per inner iteration):\n",
+                    label, m->outer, m->inner, m->refinement_rounds, 1e3 * m->solve_time_s / std::max(1, m->inner));
+        line("residual + Jacobian evaluation", m->evaluation_s);
+        line("linear algebra (J^T J, Cholesky, solves)", m->linear_solver_s);
+        line("Ceres per-solve setup", m->preprocess_s);
+        line("violation checks of the outer loop", m->check_s);
+        line("rest of the solve (step logic, AL updates)", other);
+        line("problem assembly (all rounds)", m->build_s);
+        line("dense checks (all rounds)", m->dense_check_s);
+        line("job wall time", m->wall_s);
+      }
+      std::printf("headline (%s) median solve time %.3f s (wall %.3f s; min %.3f, max %.3f), %d/%d successful\n",
+                  label, med, med_wall, *std::min_element(solve_times.begin(), solve_times.end()),
+                  *std::max_element(solve_times.begin(), solve_times.end()), successes, headline_runs);
+      results[modes[k] || modes.size() == 1 ? "headline" : "headline_joint_limits_off"] = {
+          {"gait", "bound"},       {"distance_m", 4.0},          {"duration_s", 3.0},
+          {"mode", "articulated"}, {"joint_limits", modes[k]},   {"runs", runs},
+          {"median_solve_time_s", med}, {"median_wall_time_s", med_wall}, {"successes", successes}};
     }
-    const double med = Median(solve_times), med_wall = Median(wall_times);
-    if (profile && !headline.empty()) {
-      // The run whose solve time is closest to the median.
-      const Run* m = &headline[0];
-      for (const Run& r : headline)
-        if (std::abs(r.solve_time_s - med) < std::abs(m->solve_time_s - med)) m = &r;
-      const double other = m->solve_time_s - m->evaluation_s - m->linear_solver_s - m->preprocess_s - m->check_s;
-      auto line = [&](const char* what, double s) {
-        std::printf("  %-44s %8.3f s %6.1f %%\n", what, s, 100.0 * s / m->wall_s);
-      };
-      std::printf("profile of the median headline run (%d outer, %d inner iterations, %d refinement rounds, "
-                  "%.2f ms per inner iteration):\n",
-                  m->outer, m->inner, m->refinement_rounds, 1e3 * m->solve_time_s / std::max(1, m->inner));
-      line("residual + Jacobian evaluation", m->evaluation_s);
-      line("linear algebra (J^T J, Cholesky, solves)", m->linear_solver_s);
-      line("Ceres per-solve setup", m->preprocess_s);
-      line("violation checks of the outer loop", m->check_s);
-      line("rest of the solve (step logic, AL updates)", other);
-      line("problem assembly (all rounds)", m->build_s);
-      line("dense checks (all rounds)", m->dense_check_s);
-      line("job wall time", m->wall_s);
+    if (medians.size() == 2) {
+      const double ratio = medians[0] / medians[1];
+      std::printf("headline median solve time, families on / off: %.2f\n", ratio);
+      results["headline_on_off_solve_time_ratio"] = ratio;
     }
-    std::printf("headline median solve time %.3f s (wall %.3f s; min %.3f, max %.3f), %d/%d successful\n", med,
-                med_wall, *std::min_element(solve_times.begin(), solve_times.end()),
-                *std::max_element(solve_times.begin(), solve_times.end()), successes, headline_runs);
-    results["headline"] = {{"gait", "bound"},          {"distance_m", 4.0},      {"duration_s", 3.0},
-                           {"mode", "articulated"},    {"runs", runs},           {"median_solve_time_s", med},
-                           {"median_wall_time_s", med_wall}, {"successes", successes}};
     if (!write()) return bad("--out: cannot write '" + out + "'");
     std::fflush(stdout);
   }
@@ -493,7 +527,7 @@ int RunSweep(int argc, char** argv) {
     PrintHeader();
     json scaling = json::array();
     for (double T : {1.5, 3.0, 6.0, 12.0}) {
-      const Run r = Solve(*model, robot, "trot", 0.8 * T, T, false, max_time, threads);
+      const Run r = Solve(*model, robot, "trot", 0.8 * T, T, false, max_time, threads, families);
       PrintRow(r);
       std::printf("        variables %d, residuals %d\n", r.variables, r.residuals);
       scaling.push_back(ToJson(r));

@@ -19,6 +19,11 @@ ProblemConfig SweepProblem(const std::string& robot, const std::string& gait, do
   return c;
 }
 
+void SetJointLimitFamilies(bool on, ProblemConfig* c) {
+  c->joint_limits.leg_position = c->joint_limits.leg_velocity = on;
+  c->joint_limits.leg_torque = c->joint_limits.torso_torque = on;
+}
+
 void FillFromReport(const nlohmann::json& report, SweepRun* run) {
   if (!report.is_object()) return;
   if (report.contains("status") && report["status"].is_string()) run->status = report["status"].get<std::string>();

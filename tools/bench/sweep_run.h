@@ -17,6 +17,7 @@ struct SweepRun {
   double distance = 0.0;   // final distance along the heading [m]
   double duration = 0.0;   // horizon T [s]
   bool rigid = false;      // true: no torso-joint variables
+  bool joint_limits = true;  // the four joint-space families on (their default) or off
   int exit_code = 0;       // vertebra-solve's exit code; remote: the reply's PlanCode (the same numbers, 5 busy),
                            // or 7 no_server / 8 no_reply / 1 client_error when no reply came (sweep_remote.h)
   std::string status;      // report.json "status" (success, infeasible, time_limit, cancelled,
@@ -48,6 +49,10 @@ struct SweepRun {
 // threads_per_job).
 ProblemConfig SweepProblem(const std::string& robot, const std::string& gait, double distance, double duration,
                            bool rigid, double max_time, int threads);
+
+// Turns the four joint-space families (joint_limits.leg_position, leg_velocity,
+// leg_torque, torso_torque) on or off in `config`.
+void SetJointLimitFamilies(bool on, ProblemConfig* config);
 
 // Fills the outcome fields of `run` (status, iterations, solve time, sizes,
 // worst violation) from a report.json object as RunPlanJob assembles it. The

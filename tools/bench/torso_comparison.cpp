@@ -181,10 +181,7 @@ json RunCell(const RobotModelPtr& model, const std::string& robot, const std::st
              const std::string& dir) {
   ProblemConfig c = SweepProblem(robot, gait, distance, duration, rigid, max_time, threads);
   c.cycle_rule = rule;
-  if (joint_limits) {
-    c.joint_limits.leg_position = c.joint_limits.leg_velocity = true;
-    c.joint_limits.leg_torque = c.joint_limits.torso_torque = true;
-  }
+  SetJointLimitFamilies(joint_limits, &c);
   PlanJobOptions o;
   o.model = model;
   const auto t0 = std::chrono::steady_clock::now();
@@ -439,7 +436,7 @@ int RunTorsoComparison(int argc, char** argv) {
   std::vector<double> distances = {1, 2, 3, 4, 5, 6, 7};
   double duration = 3.0, max_time = 30.0;
   int threads = 0;
-  bool joint_limits = false;
+  bool joint_limits = true, no_joint_limits = false;
   app.add_flag("--torso-comparison", flag, "run the comparison (the dispatch flag of vertebra-bench)");
   app.add_option("--out-dir", out_dir, "output directory (created)")->capture_default_str();
   app.add_option("--gaits", gaits, "comma-separated gaits")->delimiter(',')->capture_default_str();
@@ -452,10 +449,14 @@ int RunTorsoComparison(int argc, char** argv) {
   app.add_option("--max-time", max_time, "wall-clock budget per solve [s]; a cell over it reports time_limit")
       ->capture_default_str();
   app.add_option("--threads", threads, "Ceres and IK threads per cell (0: number of cores)")->capture_default_str();
-  app.add_flag("--joint-limits", joint_limits,
-               "turn on the four joint-space families (joint_limits.leg_position, leg_velocity, leg_torque, "
-               "torso_torque) in every cell, so that success also means within the URDF limits at the "
-               "constraint points and densely");
+  auto* jl_on = app.add_flag("--joint-limits", joint_limits,
+                             "the four joint-space families (joint_limits.leg_position, leg_velocity, leg_torque, "
+                             "torso_torque) in every cell, so that success also means within the limits at the "
+                             "constraint points and densely (their default; kept for older command lines)");
+  app.add_flag("--no-joint-limits", no_joint_limits,
+               "turn the four joint-space families off in every cell (the limits are then only checked on the IK "
+               "conversion after the solve)")
+      ->excludes(jl_on);
   app.add_option("--robot", robot, "robot id; the rigid mode is the same robot with rigid: true")->capture_default_str();
   try {
     app.parse(argc, argv);
@@ -467,6 +468,7 @@ int RunTorsoComparison(int argc, char** argv) {
     std::cerr << "vertebra-bench --torso-comparison: " << m << "\n";
     return 2;
   };
+  joint_limits = !no_joint_limits;
   for (const std::string& g : gaits) {
     auto t = GaitTypeFromName(g);
     if (!t.ok()) return bad("--gaits: " + t.status().message());
@@ -503,10 +505,10 @@ int RunTorsoComparison(int argc, char** argv) {
                          "leg_positive_work_J and torso_positive_work_J integrate max(0, tau qd) over them"},
                         {"joint_limit_families", joint_limits},
                         {"joint_limits_note",
-                         joint_limits ? "the joint-space families are constraints of every solve (--joint-limits); "
+                         joint_limits ? "the joint-space families are constraints of every solve (their default); "
                                         "joint_limits also reports the full-body check of the IK conversion"
                                       : "joint limits are checked on the IK conversion after the solve; the "
-                                        "joint-space families are off (without --joint-limits)"},
+                                        "joint-space families are off (--no-joint-limits)"},
                         {"cells", nlohmann::json::array()}};
   const std::string json_path = (fs::path(out_dir) / "comparison.json").string();
   for (const std::string& rule : rules)

@@ -132,14 +132,14 @@ inline constexpr FamilyInfo kFamilies[] = {
      "excess of |roll|, |pitch| over the bounds", {DF::kBaseAttitude, kNoDense}},
     {ConstraintFamily::kFootSeparation, "foot_separation", "m", FamilyGroup::kBounds, true,
      "max(0, d_min - u . (p_front - p_hind)) per side", {DF::kFootSeparation, kNoDense}},
-    {ConstraintFamily::kLegJointPosition, "leg_joint_position", "rad | m", FamilyGroup::kJointLimits, false,
+    {ConstraintFamily::kLegJointPosition, "leg_joint_position", "rad | m", FamilyGroup::kJointLimits, true,
      "excess of the leg IK joint positions over their limits and of the planar reach over its bounds",
      {DF::kLegJointPosition, kNoDense}},
-    {ConstraintFamily::kLegJointVelocity, "leg_joint_velocity", "rad/s", FamilyGroup::kJointLimits, false,
+    {ConstraintFamily::kLegJointVelocity, "leg_joint_velocity", "rad/s", FamilyGroup::kJointLimits, true,
      "max(0, |qd_i| - limit), qd = J^-1 v_SF_S", {DF::kLegJointVelocity, kNoDense}},
-    {ConstraintFamily::kLegJointTorque, "leg_joint_torque", "N m", FamilyGroup::kJointLimits, false,
+    {ConstraintFamily::kLegJointTorque, "leg_joint_torque", "N m", FamilyGroup::kJointLimits, true,
      "max(0, |tau_i| - limit), tau = -J^T f_S (massless legs, stance)", {DF::kLegJointTorque, kNoDense}},
-    {ConstraintFamily::kTorsoJointTorque, "torso_joint_torque", "N m | N", FamilyGroup::kJointLimits, false,
+    {ConstraintFamily::kTorsoJointTorque, "torso_joint_torque", "N m | N", FamilyGroup::kJointLimits, true,
      "max(0, |tau_j| - limit), Newton-Euler over the torso segments", {DF::kTorsoJointTorque, kNoDense}},
 };
 

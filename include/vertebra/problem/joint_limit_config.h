@@ -1,9 +1,10 @@
 // Options of the joint-space constraint families (problem file block
-// `joint_limits:`). Each family applies wherever the URDF gives the limit once
-// turned on. They are OFF by default for now: with them on, the headline bound,
-// the rigid bound 1.5 m, the rigid and ANYmal trots of the dense-consistency
-// tests and a service deadline test stop converging within their budgets
-// (measured; see config/problems/README.md).
+// `joint_limits:`). The four families are ON by default and apply wherever the
+// URDF gives the limit; a problem file turns each off (`leg_position: false`, ...)
+// and scales the limits. The default effort_scale 0.9 plans with 90 % of each URDF
+// effort, because the families' leg torque is that of massless legs (-J^T f) and
+// the full-body inverse dynamics of `vertebra-ik` adds the legs' own weight and
+// inertia (measured in config/problems/README.md, "joint_limits").
 //
 // The options are rows of the one option table (problem_options.h includes
 // VERTEBRA_JOINT_LIMIT_OPTIONS after VERTEBRA_PROBLEM_OPTIONS): the loader,
@@ -22,16 +23,16 @@ namespace vertebra {
 // absolute, in natural units.
 // clang-format off
 #define VERTEBRA_JOINT_LIMIT_OPTIONS(X) \
-  X(bool, leg_position, "joint_limits.leg_position", false, "", Any(), \
+  X(bool, leg_position, "joint_limits.leg_position", true, "", Any(), \
     "`leg_joint_position`: q = IK(r_SF_S) inside the URDF position limits, and the planar hip-foot reach inside its bounds") \
-  X(bool, leg_velocity, "joint_limits.leg_velocity", false, "", Any(), \
+  X(bool, leg_velocity, "joint_limits.leg_velocity", true, "", Any(), \
     "`leg_joint_velocity`: \\|J(q)^-1 v_SF_S\\| <= URDF velocity * `velocity_scale`") \
-  X(bool, leg_torque, "joint_limits.leg_torque", false, "", Any(), \
+  X(bool, leg_torque, "joint_limits.leg_torque", true, "", Any(), \
     "`leg_joint_torque`: \\|J(q)^T f_S\\| <= URDF effort * `effort_scale` (legs massless)") \
-  X(bool, torso_torque, "joint_limits.torso_torque", false, "", Any(), \
+  X(bool, torso_torque, "joint_limits.torso_torque", true, "", Any(), \
     "`torso_joint_torque`: Newton-Euler torque of each torso joint over the segments it carries <= effort * `effort_scale`") \
-  X(double, effort_scale, "joint_limits.effort_scale", 1.0, "", PositiveAtMost(100.0), \
-    "multiplies every URDF effort (leg and torso); > 1 allows more torque than the URDF") \
+  X(double, effort_scale, "joint_limits.effort_scale", 0.9, "", PositiveAtMost(100.0), \
+    "multiplies every URDF effort (leg and torso); > 1 allows more torque than the URDF; the default 0.9 keeps 10 % for what the massless-leg torque leaves out (the legs' own weight and inertia: on the default plan the full-body torque of `vertebra-ik` is up to 4 % above it)") \
   X(double, velocity_scale, "joint_limits.velocity_scale", 1.0, "", PositiveAtMost(100.0), \
     "multiplies every leg URDF velocity") \
   X(double, position_margin, "joint_limits.position_margin", 0.0, "rad", Range(0.0, 0.5), \

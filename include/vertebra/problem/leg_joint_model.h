@@ -47,6 +47,16 @@ struct LimitRow {
   double offset = 0.0;
 };
 
+// Residual scale of the joint torque families [N m per residual unit]: the
+// torque of the robot's weight at its nominal base height, m g h0 (251 N m for
+// spot_articulated). The force families are scaled by m g (contact_force_constraint.h)
+// and tau = -J^T f with |J| about h0, so a torque row weighs like the force rows
+// it comes from. Measured with all four families on (effort_scale 1, threads 1,
+// 30 inner iterations per outer): with 10 N m the rigid bound 1.5 m / 3 s and the
+// anymal_c trot 2 m / 3 s ended infeasible after 40 outer iterations (59/1763 and
+// 40/1200 outer/inner); with 250 N m both succeed (14/343 and 9/205).
+double JointTorqueScale(const RobotModel& model);
+
 struct LegJointModel {
   static std::optional<LegJointModel> Make(const RobotModel& model, int foot, const JointLimitConfig& config);
 

@@ -4,7 +4,8 @@
 // with f_S = R_BS^T R_IB^T f the force in the segment frame (foot_in_segment.h)
 // and q = IK(r_SF_S). Per joint i with a finite URDF effort (times
 // joint_limits.effort_scale):
-//   c = (tau_i - tau_max,i) / s,  (-tau_i - tau_max,i) / s  <= 0,   s = 10 N m.
+//   c = (tau_i - tau_max,i) / s,  (-tau_i - tau_max,i) / s  <= 0,
+// s = JointTorqueScale(model) = m g h0 [N m] (leg_joint_model.h).
 // Jacobian: d(J^T f) = N dq + J^T df with N = d(J^T f)/dq at fixed f
 // (leg_chain.h: N_ik = f . a_min(i,k) x col_max(i,k)), so
 //   dtau/dx = -N J^-1 dr/dx - J^T df_S/dx
@@ -24,7 +25,6 @@ namespace vertebra {
 
 class LegJointTorqueConstraint final : public Constraint {
  public:
-  static constexpr double kScale = 10.0;  // [N m] per residual unit
   // Returns null when no leg joint has a finite effort limit.
   static std::unique_ptr<LegJointTorqueConstraint> Make(const RobotModel& model,
                                                         std::shared_ptr<const LegJointModel> leg,

@@ -8,7 +8,9 @@
 // (model/base_wrench.h CalcJointTorques: the non-base rows of the inverse
 // dynamics whose base rows the dynamics family uses). Per torso joint with a
 // finite URDF effort (times joint_limits.effort_scale):
-//   c = (tau_j - tau_max) / s, (-tau_j - tau_max) / s <= 0,   s = 10 N m (or N).
+//   c = (tau_j - tau_max) / s, (-tau_j - tau_max) / s <= 0,
+// s = JointTorqueScale(model) = m g h0 (leg_joint_model.h; the same number for the
+// N rows of a prismatic joint).
 // Jacobian: d tau/d(q, qd, qdd, V_B, A0) from CalcJointTorques, V_B and A0
 // w.r.t. Euler angles/rates/accelerations and base rates from CalcBaseMotion
 // (dynamics_residual.h), and d tau_j / d W_s = -S_j^T with
@@ -26,13 +28,13 @@
 #include "vertebra/model/robot_model.h"
 #include "vertebra/problem/constraint.h"
 #include "vertebra/problem/joint_limit_config.h"
+#include "vertebra/problem/leg_joint_model.h"
 #include "vertebra/problem/trajectory.h"
 
 namespace vertebra {
 
 class TorsoJointTorqueConstraint final : public Constraint {
  public:
-  static constexpr double kScale = 10.0;  // [N m | N] per residual unit
   // Null when the trajectory has no torso joints or none has a finite effort.
   static std::unique_ptr<TorsoJointTorqueConstraint> Make(const RobotModel& model, const JointLimitConfig& config,
                                                           Trajectory* trajectory, double t, Side side);
