@@ -9,3 +9,10 @@ gait: trot
 distance: 1.5          # [m] along +x
 duration: 2.0          # T [s]
 terrain: flat        # h = 0 everywhere
+# With the joint-space families on (their default) this trot needs longer inner
+# solves: measured (threads 1), 30 inner iterations per outer end infeasible or at
+# the time limit after 37-40 outer iterations (also at effort scales 1.2 and 1.5);
+# 60 succeed in 12/591 outer/inner iterations, within the families' limits
+# (massless-leg torque 0.90 x the URDF effort).
+solver:
+  max_inner_iterations: 60
