@@ -32,7 +32,10 @@ check() {  # check DESCRIPTION COMMAND...
 }
 
 # A small plan (trot, 0.5 m in 1 s).
-if ! "$BIN/vertebra-solve" --out "$TMP/p" --gait trot --distance 0.5 --duration 1 --rate 100 >"$TMP/solve.log" 2>&1; then
+# A generous budget: with the joint-space families (on by default) this trot
+# takes 18 outer / 487 inner iterations, about 5 s optimized and over a minute
+# in the sanitizer build.
+if ! "$BIN/vertebra-solve" --out "$TMP/p" --gait trot --distance 0.5 --duration 1 --rate 100 --max-time 600 >"$TMP/solve.log" 2>&1; then
   echo "FAIL: vertebra-solve: $(tail -5 "$TMP/solve.log")"
   exit 1
 fi
