@@ -19,32 +19,12 @@ if [[ ! -x "$MPC" ]]; then
   echo "FATAL: $MPC is not an executable" >&2
   exit 1
 fi
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/mpc_cli.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
-failures=0
-fail() {
-  echo "FAIL: $*" >&2
-  failures=$((failures + 1))
-}
+CLI_NAME=mpc_cli
+# shellcheck source=../support/cli_expect.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_expect.sh"
 
-expect() {
-  local name=$1 want=$2 text=$3
-  shift 3
-  [[ "$1" == "--" ]] && shift
-  local err="$TMP/$name.stderr" code
-  timeout 600 "$MPC" "$@" >"$TMP/$name.stdout" 2>"$err"
-  code=$?
-  if [[ $code -ne $want ]]; then
-    fail "$name: exit status $code, expected $want (args: $*); stderr:"
-    tail -n 5 "$err" | sed 's/^/    /' >&2
-    return 1
-  fi
-  if ! grep -qF -- "$text" "$err" "$TMP/$name.stdout"; then
-    fail "$name: output does not contain '$text'"
-    return 1
-  fi
-  echo "ok: $name (exit $code)"
-}
+# expect <name> <exit code> <text the output must contain> -- <args...>
+expect() { expect_run 600 "$MPC" "$@"; }
 
 expect period_zero 2 "--period" -- --period 0 --out "$TMP/o"
 expect period_off_grid 2 "--period" -- --period 0.00005 --out "$TMP/o"

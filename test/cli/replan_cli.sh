@@ -19,35 +19,12 @@ if [[ ! -x "$SOLVE" ]]; then
   exit 1
 fi
 
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/replan_cli.XXXXXX")
-trap 'rm -rf "$TMP"' EXIT
+CLI_NAME=replan_cli
+# shellcheck source=../support/cli_expect.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_expect.sh"
 
-failures=0
-fail() {
-  echo "FAIL: $*" >&2
-  failures=$((failures + 1))
-}
-
-# expect <name> <exit code> <text stderr must contain> -- <args...>
-expect() {
-  local name=$1 want=$2 text=$3
-  shift 3
-  [[ "$1" == "--" ]] && shift
-  local err="$TMP/$name.stderr" code
-  timeout 300 "$SOLVE" "$@" >"$TMP/$name.stdout" 2>"$err"
-  code=$?
-  if [[ $code -ne $want ]]; then
-    fail "$name: exit status $code, expected $want (args: $*); stderr:"
-    tail -n 5 "$err" | sed 's/^/    /' >&2
-    return
-  fi
-  if ! grep -qF -- "$text" "$err"; then
-    fail "$name: stderr does not contain '$text'; stderr:"
-    tail -n 5 "$err" | sed 's/^/    /' >&2
-    return
-  fi
-  echo "ok: $name (exit $code): $(grep -F -- "$text" "$err" | head -n 1)"
-}
+# expect <name> <exit code> <text the output must contain> -- <args...>
+expect() { expect_run 300 "$SOLVE" "$@"; }
 
 # The rest state of spot_articulated at the origin (feet at the nominal footholds).
 # state <file> <python expression editing the dict s>
