@@ -223,12 +223,20 @@ Result<GaitLibrary> GaitLibrary::LoadFile(const std::string& path) {
   return ParseYaml(text, path);
 }
 
-Result<GaitSchedule> GaitSchedule::Generate(GaitType gait, double total_duration,
-                                            const GaitLibrary& library) {
-  const std::string ctx = std::string("gait schedule '") + GaitName(gait) + "'";
+namespace {
+// The horizon T of a schedule [s]: finite and > 0; `ctx` names the schedule.
+Status CheckTotalDuration(const std::string& ctx, double total_duration) {
   if (!std::isfinite(total_duration) || !(total_duration > 0.0))
     return InvalidArgument(ctx + ": total duration T = " + Num(total_duration) +
                            ", expected a finite duration > 0 [s]");
+  return Status::Ok();
+}
+}  // namespace
+
+Result<GaitSchedule> GaitSchedule::Generate(GaitType gait, double total_duration,
+                                            const GaitLibrary& library) {
+  const std::string ctx = std::string("gait schedule '") + GaitName(gait) + "'";
+  VERTEBRA_RETURN_IF_ERROR(CheckTotalDuration(ctx, total_duration));
   GaitSchedule s;
   s.gait_ = gait;
   s.total_ = total_duration;
@@ -349,9 +357,7 @@ Result<GaitSchedule> GaitSchedule::GenerateFrom(GaitType gait, double total_dura
                                                 const std::array<FootPhaseState, kNumFeet>& feet,
                                                 bool final_stance) {
   const std::string ctx = std::string("gait schedule '") + GaitName(gait) + "' from initial_state";
-  if (!std::isfinite(total_duration) || !(total_duration > 0.0))
-    return InvalidArgument(ctx + ": total duration T = " + Num(total_duration) +
-                           ", expected a finite duration > 0 [s]");
+  VERTEBRA_RETURN_IF_ERROR(CheckTotalDuration(ctx, total_duration));
   GaitSchedule s;
   s.gait_ = gait;
   s.total_ = total_duration;
