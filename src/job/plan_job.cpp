@@ -169,10 +169,12 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
                           job.dense_check_s);
   if (options.warm_start) {
     const PlanWarmStart& ws = *options.warm_start;
-    nlohmann::json guess = nlohmann::json::object();
+    nlohmann::json guess = nlohmann::json::object(), guess_time = nlohmann::json::object();
     for (int f = 0; f < kNumConstraintFamilies; ++f)
-      if (job.warm_start_violations.count[f] > 0)
+      if (job.warm_start_violations.count[f] > 0) {
         guess[FamilyName(static_cast<ConstraintFamily>(f))] = job.warm_start_violations.max[f];
+        guess_time[FamilyName(static_cast<ConstraintFamily>(f))] = job.warm_start_violations.worst_time[f];
+      }
     job.report["warm_start"] = {
         {"source", ws.source},
         {"elapsed_s", ws.elapsed},
@@ -180,7 +182,8 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
                                    : "not carried: plan.json does not store the augmented-Lagrangian multipliers, "
                                      "they restart at zero"},
         {"guess_worst_violation", job.warm_start_violations.Worst()},
-        {"guess_violations", guess}};
+        {"guess_violations", guess},
+        {"guess_worst_time_s", guess_time}};
   }
   if (config.initial_state) {
     const GaitSchedule& sch = job.problem->schedule();

@@ -15,13 +15,12 @@ trap 'rm -rf "$TMP"' EXIT
 failures=0
 fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
 
-PLANNING="bound gallop pace pronk stand trot walk terrain_flat terrain_chimney"
+PLANNING="bound gallop pace pronk stand trot walk terrain_flat terrain_chimney terrain_slope"
 declare -A KNOWN_FAILING=(
-  [terrain_gap]="gallop across the gap: a hind foot ends in the gap (friction 127 N)"
-  [terrain_block]="trot over the block: dynamics 0.15 m/s^2 after 57 outer iterations"
-  [terrain_stairs]="trot up the stairs: dynamics 4e-4 m/s^2 after 40 outer iterations"
-  [terrain_slope]="trot up the slope: range of motion 0.36 mm after 46 outer iterations"
-  [terrain_height_map]="trot over the mound: dynamics 1.4e-3 m/s^2 after 50 outer iterations"
+  [terrain_gap]="gallop across the gap: a hind foot ends in the gap (friction 175 N)"
+  [terrain_block]="trot over the block: dynamics 0.24 m/s^2 after 48 outer iterations"
+  [terrain_stairs]="trot up the stairs: leg joint torque 0.025 N m over after 48 outer iterations"
+  [terrain_height_map]="trot over the mound: dynamics 1.9e-4 m/s^2 after 60 outer iterations"
 )
 
 for f in "$SRC_DIR"/config/problems/*.yaml; do
