@@ -12,6 +12,7 @@
 #include <iomanip>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -37,6 +38,9 @@ Status PlanServerConfig::Validate() const {
     return InvalidArgument("default_deadline_s: must be in (0, 3600]");
   if (threads_per_job < 1 || threads_per_job > 256) return InvalidArgument("threads_per_job: must be in 1..256");
   if (announce_ms < 10 || announce_ms > 10000) return InvalidArgument("announce_ms: must be in 10..10000");
+  if (warm_start_cache < 0 || warm_start_cache > 64) return InvalidArgument("warm_start_cache: must be in 0..64");
+  if (warm_start_clients < 1 || warm_start_clients > 4096)
+    return InvalidArgument("warm_start_clients: must be in 1..4096");
   return Status::Ok();
 }
 
@@ -53,7 +57,7 @@ Result<PlanServerConfig> PlanServerConfig::LoadYaml(const std::string& path) {
   if (!root.IsMap()) return InvalidArgument(path + ": expected a mapping at the top level");
   const std::set<std::string> known = {"name", "domain", "robots", "workers", "queue_capacity", "default_deadline_s",
                                        "threads_per_job", "announce_ms", "profiles_file", "participant_profile",
-                                       "security"};
+                                       "security", "warm_start_cache", "warm_start_clients"};
   std::string key;
   try {
     for (const auto& kv : root) {
@@ -68,6 +72,8 @@ Result<PlanServerConfig> PlanServerConfig::LoadYaml(const std::string& path) {
       if (key == "default_deadline_s") c.default_deadline_s = v.as<double>();
       if (key == "threads_per_job") c.threads_per_job = v.as<int>();
       if (key == "announce_ms") c.announce_ms = v.as<int>();
+      if (key == "warm_start_cache") c.warm_start_cache = v.as<int>();
+      if (key == "warm_start_clients") c.warm_start_clients = v.as<int>();
       if (key == "profiles_file") {
         c.profiles_file = v.as<std::string>();
         if (!c.profiles_file.empty() && c.profiles_file[0] != '/')
@@ -111,6 +117,8 @@ struct Job {
   std::string goal_id;  // non-empty for an action goal (its UUID in hex)
   ProblemConfig config;
   RobotModelPtr model;
+  std::string warm_start_id;     // the request's (empty: cold start)
+  double warm_start_elapsed = 0; // [s]
   ReplyFn reply;
   std::atomic<bool> cancel{false};
   std::atomic<int> reason{0};
@@ -231,6 +239,29 @@ class PlanServer::Impl {
   std::deque<std::string> finished_goals_;    // oldest first; at most kKeptGoals are kept
   static constexpr size_t kKeptGoals = 256;
 
+  // The warm-start cache (PlanServerConfig::warm_start_cache): per client/robot pair
+  // (key: participant + "\n" + robot) its last solved plans, most recently used first;
+  // the pairs likewise. A plan is shared with the jobs warm-starting from it, and its
+  // mutex keeps two of them from reading its problem at once (constraints keep scratch
+  // space).
+  struct CachedPlan {
+    std::string request_id;
+    std::shared_ptr<const PlanJobResult> job;
+    std::shared_ptr<std::mutex> in_use = std::make_shared<std::mutex>();
+  };
+  struct CacheSlot {
+    std::string key;
+    std::deque<CachedPlan> plans;
+  };
+  static std::string CacheKey(const std::string& client_id, const std::string& robot) {
+    return ParticipantOf(client_id) + "\n" + robot;
+  }
+  std::optional<CachedPlan> CacheFind(const std::string& key, const std::string& request_id);
+  void CacheInsert(const std::string& key, CachedPlan plan);
+  void CacheDropClient(const std::string& client_id);
+  std::mutex cache_mu_;
+  std::deque<CacheSlot> cache_;
+
   mutable std::mutex mu_;
   std::condition_variable cv_;        // workers: queue or stop
   std::condition_variable watch_cv_;  // watchdog
@@ -342,7 +373,10 @@ Status PlanServer::Impl::Start() {
   if (!cancel_goal.ok()) return cancel_goal.status();
   cancel_goal_server_ = std::move(cancel_goal).value();
   ServerOptions plan_options = options;
-  plan_options.on_client_gone = [this](const std::string& writer) { CancelClient(writer); };
+  plan_options.on_client_gone = [this](const std::string& writer) {
+    CancelClient(writer);
+    CacheDropClient(writer);
+  };
   auto plan = ServiceServer<PlanService>::CreateAsync(
       node_, plan_options, [this](const PlanService::Request& rq, Responder<PlanService> r) { OnPlan(rq, std::move(r)); });
   if (!plan.ok()) return plan.status();
@@ -449,6 +483,8 @@ void PlanServer::Impl::Submit(const PlanService::Request& request, const std::st
   job->key = client_id + "\n" + request_id;
   job->config = std::move(config).value();
   job->model = model->second;
+  job->warm_start_id = request.warm_start_id();
+  job->warm_start_elapsed = request.warm_start_elapsed();
   job->reply = responder;
   job->goal_id = goal_id;
   job->received = received;
@@ -653,6 +689,55 @@ Status PlanServer::Impl::OnJointTrajectory(const JointTrajectoryService::Request
   return s;
 }
 
+std::optional<PlanServer::Impl::CachedPlan> PlanServer::Impl::CacheFind(const std::string& key,
+                                                                       const std::string& request_id) {
+  std::lock_guard<std::mutex> lock(cache_mu_);
+  for (size_t i = 0; i < cache_.size(); ++i) {
+    if (cache_[i].key != key) continue;
+    std::deque<CachedPlan>& plans = cache_[i].plans;
+    for (size_t j = 0; j < plans.size(); ++j) {
+      if (plans[j].request_id != request_id) continue;
+      CachedPlan found = plans[j];
+      plans.erase(plans.begin() + j);
+      plans.push_front(found);
+      CacheSlot slot = std::move(cache_[i]);
+      cache_.erase(cache_.begin() + i);
+      cache_.push_front(std::move(slot));
+      return found;
+    }
+    return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+void PlanServer::Impl::CacheInsert(const std::string& key, CachedPlan plan) {
+  if (config_.warm_start_cache <= 0) return;
+  std::lock_guard<std::mutex> lock(cache_mu_);
+  auto slot = std::find_if(cache_.begin(), cache_.end(), [&](const CacheSlot& c) { return c.key == key; });
+  CacheSlot moved;
+  if (slot != cache_.end()) {
+    moved = std::move(*slot);
+    cache_.erase(slot);
+  } else {
+    moved.key = key;
+  }
+  auto same = std::find_if(moved.plans.begin(), moved.plans.end(),
+                           [&](const CachedPlan& c) { return c.request_id == plan.request_id; });
+  if (same != moved.plans.end()) moved.plans.erase(same);
+  moved.plans.push_front(std::move(plan));
+  while (moved.plans.size() > static_cast<size_t>(config_.warm_start_cache)) moved.plans.pop_back();
+  cache_.push_front(std::move(moved));
+  while (cache_.size() > static_cast<size_t>(config_.warm_start_clients)) cache_.pop_back();
+}
+
+void PlanServer::Impl::CacheDropClient(const std::string& client_id) {
+  const std::string prefix = ParticipantOf(client_id) + "\n";
+  std::lock_guard<std::mutex> lock(cache_mu_);
+  cache_.erase(std::remove_if(cache_.begin(), cache_.end(),
+                              [&](const CacheSlot& c) { return c.key.compare(0, prefix.size(), prefix) == 0; }),
+               cache_.end());
+}
+
 void PlanServer::Impl::WatchdogLoop() {
   std::unique_lock<std::mutex> lock(mu_);
   while (!stop_watchdog_) {
@@ -716,14 +801,59 @@ void PlanServer::Impl::WorkerLoop() {
 }
 
 void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
+  // The warm start: a cached plan of this client and robot, or a cold start that says why.
+  const std::string cache_key = CacheKey(job->client_id, job->config.robot);
+  std::optional<CachedPlan> previous;
+  std::string warm_note = "cold start";
+  if (!job->warm_start_id.empty()) {
+    previous = CacheFind(cache_key, job->warm_start_id);
+    if (previous) {
+      const double horizon = previous->job->problem->trajectory().duration();
+      if (!(job->warm_start_elapsed < horizon)) {
+        {
+          std::lock_guard<std::mutex> lock(mu_);
+          ++stats_.bad_requests;
+          active_.erase(job->key);
+        }
+        return ReplyNow(job->reply, job->client_id, job->request_id, kPlanBadRequest, "warm_start_elapsed",
+                        "field 'warm_start_elapsed': " + Fixed(job->warm_start_elapsed, 4) +
+                            " s, expected a time in [0, " + Fixed(horizon, 4) + ") s (the horizon of plan '" +
+                            job->warm_start_id + "')",
+                        job->received);
+      }
+      std::ostringstream os;
+      os << "warm start from '" << job->warm_start_id << "' shifted by " << job->warm_start_elapsed << " s";
+      warm_note = os.str();
+    } else {
+      warm_note = "cold start: no cached plan '" + job->warm_start_id + "' of this client and robot on server '" +
+                  config_.name + "' (" + instance_ + ")";
+    }
+    std::lock_guard<std::mutex> lock(mu_);
+    ++(previous ? stats_.warm_starts : stats_.warm_start_misses);
+  }
   Publish(*job, kPlanRunning, nullptr);
   PlanJobOptions options;
   options.model = job->model;
   options.cancel = &job->cancel;
+  std::unique_lock<std::mutex> previous_in_use;
+  if (previous) {
+    previous_in_use = std::unique_lock<std::mutex>(*previous->in_use);
+    const PlanningProblem* p = previous->job->problem.get();
+    options.warm_start = PlanWarmStart{&p->trajectory(), job->warm_start_elapsed, p,
+                                       "cached plan '" + job->warm_start_id + "'"};
+  }
   Job* raw = job.get();
   options.on_outer_iteration = [this, raw](const OuterIteration& it) { Publish(*raw, kPlanRunning, &it); };
   PlanJobResult result;
   if (!job->cancel.load()) result = RunPlanJob(job->config, options);
+  if (previous_in_use.owns_lock()) previous_in_use.unlock();
+  previous.reset();
+  if (!result.report.is_null()) {
+    if (!job->warm_start_id.empty() && !result.report.contains("warm_start"))
+      result.report["warm_start"] = {{"requested", job->warm_start_id}, {"used", false}, {"note", warm_note}};
+    else if (result.report.contains("warm_start"))
+      result.report["warm_start"]["note"] = warm_note;
+  }
 
   PlanService::Response r;
   r.request_id(job->request_id);
@@ -776,6 +906,15 @@ void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
   }
   r.code(code);
   r.message(message);
+  r.warm_start(warm_note);
+  // Kept for later warm starts by id before the reply goes out (the client's next
+  // request may name this one at once).
+  if (r.has_plan() && code != kPlanInternal && config_.warm_start_cache > 0) {
+    CachedPlan entry;
+    entry.request_id = job->request_id;
+    entry.job = std::make_shared<const PlanJobResult>(std::move(result));
+    CacheInsert(cache_key, std::move(entry));
+  }
   r.queue_time_s(Seconds(job->started - job->received));
   r.solve_time_s(Seconds(Clock::now() - job->started));
   Publish(*job, kPlanDone, nullptr);
@@ -793,7 +932,8 @@ void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
   job->reply(Status(HeaderCode(code), HeaderCode(code) == StatusCode::kOk ? "" : message), std::move(r));
   LogLine("request " + job->client_id + " " + job->request_id + " kind=plan status=" + std::to_string(code) + " (" +
           PlanCodeName(code) + ") time=" + Fixed(Seconds(Clock::now() - job->received)) + "s queue=" + Fixed(queue_s) +
-          "s solve=" + Fixed(solve_s) + "s" + (message.empty() ? "" : ": " + message));
+          "s solve=" + Fixed(solve_s) + "s" + (message.empty() ? "" : ": " + message) +
+          (job->warm_start_id.empty() ? "" : " [" + warm_note + "]"));
 }
 
 // ------------------------------------------------------------------ action
@@ -853,6 +993,7 @@ void PlanServer::Impl::FinishGoal(const std::string& id, const PlanService::Resp
     out.worst_violation(r.worst_violation());
     out.queue_time_s(r.queue_time_s());
     out.solve_time_s(r.solve_time_s());
+    out.warm_start(r.warm_start());
     g.status = r.code() == kPlanOk ? kGoalSucceeded : r.code() == kPlanCancelled ? kGoalCanceled : kGoalAborted;
     g.done = true;
     waiting.swap(g.waiting);

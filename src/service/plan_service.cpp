@@ -130,6 +130,12 @@ Result<ProblemConfig> PlanRequestToConfig(const PlanService::Request& r, std::st
                                std::to_string(kMaxProblemYamlBytes));
   if (!(r.deadline_s() >= 0.0 && r.deadline_s() <= kMaxDeadlineS))
     k.Fail("deadline_s", "must be in [0, " + Num(kMaxDeadlineS) + "] s (0: server default), got " + Num(r.deadline_s()));
+  k.Id("warm_start_id", r.warm_start_id(), true);
+  if (!(r.warm_start_elapsed() >= 0.0 && r.warm_start_elapsed() <= kMaxWarmStartElapsedS))
+    k.Fail("warm_start_elapsed", "must be a time in [0, " + Num(kMaxWarmStartElapsedS) + "] s, got " +
+                                     Num(r.warm_start_elapsed()));
+  else if (r.warm_start_id().empty() && r.warm_start_elapsed() != 0.0)
+    k.Fail("warm_start_elapsed", "given (" + Num(r.warm_start_elapsed()) + " s) without warm_start_id");
   if (!k.ok()) return fail();
 
   // The problem: the problem-file schema and loader, nothing else.
@@ -183,6 +189,8 @@ PlanService::Request PlanRequestFromGoal(const vertebra_msgs::action::Plan_Goal&
   r.robot(g.robot());
   r.problem_yaml(g.problem_yaml());
   r.deadline_s(g.deadline_s());
+  r.warm_start_id(g.warm_start_id());
+  r.warm_start_elapsed(g.warm_start_elapsed());
   return r;
 }
 

@@ -165,6 +165,10 @@ std::future<Result<PlanReply>> VertebraClient::Plan(PlanService::Request request
   if (!options.request_id.empty()) request.request_id(options.request_id);
   if (request.request_id().empty()) request.request_id(NewRequestId());
   if (options.deadline_s != 0.0) request.deadline_s(options.deadline_s);
+  if (!options.warm_start_id.empty()) {
+    request.warm_start_id(options.warm_start_id);
+    request.warm_start_elapsed(options.warm_start_elapsed);
+  }
   CallOptions call;
   call.target = options.target;
   call.max_resends = options.max_resends;
@@ -203,6 +207,7 @@ std::future<Result<PlanReply>> VertebraClient::Plan(PlanService::Request request
     out.worst_violation = r.worst_violation();
     out.queue_time_s = r.queue_time_s();
     out.solve_time_s = r.solve_time_s();
+    out.warm_start = r.warm_start();
     promise->set_value(std::move(out));
   });
   return future;

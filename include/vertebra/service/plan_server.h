@@ -49,6 +49,13 @@ struct PlanServerConfig {
   double default_deadline_s = 300.0;    // deadline of a request that gives 0
   int threads_per_job = 1;              // solver threads of a job; caps options.threads (0 -> this)
   int announce_ms = 200;
+  // Warm starts by id (Plan request warm_start_id): the last `warm_start_cache` solved
+  // plans (problem, trajectory and multipliers) are kept per client (DDS participant)
+  // and robot, for at most `warm_start_clients` client/robot pairs; the least recently
+  // used plan (and pair) is dropped first, and a client's plans go when its request
+  // writer leaves. 0: no cache (every warm_start_id is a cold start).
+  int warm_start_cache = 4;
+  int warm_start_clients = 16;
   std::string profiles_file;            // Fast DDS XML profiles; empty: DefaultProfilesFile()
   std::string participant_profile = "vertebra_loopback";
   // DDS Security (NodeOptions::security_dir / security_identity); empty: off.
@@ -65,6 +72,7 @@ struct PlanServerStats {
   uint64_t received = 0, bad_requests = 0, busy = 0, solved = 0, cancelled = 0, deadlines = 0;  // plans
   // (bad_requests also counts joint-trajectory requests answered with code 2)
   uint64_t joint_trajectories = 0;  // vertebra/joint_trajectory requests received
+  uint64_t warm_starts = 0, warm_start_misses = 0;  // warm_start_id found / not found in the cache
 };
 
 class PlanServer {

@@ -96,6 +96,8 @@ enum PlanState : uint32_t { kPlanQueued = 1, kPlanRunning = 2, kPlanDone = 3 };
 inline constexpr size_t kMaxIdLength = limits::kMaxNameLength;  // request_id, robot, gait, terrain name, keys
 inline constexpr double kMaxDeadlineS = limits::kMaxSolverTime;
 inline constexpr size_t kMaxProblemYamlBytes = limits::kMaxProblemFileBytes;  // Plan request's problem_yaml (as a problem file)
+// warm_start_elapsed [s] (a plan lasts at most limits::kMaxDuration; checked against the cached plan's horizon too).
+inline constexpr double kMaxWarmStartElapsedS = limits::kMaxDuration;
 
 // A request for `config`: robot = config.robot, problem_yaml =
 // ProblemConfigToYaml(config) (every option explicit). Fails naming the field
@@ -111,7 +113,10 @@ Result<PlanService::Request> MakePlanRequest(const ProblemConfig& config, double
 // top of the defaults (robot = the request's robot when given); then the gait
 // and terrain are checked. On failure, `*field` (if not null) gets the
 // offending field: "problem_yaml.<file key>" ("problem_yaml.solver.tolerance",
-// "problem_yaml.reference.points[3].t"), "robot", "request_id", "deadline_s".
+// "problem_yaml.reference.points[3].t"), "robot", "request_id", "deadline_s",
+// "warm_start_id", "warm_start_elapsed" (negative, NaN, or given without an id).
+// Whether warm_start_id names a cached plan is the worker's business (an unknown
+// id is a cold start, not an error).
 Result<ProblemConfig> PlanRequestToConfig(const PlanService::Request& request, std::string* field = nullptr);
 
 }  // namespace vertebra::service

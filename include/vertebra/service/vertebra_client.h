@@ -41,6 +41,9 @@ struct PlanReply {
   std::string plan_json, report_json, trajectory_csv, dense_csv;  // the files vertebra-solve writes
   uint32_t outer_iterations = 0;
   double worst_violation = 0.0, queue_time_s = 0.0, solve_time_s = 0.0;
+  // The start the server used (Plan_Response_.warm_start): "warm start from '<id>' ...",
+  // "cold start: no cached plan '<id>' ..." or "cold start".
+  std::string warm_start;
 };
 
 // Writes report.json and, when the reply has a plan, plan.json, trajectory.csv and dense.csv into `dir` (created).
@@ -77,6 +80,12 @@ struct PlanCallOptions {
   // Whole call (discovery, queue, solve, reply); 0: deadline_s + 30 s, or 10 min without a deadline.
   std::chrono::milliseconds timeout{0};
   std::string request_id;              // empty: NewRequestId()
+  // Warm start from the server's cached plan of an earlier call of this client
+  // (its PlanReply::request_id, same robot), shifted by warm_start_elapsed [s].
+  // The cache is per server: send the call to the server that answered that one
+  // (target = its PlanReply::server_instance). Empty: cold start (or the request's own fields).
+  std::string warm_start_id;
+  double warm_start_elapsed = 0.0;
   // target "any": a server lost with the plan in flight -> the plan is resent
   // to another live server (at most this many times; CallOptions::max_resends),
   // on_resend called before each. 0: the call fails with "server lost:".
