@@ -181,6 +181,15 @@ foreach(src ${VERTEBRA_TOOL_SOURCES})
 endforeach()
 target_link_libraries(vertebra-view PRIVATE vertebra_view)
 target_link_libraries(vertebra-solve PRIVATE vertebra_view)
+# vertebra-mpc's loop (tools/mpc/, shared with vertebra-bench --replan); with the
+# service layer also --server (tools/mpc/remote_replanner.cpp).
+target_sources(vertebra-mpc PRIVATE tools/mpc/mpc_loop.cpp)
+target_include_directories(vertebra-mpc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+if(VERTEBRA_HAVE_SERVICE)
+  target_sources(vertebra-mpc PRIVATE tools/mpc/remote_replanner.cpp)
+  target_link_libraries(vertebra-mpc PRIVATE vertebra_service)
+  target_compile_definitions(vertebra-mpc PRIVATE VERTEBRA_MPC_WITH_SERVICE=1)
+endif()
 if(TARGET vertebra-client)
   target_link_libraries(vertebra-client PRIVATE vertebra_view)
 endif()
@@ -192,6 +201,10 @@ if(VERTEBRA_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/vertebra-be
   # the one source that needs the service library.
   if(NOT VERTEBRA_HAVE_SERVICE)
     list(REMOVE_ITEM VERTEBRA_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench/sweep_remote.cpp)
+  endif()
+  list(APPEND VERTEBRA_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/tools/mpc/mpc_loop.cpp)
+  if(VERTEBRA_HAVE_SERVICE)
+    list(APPEND VERTEBRA_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/tools/mpc/remote_replanner.cpp)
   endif()
   add_executable(vertebra-bench tools/vertebra-bench.cpp ${VERTEBRA_BENCH_SOURCES})
   target_link_libraries(vertebra-bench PRIVATE vertebra benchmark::benchmark

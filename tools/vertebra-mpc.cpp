@@ -18,6 +18,13 @@
 // durations are used as they are (gait_cycle.rule: fixed), so the schedules of
 // consecutive replans agree.
 //
+// --server NAME: every replan is a Plan request to vertebra-server NAME over DDS
+// (--domain, --profiles, --profile-name as vertebra-client), warm-started from the
+// server's cached plan in force by id (Plan request warm_start_id / warm_start_elapsed);
+// a replan without a reply (server gone) counts as failed and the robot goes on along
+// the plan in force, and a server without that plan (restarted) plans from a cold start
+// (replans.csv: warm_note). --cold and --no-multipliers: in process only / --cold both.
+//
 // Writes to --out: executed.csv (the executed motion at --rate), replans.csv and
 // replans.json (per replan: time, wall-clock ms, inner and outer iterations, status,
 // dense success, the shifted guess's worst violation), summary.json (goal reached?,
@@ -36,35 +43,19 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_checks.h"
+#include "mpc/mpc_loop.h"
 #include "vertebra/common/finite_json.h"
 #include "vertebra/job/plan_job.h"
 #include "vertebra/terrain/terrain_factory.h"
+#ifdef VERTEBRA_MPC_WITH_SERVICE
+#include "mpc/remote_replanner.h"
+#endif
 
 namespace {
 
 using namespace vertebra;
-
-struct ReplanRecord {
-  int index = 0;
-  double t = 0.0;         // [s] loop time at the plan's start
-  double wall_ms = 0.0;   // [ms] build + solve + dense check + refinements
-  int inner = 0, outer = 0, refinements = 0;
-  std::string status;
-  bool dense_success = false;
-  bool warm = false;
-  double guess_violation = NAN;
-  double goal_x = 0.0, goal_y = 0.0;
-  bool final_at_rest = false;
-};
-
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double pos = p * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(v.size() - 1, lo + 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
-}
+using mpc::Percentile;
+using mpc::ReplanRecord;
 
 bool ParsePair(const std::string& text, double* a, double* b) {
   std::stringstream ss(text);
@@ -108,6 +99,14 @@ int main(int argc, char** argv) {
   app.add_flag("--cold", cold, "no warm start: every replan from the cold initial guess (for comparison)");
   app.add_flag("--no-multipliers", no_multipliers,
                "warm start the curves only: multipliers restart at zero and penalties at 1 (for comparison)");
+  std::string server, profiles, profile_name = "vertebra_loopback";
+  int domain = 0;
+  double discovery_s = 10.0;
+  app.add_option("--server", server, "replan on this vertebra-server over DDS (warm starts by id from its cache)");
+  app.add_option("--domain", domain, "--server: DDS domain id (default 0)")->check(CLI::Range(0, 232));
+  app.add_option("--profiles", profiles, "--server: Fast DDS XML profiles file (default: the shipped file)");
+  app.add_option("--profile-name", profile_name, "--server: participant profile (default vertebra_loopback)");
+  app.add_option("--discovery-timeout", discovery_s, "--server: how long to wait for the server [s] (default 10)");
   app.add_option("--out", out_dir, "output directory")->required();
   try {
     app.parse(argc, argv);
@@ -145,6 +144,11 @@ int main(int argc, char** argv) {
   if (velocity_mode && app.count("--goal-x")) return bad("--velocity and --goal-x exclude each other");
   if (velocity_mode && !(std::abs(velocity) <= 5.0)) return bad("--velocity: must be within 5 m/s");
   if (!velocity_mode && std::isnan(goal_x)) goal_x = 1.5;
+  if (!server.empty() && no_multipliers) return bad("--no-multipliers: in process only (not with --server)");
+  if (!(discovery_s > 0.0 && discovery_s <= 600.0)) return bad("--discovery-timeout: must be in (0, 600] s");
+#ifndef VERTEBRA_MPC_WITH_SERVICE
+  if (!server.empty()) return bad("--server: this vertebra-mpc was built without the DDS service layer");
+#endif
 
   try {
     ProblemConfig base;
@@ -172,148 +176,83 @@ int main(int argc, char** argv) {
     if (ec) return bad("--out: cannot create '" + out_dir + "': " + ec.message());
     std::ofstream exec(out_dir + "/executed.csv");
     if (!exec) return bad("--out: cannot write " + out_dir + "/executed.csv");
-    exec << std::setprecision(10);
-    exec << "t,x,y,z,roll,pitch,yaw,vx,vy,vz";
-    for (int i = 0; i < kNumFeet; ++i)
-      exec << "," << FootName(i) << "_x," << FootName(i) << "_y," << FootName(i) << "_z," << FootName(i) << "_contact";
-    exec << ",replan\n";
-
-    InitialState state = RestInitialState(**model, **terrain, start_x, start_y, base.initial_yaw);
-    // The plan being executed: the last replan that succeeded at its constraint points
-    // (a failed replan is reported, and the robot goes on along this one), and its start.
-    PlanJobResult good;
-    double good_start = 0.0;
-    std::vector<ReplanRecord> records;
-    bool reached = false, pushed = false, stopping = false;
-    double reached_time = NAN;
-    int push_replan = -1;
-    std::string stop_reason;
-    const int steps = static_cast<int>(std::ceil(max_sim_time / period - 1e-9));
-    for (int k = 0; k < steps; ++k) {
-      const double t = CanonicalTime(k * period);
-      bool pushed_now = false;
-      if (!pushed && !push_text.empty() && t >= push_time - 1e-9) {
-        state.velocity += push;
-        pushed = pushed_now = true;
-        push_replan = k;
+    mpc::LoopOptions lo;
+    lo.base = base;
+    lo.period = period;
+    lo.horizon = horizon;
+    lo.velocity_mode = velocity_mode;
+    lo.velocity = velocity_mode ? velocity : 0.0;
+    lo.goal = goal;
+    lo.speed = speed;
+    lo.push = !push_text.empty();
+    lo.push_time = lo.push ? push_time : 0.0;
+    lo.push_velocity = push;
+    lo.max_sim_time = max_sim_time;
+    lo.rate = rate;
+    lo.goal_tolerance = goal_tolerance;
+    lo.cold = cold;
+    lo.executed = &exec;
+    lo.log = &std::cerr;
+    std::unique_ptr<mpc::Replanner> replanner;
+    if (server.empty()) {
+      replanner = std::make_unique<mpc::LocalReplanner>(*model, no_multipliers);
+    } else {
+#ifdef VERTEBRA_MPC_WITH_SERVICE
+      service::VertebraClientOptions co;
+      co.node.domain_id = domain;
+      co.node.profiles_file = profiles.empty() ? service::DefaultProfilesFile() : profiles;
+      co.node.participant_profile = profile_name;
+      co.discovery_timeout = std::chrono::milliseconds(static_cast<int64_t>(discovery_s * 1000));
+      auto client = service::VertebraClient::Create(co);
+      if (!client.ok()) return bad("--server: " + client.status().message());
+      std::shared_ptr<service::VertebraClient> shared(std::move(client).value());
+      if (!shared->WaitForServers(1, co.discovery_timeout)) {
+        std::cerr << "vertebra-mpc: --server: no plan server on domain " << domain << " within " << discovery_s
+                  << " s\n";
+        return 7;
       }
-      ProblemConfig cfg = base;
-      const Vec2 here = state.position.head<2>();
-      // Distance planned over the horizon: the mean of the current and the commanded speed.
-      const double v_now = state.velocity.head<2>().norm();
-      Vec2 target;
-      if (velocity_mode) {
-        target = here + Vec2(0.5 * (state.velocity.x() + velocity) * horizon, 0.0);
-        cfg.final_at_rest = false;
-      } else {
-        const Vec2 to_goal = goal - here;
-        // A uniform stop from the current speed within the horizon less the final
-        // stance covers half the speed times that time; once stopping, keep stopping.
-        const double reach = 0.5 * std::max(v_now, 0.2) * std::max(period, horizon - 0.3) + 0.02;
-        stopping = stopping || to_goal.norm() <= reach;
-        if (stopping) {
-          target = goal;
-          cfg.final_at_rest = true;
-        } else {
-          target = here + to_goal.normalized() * 0.5 * (std::min(v_now, 1.5 * speed) + speed) * horizon;
-          cfg.final_at_rest = false;
-        }
-      }
-      cfg.goal_xy = Eigen::Vector2d(target.x(), target.y());
-      cfg.initial_state = state;
-      PlanJobOptions opts;
-      opts.model = *model;
-      const double elapsed = CanonicalTime(t - good_start);
-      if (good.problem && !cold)
-        opts.warm_start = PlanWarmStart{&good.problem->trajectory(), elapsed, no_multipliers ? nullptr : good.problem.get(), "in-process"};
-      const auto wall0 = std::chrono::steady_clock::now();
-      PlanJobResult job = RunPlanJob(cfg, opts);
-      const double wall_ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
-      ReplanRecord rec;
-      rec.index = k;
-      rec.t = t;
-      rec.wall_ms = wall_ms;
-      rec.goal_x = target.x();
-      rec.goal_y = target.y();
-      rec.final_at_rest = cfg.final_at_rest;
-      rec.warm = opts.warm_start.has_value();
-      if (job.problem) {
-        rec.inner = job.solve.inner_iterations;
-        rec.outer = job.solve.outer_iterations;
-        rec.refinements = static_cast<int>(job.refinements.size());
-        rec.status = SolveStatusName(job.solve.status);
-        rec.dense_success = job.dense.passed();
-        if (rec.warm) rec.guess_violation = job.warm_start_violations.Worst();
-      } else {
-        rec.status = "rejected: " + job.message;
-      }
-      records.push_back(rec);
-      // Right after a push no earlier plan starts at the robot's state: the replan's best
-      // iterate (which does) is executed even if it did not converge.
-      if (job.problem && (job.solve.status == SolveStatus::kSuccess || pushed_now)) {
-        good = std::move(job);
-        good_start = t;
-      } else if (!good.problem) {
-        stop_reason = "replan " + std::to_string(k) + " at t = " + std::to_string(t) + " s failed with nothing to fall back on: " +
-                      (job.problem ? job.message : rec.status);
-        std::cerr << "vertebra-mpc: " << stop_reason << "\n";
-        break;
-      }
-      // Execute one period of the plan in force.
-      const double from = CanonicalTime(t - good_start), to = CanonicalTime(from + period);
-      const Trajectory& tr = good.problem->trajectory();
-      if (to > tr.duration() + 1e-9) {
-        stop_reason = "the last successful plan (from t = " + std::to_string(good_start) + " s) ran out";
-        std::cerr << "vertebra-mpc: " << stop_reason << "\n";
-        break;
-      }
-      const int rows = std::max(1, static_cast<int>(std::llround(period * rate)));
-      for (int r = 0; r < rows; ++r) {
-        const double tl = CanonicalTime(from + period * r / rows);
-        TrajectorySample smp;
-        tr.Sample(tl, &smp);
-        exec << t + (tl - from) << "," << smp.r.x() << "," << smp.r.y() << "," << smp.r.z() << "," << smp.theta.x()
-             << "," << smp.theta.y() << "," << smp.theta.z() << "," << smp.r_d.x() << "," << smp.r_d.y() << ","
-             << smp.r_d.z();
-        for (int i = 0; i < kNumFeet; ++i)
-          exec << "," << smp.p[i].x() << "," << smp.p[i].y() << "," << smp.p[i].z() << "," << (smp.contact[i] ? 1 : 0);
-        exec << "," << k << "\n";
-      }
-      state = InitialStateFromTrajectory(tr, good.problem->schedule().initial_phase_time(), to);
-      std::cerr << "vertebra-mpc: t " << std::fixed << std::setprecision(2) << t << " s  x " << std::setprecision(3)
-                << state.position.x() << " y " << state.position.y() << "  " << rec.status.substr(0, 60)
-                << (rec.dense_success ? " dense" : " not-dense") << "  " << std::setprecision(1) << wall_ms
-                << " ms  inner " << rec.inner << std::defaultfloat << "\n";
-      if (!velocity_mode && (state.position.head<2>() - goal).norm() <= goal_tolerance &&
-          state.velocity.norm() <= 0.1) {
-        reached = true;
-        reached_time = CanonicalTime((k + 1) * period);
-        break;
-      }
+      replanner = std::make_unique<mpc::RemoteReplanner>(shared, server, *model, replan_time + 5.0);
+#endif
     }
+    const InitialState start = RestInitialState(**model, **terrain, start_x, start_y, base.initial_yaw);
+    mpc::LoopResult loop = mpc::RunLoop(lo, start, replanner.get());
     exec.close();
+    const std::vector<ReplanRecord>& records = loop.records;
+    const bool reached = loop.reached;
+    const double reached_time = loop.reached_time;
+    const int push_replan = loop.push_replan;
+    const std::string& stop_reason = loop.stop_reason;
+    const InitialState& state = loop.final_state;
 
     // replans.csv / replans.json
     std::ofstream csv(out_dir + "/replans.csv");
     csv << "index,t,wall_ms,inner_iterations,outer_iterations,refinements,status,dense_success,warm,"
-           "guess_worst_violation,goal_x,goal_y,final_at_rest\n";
+           "guess_worst_violation,goal_x,goal_y,final_at_rest,server_solve_ms,warm_note\n";
     nlohmann::json list = nlohmann::json::array();
     std::vector<double> warm_ms, cold_ms;
     int failures = 0;
+    auto unquoted = [](std::string text) {
+      std::replace(text.begin(), text.end(), '"', '\'');
+      return text;
+    };
     for (const ReplanRecord& r : records) {
-      csv << r.index << "," << r.t << "," << r.wall_ms << "," << r.inner << "," << r.outer << "," << r.refinements
-          << ",\"" << r.status << "\"," << (r.dense_success ? 1 : 0) << "," << (r.warm ? 1 : 0) << ","
-          << (std::isnan(r.guess_violation) ? std::string("") : std::to_string(r.guess_violation)) << "," << r.goal_x
-          << "," << r.goal_y << "," << (r.final_at_rest ? 1 : 0) << "\n";
-      nlohmann::json j = {{"index", r.index}, {"t", r.t}, {"wall_ms", r.wall_ms}, {"inner_iterations", r.inner},
-                          {"outer_iterations", r.outer}, {"refinements", r.refinements}, {"status", r.status},
-                          {"dense_success", r.dense_success}, {"warm", r.warm},
+      const mpc::ReplanOutcome& o = r.outcome;
+      csv << r.index << "," << r.t << "," << r.wall_ms << "," << o.inner << "," << o.outer << "," << o.refinements
+          << ",\"" << unquoted(o.status) << "\"," << (o.dense_success ? 1 : 0) << "," << (o.warm ? 1 : 0) << ","
+          << (std::isnan(o.guess_violation) ? std::string("") : std::to_string(o.guess_violation)) << "," << r.goal_x
+          << "," << r.goal_y << "," << (r.final_at_rest ? 1 : 0) << ","
+          << (std::isnan(o.solve_ms) ? std::string("") : std::to_string(o.solve_ms)) << ",\"" << unquoted(o.warm_note)
+          << "\"\n";
+      nlohmann::json j = {{"index", r.index}, {"t", r.t}, {"wall_ms", r.wall_ms}, {"inner_iterations", o.inner},
+                          {"outer_iterations", o.outer}, {"refinements", o.refinements}, {"status", o.status},
+                          {"dense_success", o.dense_success}, {"warm", o.warm},
                           {"goal", {r.goal_x, r.goal_y}}, {"final_at_rest", r.final_at_rest}};
-      if (!std::isnan(r.guess_violation)) j["guess_worst_violation"] = r.guess_violation;
+      if (!std::isnan(o.guess_violation)) j["guess_worst_violation"] = o.guess_violation;
+      if (!std::isnan(o.solve_ms)) j["server_solve_ms"] = o.solve_ms;
+      if (!o.warm_note.empty()) j["warm_note"] = o.warm_note;
       list.push_back(j);
-      (r.warm ? warm_ms : cold_ms).push_back(r.wall_ms);
-      if (r.status != "success" || !r.dense_success) ++failures;
+      (o.warm ? warm_ms : cold_ms).push_back(r.wall_ms);
+      if (o.status != "success" || !o.dense_success) ++failures;
     }
     std::ofstream(out_dir + "/replans.json") << list.dump(2) << "\n";
     nlohmann::json summary;
@@ -333,14 +272,16 @@ int main(int argc, char** argv) {
     summary["replans_not_successful_or_not_dense"] = failures;
     if (!stop_reason.empty()) summary["stopped"] = stop_reason;
     summary["warm_start"] = !cold;
+    summary["replanner"] = server.empty() ? "in-process" : "server '" + server + "' over DDS";
     summary["wall_ms"] = {{"median_warm", Percentile(warm_ms, 0.5)}, {"p99_warm", Percentile(warm_ms, 0.99)},
                           {"median_cold", Percentile(cold_ms, 0.5)}, {"max", Percentile(warm_ms.empty() ? cold_ms : warm_ms, 1.0)}};
     if (push_replan >= 0) {
       nlohmann::json around = nlohmann::json::array();
       for (const ReplanRecord& r : records)
         if (std::abs(r.index - push_replan) <= 3)
-          around.push_back({{"index", r.index}, {"t", r.t}, {"wall_ms", r.wall_ms}, {"inner_iterations", r.inner},
-                            {"status", r.status}, {"dense_success", r.dense_success}});
+          around.push_back({{"index", r.index}, {"t", r.t}, {"wall_ms", r.wall_ms},
+                            {"inner_iterations", r.outcome.inner}, {"status", r.outcome.status},
+                            {"dense_success", r.outcome.dense_success}});
       summary["push"] = {{"time_s", push_time}, {"velocity", {push.x(), push.y()}}, {"replan", push_replan},
                          {"replans_around", around}};
     }
