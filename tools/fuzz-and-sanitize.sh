@@ -61,7 +61,8 @@ if [[ "${SANITIZE_TESTS:-1}" != 0 ]]; then
   # and cli.solve_cli (checks --max-time 1 is kept within 1.5 s); the dense-
   # consistency solves (solver.Plans/DenseConsistency.*, solver.DenseSuccess.*:
   # five full plans with mesh refinement; solver.ThreadCount.*: four), the
-  # solve-loop CLI tests (cli.mpc_cli: about 60 replans; cli.shipped_problems:
+  # solve-loop CLI tests (cli.mpc_cli: about 60 replans; cli.mpc_server_cli: the
+  # loop against vertebra-server processes; cli.shipped_problems:
   # nine examples; cli.joint_limits_cli: the headline at 60 inner iterations)
   # and the browser tests (view.*, cli.view_cli: headless chromium on solved plans). Their code
   # paths still run under the sanitizers in the IK tests' plan fixture, the
@@ -69,7 +70,7 @@ if [[ "${SANITIZE_TESTS:-1}" != 0 ]]; then
   (cd "$BUILD_DIR" &&
     VERTEBRA_HARDEN_TIMEOUT=30 VERTEBRA_HARDEN_NO_ULIMIT=1 \
       ctest --output-on-failure -j "$JOBS" \
-        -E '^(cli\.(sweep_servers|install_downstream|solve_cli|view_cli|mpc_cli|shipped_problems|joint_limits_cli)|solver\.(SolveIntegration|Plans/DenseConsistency|DenseSuccess|ThreadCount)\..*|view\..*)$')
+        -E '^(cli\.(sweep_servers|install_downstream|solve_cli|view_cli|mpc_cli|mpc_server_cli|shipped_problems|joint_limits_cli)|solver\.(SolveIntegration|Plans/DenseConsistency|DenseSuccess|ThreadCount)\..*|view\..*)$')
 fi
 t2=$(stamp)
 echo "fuzz-and-sanitize: sanitizer tests $((t2 - t1)) s"
