@@ -14,6 +14,8 @@
 //       the Figure 5-2 sweep (tools/bench/sweep.h), in process or over DDS.
 //   vertebra-bench --torso-comparison ... articulated versus rigid torso on the
 //       Figure 5-2 grid under both gait cycle rules (tools/bench/torso_comparison.h).
+//   vertebra-bench --replan ... replan times of the receding-horizon loop, warm versus
+//       cold, in process and over DDS (tools/bench/replan.h).
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -21,6 +23,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/sweep.h"  // tools/ is on the include path
+#include "bench/replan.h"
 #include "bench/torso_comparison.h"
 
 int main(int argc, char** argv) {
@@ -29,6 +32,8 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--sweep") return RunSweep(argc, argv);
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--torso-comparison") return RunTorsoComparison(argc, argv);
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--replan") return vertebra::bench::RunReplanBench(argc, argv);
   // Google Benchmark prints its own flags for --help (and exits); ours come first.
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
@@ -44,7 +49,11 @@ int main(int argc, char** argv) {
           "  vertebra-bench --torso-comparison [--gaits ...] [--distances ...] [--rules fixed,speed_adaptive]\n"
           "                 [--modes articulated,rigid] [--out-dir DIR] ...\n"
           "      articulated versus rigid torso: dense success, joint-limit checks and physical measures per plan,\n"
-          "      comparison.json, a printed table and comparison.html (--torso-comparison --help for every flag).\n\n");
+          "      comparison.json, a printed table and comparison.html (--torso-comparison --help for every flag).\n"
+          "  vertebra-bench --replan [--distance 3] [--speed 0.8] [--period 0.05] [--horizon 1] [--no-dds]\n"
+          "                 [--server NAME --domain D] [--out replan.json]\n"
+          "      replan times of vertebra-mpc's loop (trot, spot_articulated), warm versus cold, in this process and\n"
+          "      over DDS (a plan server in this process, or NAME), with the CPU model (--replan --help).\n\n");
       break;
     }
   benchmark::Initialize(&argc, argv);
