@@ -16,6 +16,8 @@ queue_capacity: 16            # requests waiting for a worker; beyond that "busy
 default_deadline_s: 300       # deadline of a request with deadline_s = 0
 threads_per_job: 1            # Ceres threads per solve (caps the request's options.threads)
 announce_ms: 200              # server announcement period
+warm_start_cache: 4           # solved plans kept per client and robot for warm starts by id (0: none)
+warm_start_clients: 16        # client/robot pairs kept (least recently used dropped first)
 profiles_file: fastdds_profiles.xml   # relative to this file
 participant_profile: vertebra_loopback
 # DDS Security (builtin PKI-DH / Access-Permissions / AES-GCM-GMAC; idl/README.md

@@ -207,6 +207,34 @@ TEST_F(ReplanServiceTest, WarmStartByIdAndColdFallbackAfterServerRestart) {
   EXPECT_LT(Inner(*d), Inner(*d_cold)) << "warm " << Inner(*d) << " vs cold " << Inner(*d_cold) << " inner iterations";
 }
 
+// The cache is small and least-recently-used per client and robot (4 plans by
+// default, config/server.yaml), and a client cannot warm-start from another's plan.
+TEST_F(ReplanServiceTest, CacheKeepsTheLastFourPlansPerClientLeastRecentlyUsedFirst) {
+  auto server = StartServer();
+  auto client = vertebra::test::MakeTestClient(domain_);
+  auto other = vertebra::test::MakeTestClient(domain_);
+  ASSERT_NE(client, nullptr);
+  ASSERT_NE(other, nullptr);
+  ASSERT_TRUE(client->WaitForServers(1, milliseconds(30000)));
+  ASSERT_TRUE(other->WaitForServers(1, milliseconds(30000)));
+  const ProblemConfig c = Replan(rest_);
+  auto plan = [&](VertebraClient& who, const std::string& id, const std::string& warm) -> std::string {
+    auto r = Call(who, c, "replan", id, warm, 0.0);
+    EXPECT_TRUE(r.ok()) << r.status().message();
+    if (!r.ok()) return "no reply";
+    EXPECT_TRUE(r->has_plan) << id << ": " << r->message;
+    return r->warm_start;
+  };
+  for (const char* id : {"c0", "c1", "c2", "c3"}) EXPECT_EQ(plan(*client, id, ""), "cold start");
+  // Using c0 makes it the most recent: the next plan evicts c1, the least recently used.
+  EXPECT_EQ(plan(*client, "c4", "c0").rfind("warm start from 'c0'", 0), 0u);
+  EXPECT_EQ(plan(*client, "c5", "c1").rfind("cold start: no cached plan 'c1'", 0), 0u);  // evicted; c2 goes
+  EXPECT_EQ(plan(*client, "c6", "c0").rfind("warm start from 'c0'", 0), 0u);              // c3 goes
+  EXPECT_EQ(plan(*client, "c7", "c2").rfind("cold start: no cached plan 'c2'", 0), 0u);
+  // Another participant does not see this client's plans.
+  EXPECT_EQ(plan(*other, "o0", "c0").rfind("cold start: no cached plan 'c0'", 0), 0u);
+}
+
 // The fields are checked before anything is queued: negative, NaN or infinite
 // elapsed, an elapsed without an id, an id with a control character.
 TEST_F(ReplanServiceTest, MalformedWarmStartFieldsAreBadRequestsNamingTheField) {
