@@ -815,6 +815,7 @@ void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
           ++stats_.bad_requests;
           active_.erase(job->key);
         }
+        Publish(*job, kPlanDone, nullptr);
         return ReplyNow(job->reply, job->client_id, job->request_id, kPlanBadRequest, "warm_start_elapsed",
                         "field 'warm_start_elapsed': " + Fixed(job->warm_start_elapsed, 4) +
                             " s, expected a time in [0, " + Fixed(horizon, 4) + ") s (the horizon of plan '" +

@@ -66,6 +66,15 @@ expect domain_range 2 "--domain" -- --server "$NAME" --domain 300 --out "$TMP/o"
 expect no_server 7 "no plan server" -- --server "$NAME" --domain "$EMPTY_DOMAIN" "${PROFILE[@]}" \
   --discovery-timeout 1 --out "$TMP/o"
 
+# vertebra-bench --replan's flags (the benchmark itself is not a test).
+if [[ -x "$BIN/vertebra-bench" ]]; then
+  expect_run 60 "$BIN/vertebra-bench" bench_period 2 "--period" -- --replan --period 0
+  expect_run 60 "$BIN/vertebra-bench" bench_speed 2 "--speed" -- --replan --speed nan
+  expect_run 60 "$BIN/vertebra-bench" bench_domain 2 "--domain" -- --replan --domain 999
+  expect_run 60 "$BIN/vertebra-bench" bench_no_server 7 "no plan server 'nobody'" -- --replan --distance 0.2 \
+    --server nobody --domain "$EMPTY_DOMAIN" --server-timeout 1 --out "$TMP/bench.json"
+fi
+
 start_server() {
   # --lifetime-s bounds a server that outlives this script.
   "$SERVER" --config "$SRC/config/server.yaml" --domain "$DOMAIN" --name "$NAME" --workers 1 \

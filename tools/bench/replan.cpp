@@ -93,7 +93,7 @@ int RunReplanBench(int argc, char** argv) {
   CLI::App app{"vertebra-bench --replan: replan times of the receding-horizon loop, warm versus cold, in process "
                "and over DDS (tools/bench/replan.h)."};
   bool replan_flag = false, joint_families = false, no_dds = false;
-  double distance = 3.0, speed = 0.8, period = 0.05, horizon = 1.0, replan_time = 2.0;
+  double distance = 3.0, speed = 0.8, period = 0.05, horizon = 1.0, replan_time = 2.0, server_timeout = 15.0;
   std::string robot = "spot_articulated", server, out;
   int domain = 10 + static_cast<int>(::getpid() % 220);
   app.add_flag("--replan", replan_flag, "this mode");
@@ -108,6 +108,7 @@ int RunReplanBench(int argc, char** argv) {
   app.add_option("--server", server, "over DDS: this running vertebra-server instead of one in this process");
   app.add_option("--domain", domain, "DDS domain (default: from the process id; with --server: its domain)")
       ->check(CLI::Range(0, 232));
+  app.add_option("--server-timeout", server_timeout, "how long to wait for the plan server [s] (default 15)");
   app.add_option("--out", out, "results JSON");
   try {
     app.parse(argc, argv);
@@ -120,11 +121,13 @@ int RunReplanBench(int argc, char** argv) {
     return 2;
   };
   for (auto [name, v] : {std::pair<const char*, double>{"--distance", distance}, {"--speed", speed},
-                         {"--period", period}, {"--horizon", horizon}, {"--replan-time", replan_time}})
+                         {"--period", period}, {"--horizon", horizon}, {"--replan-time", replan_time},
+                         {"--server-timeout", server_timeout}})
     if (!std::isfinite(v) || v <= 0.0) return bad(std::string(name) + ": must be a finite number > 0");
   if (!IsOnTickGrid(period) || !IsOnTickGrid(horizon) || !(horizon > period))
     return bad("--period, --horizon: on the 0.1 ms grid, horizon > period");
   if (distance > 20.0) return bad("--distance: at most 20 m");
+  if (server_timeout > 600.0) return bad("--server-timeout: at most 600 s");
 #ifndef VERTEBRA_BENCH_WITH_SERVICE
   if (!no_dds) {
     std::fprintf(stderr, "vertebra-bench --replan: built without the DDS service layer: in process only\n");
@@ -169,32 +172,15 @@ int RunReplanBench(int argc, char** argv) {
                               {"joint_families", joint_families},
                               {"solver_threads", 1}};
 
-    // 1. In process, warm.
-    std::fprintf(stderr, "replan bench: in-process loop (warm)...\n");
-    mpc::LocalReplanner local(*model, false);
-    mpc::LoopResult loop = mpc::RunLoop(lo, start, &local);
-    Series local_warm("in process, warm"), local_cold("in process, cold");
-    for (const mpc::ReplanRecord& r : loop.records)
-      if (r.outcome.warm) local_warm.Add(r.wall_ms, r.outcome);
-    results["loop"] = {{"replans", loop.records.size()}, {"goal_reached", loop.reached},
-                       {"stopped", loop.stop_reason}};
-    // 2. In process, cold: the same problems.
-    std::fprintf(stderr, "replan bench: the warm replans' problems cold in process...\n");
-    for (const mpc::ReplanRecord& r : loop.records) {
-      if (!r.outcome.warm) continue;
-      mpc::LocalReplanner cold(*model, false);
-      const auto t0 = Clock::now();
-      mpc::ReplanOutcome o = cold.Replan(r.config, false, 0.0);
-      local_cold.Add(MsSince(t0), o);
-    }
-    std::vector<Series> all = {local_warm, local_cold};
-
 #ifdef VERTEBRA_BENCH_WITH_SERVICE
+    // The DDS side first (a missing --server fails before any solve): the server's
+    // participant (unless --server) and the client's, and discovery.
+    std::shared_ptr<service::Node> server_node;
+    std::unique_ptr<service::PlanServer> plan_server;
+    std::shared_ptr<service::VertebraClient> shared;
+    std::string target = server;
+    const std::string profile = "vertebra_loopback";
     if (!no_dds) {
-      std::shared_ptr<service::Node> server_node;
-      std::unique_ptr<service::PlanServer> plan_server;
-      std::string target = server;
-      const std::string profile = "vertebra_loopback";
       if (server.empty()) {
         service::NodeOptions no;
         no.domain_id = domain;
@@ -220,20 +206,46 @@ int RunReplanBench(int argc, char** argv) {
       co.node.profiles_file = service::DefaultProfilesFile();
       co.node.participant_profile = profile;
       co.node.participant_name = "vertebra-bench";
-      co.discovery_timeout = std::chrono::milliseconds(15000);
+      co.discovery_timeout = std::chrono::milliseconds(static_cast<int64_t>(server_timeout * 1000.0));
       auto client = service::VertebraClient::Create(co);
       if (!client.ok()) return bad("cannot create the client participant: " + client.status().message());
-      std::shared_ptr<service::VertebraClient> shared(std::move(client).value());
+      shared = std::move(client).value();
       bool found = false;
-      for (int i = 0; i < 300 && !found; ++i) {
+      const auto give_up = Clock::now() + co.discovery_timeout;
+      while (!found && Clock::now() < give_up) {
         for (const auto& s : shared->PlanServerInfos()) found = found || (s.name == target && s.ready);
         if (!found) std::this_thread::sleep_for(std::chrono::milliseconds(50));
       }
       if (!found) {
-        std::fprintf(stderr, "vertebra-bench --replan: no plan server '%s' on domain %d within 15 s\n",
-                     target.c_str(), domain);
+        std::fprintf(stderr, "vertebra-bench --replan: no plan server '%s' on domain %d within %.3g s\n",
+                     target.c_str(), domain, server_timeout);
         return 7;
       }
+    }
+#endif
+
+    // 1. In process, warm.
+    std::fprintf(stderr, "replan bench: in-process loop (warm)...\n");
+    mpc::LocalReplanner local(*model, false);
+    mpc::LoopResult loop = mpc::RunLoop(lo, start, &local);
+    Series local_warm("in process, warm"), local_cold("in process, cold");
+    for (const mpc::ReplanRecord& r : loop.records)
+      if (r.outcome.warm) local_warm.Add(r.wall_ms, r.outcome);
+    results["loop"] = {{"replans", loop.records.size()}, {"goal_reached", loop.reached},
+                       {"stopped", loop.stop_reason}};
+    // 2. In process, cold: the same problems.
+    std::fprintf(stderr, "replan bench: the warm replans' problems cold in process...\n");
+    for (const mpc::ReplanRecord& r : loop.records) {
+      if (!r.outcome.warm) continue;
+      mpc::LocalReplanner cold(*model, false);
+      const auto t0 = Clock::now();
+      mpc::ReplanOutcome o = cold.Replan(r.config, false, 0.0);
+      local_cold.Add(MsSince(t0), o);
+    }
+    std::vector<Series> all = {local_warm, local_cold};
+
+#ifdef VERTEBRA_BENCH_WITH_SERVICE
+    if (!no_dds) {
       // 3. Over DDS, warm.
       std::fprintf(stderr, "replan bench: loop over DDS (server '%s', domain %d)...\n", target.c_str(), domain);
       mpc::RemoteReplanner remote(shared, target, *model, replan_time + 10.0);

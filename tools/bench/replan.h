@@ -3,7 +3,7 @@
 //
 //   vertebra-bench --replan [--distance 3] [--speed 0.8] [--period 0.05] [--horizon 1]
 //                  [--replan-time 2] [--robot spot_articulated] [--joint-families]
-//                  [--no-dds] [--server NAME] [--domain D] [--out replan.json]
+//                  [--no-dds] [--server NAME] [--domain D] [--server-timeout 15] [--out replan.json]
 //
 // The loop is vertebra-mpc's (tools/mpc/mpc_loop.h): trot toward a goal --distance
 // ahead at --speed, a replan every --period with a --horizon, one solver thread, the
