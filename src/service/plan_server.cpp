@@ -853,7 +853,7 @@ void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
     if (!job->warm_start_id.empty() && !result.report.contains("warm_start"))
       result.report["warm_start"] = {{"requested", job->warm_start_id}, {"used", false}, {"note", warm_note}};
     else if (result.report.contains("warm_start"))
-      result.report["warm_start"]["note"] = warm_note;
+      result.report["warm_start"].update({{"requested", job->warm_start_id}, {"used", true}, {"note", warm_note}});
   }
 
   PlanService::Response r;

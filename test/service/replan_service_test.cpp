@@ -155,6 +155,8 @@ TEST_F(ReplanServiceTest, WarmStartByIdAndColdFallbackAfterServerRestart) {
   const auto b_report = nlohmann::json::parse(b->report_json);
   ASSERT_TRUE(b_report.contains("warm_start")) << b->report_json.substr(0, 400);
   EXPECT_EQ(b_report["warm_start"]["source"], "cached plan 'replan-a'");
+  EXPECT_EQ(b_report["warm_start"]["used"], true);
+  EXPECT_EQ(b_report["warm_start"]["note"], b->warm_start);
   EXPECT_EQ(b_report["warm_start"]["elapsed_s"].get<double>(), kPeriod);
   ExpectStartsAt(*PlanOf(*b).trajectory, s1);
   // The cached plan's multipliers came along (in process on the server).

@@ -125,6 +125,7 @@ int main(int argc, char** argv) {
   log("stopped: received=" + std::to_string(s.received) + " bad=" + std::to_string(s.bad_requests) +
       " busy=" + std::to_string(s.busy) + " solved=" + std::to_string(s.solved) +
       " cancelled=" + std::to_string(s.cancelled) + " deadlines=" + std::to_string(s.deadlines) +
-      " joint_trajectories=" + std::to_string(s.joint_trajectories));
+      " joint_trajectories=" + std::to_string(s.joint_trajectories) + " warm_starts=" +
+      std::to_string(s.warm_starts) + " warm_start_misses=" + std::to_string(s.warm_start_misses));
   return 0;
 }
