@@ -63,7 +63,7 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
   if (options.warm_start) {
     const PlanWarmStart& ws = *options.warm_start;
     t_build = JobClock::now();
-    job.problem->WarmStartShifted(*ws.trajectory, ws.elapsed, ws.problem);
+    job.problem->WarmStartShifted(*ws.trajectory, ws.elapsed, ws.carry_multipliers ? ws.problem : nullptr);
     job.build_s += since(t_build);
     job.warm_start_violations = MeasureViolations(*job.problem);
   }
@@ -178,9 +178,10 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
     job.report["warm_start"] = {
         {"source", ws.source},
         {"elapsed_s", ws.elapsed},
-        {"multipliers", ws.problem ? "carried over (in process)"
-                                   : "not carried: plan.json does not store the augmented-Lagrangian multipliers, "
-                                     "they restart at zero"},
+        {"multipliers", ws.problem && ws.carry_multipliers ? "carried over (in process)"
+                        : ws.problem ? "not carried (the default): they restart at zero and the penalties at 1"
+                                     : "not carried: plan.json does not store the augmented-Lagrangian multipliers, "
+                                       "they restart at zero"},
         {"guess_worst_violation", job.warm_start_violations.Worst()},
         {"guess_violations", guess},
         {"guess_worst_time_s", guess_time}};

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # vertebra-mpc (issue 14): bad flags exit 2 naming the flag; a straight trot to a goal
-# 1 m ahead at 0.5 m/s with a replan every 50 ms reaches the goal, without and with a sideways
-# push of 0.2 m/s; the executed motion is continuous and starts at rest. No timing
-# assertions: the replan budget (--replan-time 30) is far above what a replan takes, so
-# the iteration limits, not the clock, end a failing replan and the run is the same on
-# a loaded machine. (A 0.5 m/s push is not recovered reliably yet: issue 14 notes.)
+# 3 m ahead at 0.8 m/s with a replan every 50 ms (1 s horizon) reaches the goal, without
+# and with a sideways push of 0.5 m/s at t = 1.5 s; the executed motion is continuous and
+# starts at rest. No timing assertions: the replan budget (--replan-time 30) is far above
+# what a replan takes, so the iteration limits, not the clock, end a failing replan and
+# the run is the same on a loaded machine.
 #
 # Usage (ctest): mpc_cli.sh <dir of the vertebra binaries> <source dir>
 set -u
@@ -55,10 +55,10 @@ assert sum(r["warm"] == "1" for r in replans) == len(replans) - 1
 assert sum(r["status"] == "success" for r in replans) >= len(replans) // 2
 if push:
     assert s["push"]["replan"] >= 0 and len(s["push"]["replans_around"]) > 0, s["push"]
-    # The push shows in the executed motion: a lateral velocity of about 0.2 m/s right after it.
+    # The push shows in the executed motion: a lateral velocity of about 0.5 m/s right after it.
     t_push = s["push"]["time_s"]
     after = [r for r in rows if t_push <= float(r["t"]) < t_push + 0.06]
-    assert max(abs(float(r["vy"])) for r in after) > 0.15, "no push visible"
+    assert max(abs(float(r["vy"])) for r in after) > 0.4, "no push visible"
 print("summary:", json.dumps({k: s[k] for k in ("goal_reached", "reached_time_s", "replans", "wall_ms")}))
 PY
 }
@@ -69,11 +69,11 @@ PY
 # (measured 2026-12-18); replanning with the families is an open item of issue 14.
 printf 'gait: trot\njoint_limits: {leg_position: false, leg_velocity: false, leg_torque: false, torso_torque: false}\n' \
   >"$TMP/no_joint_families.yaml"
-if expect straight 0 "goal_reached" -- --config "$TMP/no_joint_families.yaml" --goal-x 1.0 --speed 0.5 --period 0.05 --horizon 1 --replan-time 30 --out "$TMP/straight"; then
+if expect straight 0 "goal_reached" -- --config "$TMP/no_joint_families.yaml" --goal-x 3 --speed 0.8 --period 0.05 --horizon 1 --replan-time 30 --out "$TMP/straight"; then
   check_run "$TMP/straight" 0 || fail "straight: outputs"
 fi
-if expect push 0 "goal_reached" -- --config "$TMP/no_joint_families.yaml" --goal-x 1.0 --speed 0.5 --period 0.05 --horizon 1 --replan-time 30 \
-    --push-time 1.0 --push-velocity 0,0.2 --out "$TMP/push"; then
+if expect push 0 "goal_reached" -- --config "$TMP/no_joint_families.yaml" --goal-x 3 --speed 0.8 --period 0.05 --horizon 1 --replan-time 30 \
+    --push-time 1.5 --push-velocity 0,0.5 --out "$TMP/push"; then
   check_run "$TMP/push" 1 || fail "push: outputs"
 fi
 

@@ -60,7 +60,7 @@ EMPTY_DOMAIN=$((10 + (DOMAIN - 10 + 110) % 220))
 PROFILE=(--profiles "$SRC/config/fastdds_profiles.xml" --profile-name vertebra_udp_loopback)
 NAME=mpc-$$
 
-expect no_multipliers 2 "--no-multipliers" -- --server "$NAME" --no-multipliers --out "$TMP/o"
+expect carry_multipliers 2 "--carry-multipliers" -- --server "$NAME" --carry-multipliers --out "$TMP/o"
 expect discovery_zero 2 "--discovery-timeout" -- --server "$NAME" --discovery-timeout 0 --out "$TMP/o"
 expect domain_range 2 "--domain" -- --server "$NAME" --domain 300 --out "$TMP/o"
 expect no_server 7 "no plan server" -- --server "$NAME" --domain "$EMPTY_DOMAIN" "${PROFILE[@]}" \

@@ -159,8 +159,9 @@ TEST_F(ReplanServiceTest, WarmStartByIdAndColdFallbackAfterServerRestart) {
   EXPECT_EQ(b_report["warm_start"]["note"], b->warm_start);
   EXPECT_EQ(b_report["warm_start"]["elapsed_s"].get<double>(), kPeriod);
   ExpectStartsAt(*PlanOf(*b).trajectory, s1);
-  // The cached plan's multipliers came along (in process on the server).
-  EXPECT_EQ(b_report["warm_start"]["multipliers"], "carried over (in process)");
+  // The cached plan's curves, not its multipliers (PlanWarmStart::carry_multipliers).
+  EXPECT_EQ(b_report["warm_start"]["multipliers"].get<std::string>().rfind("not carried (the default)", 0), 0u)
+      << b_report["warm_start"]["multipliers"];
   // (Iterations are compared further down, on a replan from a plan that itself started
   // mid-gait: this first shift, from a plan that starts at rest and was refined once by
   // the dense check, took 184 warm vs 100 cold inner iterations on 2026-12-18, the same

@@ -20,8 +20,7 @@ ReplanOutcome LocalReplanner::Replan(const ProblemConfig& config, bool warm, dou
   PlanJobOptions opts;
   opts.model = model_;
   if (warm && good_.problem)
-    opts.warm_start =
-        PlanWarmStart{&good_.problem->trajectory(), elapsed, no_multipliers_ ? nullptr : good_.problem.get(), "in-process"};
+    opts.warm_start = PlanWarmStart{&good_.problem->trajectory(), elapsed, good_.problem.get(), "in-process", carry_multipliers_};
   last_ = RunPlanJob(config, opts);
   ReplanOutcome o;
   o.warm = opts.warm_start.has_value();

@@ -43,11 +43,12 @@ class Replanner {
   virtual std::array<double, kNumFeet> plan_in_force_phase_time() const = 0;
 };
 
-// In this process: RunPlanJob, the previous problem's multipliers carried over
-// (unless `no_multipliers`).
+// In this process: RunPlanJob warm-started from the previous plan's curves; with
+// `carry_multipliers` also its multipliers and penalties (PlanWarmStart).
 class LocalReplanner : public Replanner {
  public:
-  LocalReplanner(RobotModelPtr model, bool no_multipliers) : model_(std::move(model)), no_multipliers_(no_multipliers) {}
+  LocalReplanner(RobotModelPtr model, bool carry_multipliers)
+      : model_(std::move(model)), carry_multipliers_(carry_multipliers) {}
   ReplanOutcome Replan(const ProblemConfig& config, bool warm, double elapsed) override;
   void Accept() override { good_ = std::move(last_); }
   bool has_plan_in_force() const override { return good_.problem != nullptr; }
@@ -58,7 +59,7 @@ class LocalReplanner : public Replanner {
 
  private:
   RobotModelPtr model_;
-  bool no_multipliers_ = false;
+  bool carry_multipliers_ = false;
   PlanJobResult last_, good_;
 };
 

@@ -48,13 +48,18 @@ struct PlanJobResult {
 };
 
 // A replan's warm start (PlanningProblem::WarmStartShifted): the previous plan shifted
-// by `elapsed`. With `problem` (in process) its multipliers and penalties are carried
-// over; a plan read from plan.json has none (the file does not store them).
+// by `elapsed`. With `problem` (in process) and `carry_multipliers`, its multipliers and
+// penalties are carried over too; a plan read from plan.json has none (the file does
+// not store them). Off by default, measured: in the receding-horizon loop (trot 3 m at
+// 0.8 m/s, 1 s horizon, 50 ms period, with and without a 0.5 m/s push) the loop with
+// the carried penalties (up to 1e4) stalls from t = 0.85 s (half its replans end at the
+// iteration cap) and never reaches the goal, while the curves alone reach it.
 struct PlanWarmStart {
   const Trajectory* trajectory = nullptr;     // the previous plan (owned by the caller)
   double elapsed = 0.0;                       // [s] time since the previous plan's start
   const PlanningProblem* problem = nullptr;   // the previous problem, in process
   std::string source;                         // report.json label: a path or "in-process"
+  bool carry_multipliers = false;             // with `problem`: multipliers and penalties too
 };
 
 struct PlanJobOptions {
