@@ -67,6 +67,7 @@ void LegJointModel::Solve(const Vec3& r_SF_S, State* s) const {
   const bool invertible =
       !clamped && sigma_min_bound >= kMinSingular && (s->frames.r_SF_S - target).norm() <= 1e-6 + kReachedTol;
   s->exact = invertible && !s->projected;
+  s->invertible = invertible;
   if (invertible) {
     s->J_inv = J.inverse();
   } else {

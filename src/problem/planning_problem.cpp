@@ -18,6 +18,7 @@
 #include "vertebra/problem/initial_guess.h"
 #include "vertebra/problem/leg_joint_position_constraint.h"
 #include "vertebra/problem/leg_joint_torque_constraint.h"
+#include "vertebra/problem/leg_swing_torque_constraint.h"
 #include "vertebra/problem/leg_joint_velocity_constraint.h"
 #include "vertebra/problem/range_of_motion_constraint.h"
 #include "vertebra/problem/terrain_constraint.h"
@@ -324,7 +325,7 @@ void PlanningProblem::AddJointLimitsGroup(const std::vector<CollocationPoint>& c
   Trajectory& tr = *trajectory_;
   const RobotModel& m = *model_;
   const JointLimitConfig& jl = config_.joint_limits;
-  if (jl.leg_position || jl.leg_velocity || jl.leg_torque)
+  if (jl.leg_position || jl.leg_velocity || jl.leg_torque || jl.leg_swing_torque)
     for (int i = 0; i < kNumFeet; ++i) {
       std::optional<LegJointModel> leg_model = LegJointModel::Make(m, i, jl);
       if (!leg_model) continue;
@@ -336,6 +337,8 @@ void PlanningProblem::AddJointLimitsGroup(const std::vector<CollocationPoint>& c
         const bool after = ph.InContact(ph.PhaseAt(t, Side::kAfter));
         if (jl.leg_torque && (after || ph.InContact(ph.PhaseAt(t, Side::kBefore))))
           AddConstraint(LegJointTorqueConstraint::Make(m, leg, &tr, t, after ? Side::kAfter : Side::kBefore));
+        if (jl.leg_swing_torque && (!after || !ph.InContact(ph.PhaseAt(t, Side::kBefore))))
+          AddConstraint(LegSwingTorqueConstraint::Make(m, leg, &tr, t, after ? Side::kBefore : Side::kAfter));
       }
     }
   if (jl.torso_torque) {

@@ -10,6 +10,7 @@
 #include "vertebra/model/dynamics_residual.h"
 #include "vertebra/model/tree_kinematics.h"
 #include "vertebra/problem/leg_joint_model.h"
+#include "vertebra/problem/leg_swing_torque_constraint.h"
 
 namespace vertebra {
 namespace {
@@ -134,6 +135,15 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
   out.families[static_cast<int>(F::kLegJointPosition)].present = any_leg && jl.leg_position;
   out.families[static_cast<int>(F::kLegJointVelocity)].present = leg_vel && jl.leg_velocity;
   out.families[static_cast<int>(F::kLegJointTorque)].present = leg_tau && jl.leg_torque;
+  std::array<std::optional<LegSwingDynamics>, kNumFeet> swing;
+  bool swing_tau = false;
+  if (jl.leg_swing_torque)
+    for (int i = 0; i < kNumFeet; ++i)
+      if (legs[i] && legs[i]->effort.array().isFinite().any()) {
+        swing[i] = LegSwingDynamics::Make(m, std::make_shared<const LegJointModel>(*legs[i]));
+        swing_tau |= swing[i].has_value();
+      }
+  out.families[static_cast<int>(F::kLegSwingTorque)].present = swing_tau;
   // Torso joint torque: joints with a finite effort, on the TRBD tree (not in rigid mode).
   std::vector<double> torso_effort(nt, std::numeric_limits<double>::infinity());
   bool torso_tau = false;
@@ -256,6 +266,11 @@ DenseCheck CheckDense(const PlanningProblem& problem) {
           if (s.contact[i]) ratio(JointRatioKind::kLegTorque, lm->joint[j], tau[j], lm->effort[j], t);
         }
         worst(F::kLegJointPosition, Excess(leg_state.reach.value, lm->reach_min, lm->reach_max));
+        if (!s.contact[i] && swing[i]) {
+          const Vec3 tau_swing = swing[i]->CalcFromSample(s, &leg_state);
+          for (int j = 0; j < 3; ++j)
+            worst(F::kLegSwingTorque, std::max(0.0, std::abs(tau_swing[j]) - lm->effort[j]));
+        }
       }
     }
     for (int j = 0; j < nt; ++j) {

@@ -14,6 +14,7 @@
 #include "vertebra/problem/leg_joint_position_constraint.h"
 #include "vertebra/problem/leg_joint_torque_constraint.h"
 #include "vertebra/problem/leg_joint_velocity_constraint.h"
+#include "vertebra/problem/leg_swing_torque_constraint.h"
 #include "vertebra/problem/planning_problem.h"
 
 namespace vertebra {
@@ -68,6 +69,7 @@ std::optional<bool> InsideWorkspace(const Constraint& con, std::vector<std::vect
   if (auto* c = dynamic_cast<const LegJointPositionConstraint*>(&con)) return c->InsideWorkspace(ptr.data());
   if (auto* c = dynamic_cast<const LegJointVelocityConstraint*>(&con)) return c->InsideWorkspace(ptr.data());
   if (auto* c = dynamic_cast<const LegJointTorqueConstraint*>(&con)) return c->InsideWorkspace(ptr.data());
+  if (auto* c = dynamic_cast<const LegSwingTorqueConstraint*>(&con)) return c->InsideWorkspace(ptr.data());
   return std::nullopt;
 }
 
@@ -105,6 +107,7 @@ TEST_P(ConstraintJacobians, MatchCentralDifferences) {
   config.reference = {{0.5, Vec3(0.2, 0.0, 0.5), std::nullopt}, {1.2, Vec3(0.6, 0.02, 0.5), Vec3(0.0, 0.05, 0.1)}};
   config.joint_limits.leg_position = config.joint_limits.leg_velocity = true;
   config.joint_limits.leg_torque = config.joint_limits.torso_torque = true;
+  config.joint_limits.leg_swing_torque = true;
   auto problem = PlanningProblem::Build(*model, config);
   ASSERT_TRUE(problem.ok()) << problem.status().message();
   std::mt19937 rng(17);
@@ -149,7 +152,7 @@ TEST_P(ConstraintJacobians, MatchCentralDifferences) {
   // Every robot here has HAA-HFE-KFE legs: the leg joint families exist and most
   // of their points are checked.
   for (ConstraintFamily f : {ConstraintFamily::kLegJointPosition, ConstraintFamily::kLegJointVelocity,
-                             ConstraintFamily::kLegJointTorque}) {
+                             ConstraintFamily::kLegJointTorque, ConstraintFamily::kLegSwingTorque}) {
     if (!c.hfe_kfe_legs) {
       EXPECT_EQ(joint_points[f], 0) << c.name;
       continue;
@@ -199,7 +202,7 @@ INSTANTIATE_TEST_SUITE_P(
                       // Its legs are not HAA-HFE-KFE: no leg joint families.
                       Case{"sparc_walk_block", "sparc_spined_dog", "walk", "block", false, false,
                            {ConstraintFamily::kLegJointPosition, ConstraintFamily::kLegJointVelocity,
-                            ConstraintFamily::kLegJointTorque}},
+                            ConstraintFamily::kLegJointTorque, ConstraintFamily::kLegSwingTorque}},
                       // ANYmal C has a rigid trunk: no torso joints.
                       Case{"anymal_pace_stairs", "anymal_c", "pace", "stairs", false, true, kTorsoFamilies},
                       Case{"prismatic_bound_flat", "../../test/data/robots/spot_prismatic", "bound", "flat", false}),

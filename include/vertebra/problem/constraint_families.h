@@ -44,6 +44,7 @@ enum class ConstraintFamily : int {
   kLegJointVelocity,
   kLegJointTorque,
   kTorsoJointTorque,
+  kLegSwingTorque,
   kCount
 };
 constexpr int kNumConstraintFamilies = static_cast<int>(ConstraintFamily::kCount);
@@ -71,6 +72,7 @@ enum class DenseFamily : int {
   kLegJointVelocity,
   kLegJointTorque,
   kTorsoJointTorque,
+  kLegSwingTorque,
   kCount
 };
 constexpr int kNumDenseFamilies = static_cast<int>(DenseFamily::kCount);
@@ -141,6 +143,9 @@ inline constexpr FamilyInfo kFamilies[] = {
      "max(0, |tau_i| - limit), tau = -J^T f_S (massless legs, stance)", {DF::kLegJointTorque, kNoDense}},
     {ConstraintFamily::kTorsoJointTorque, "torso_joint_torque", "N m | N", FamilyGroup::kJointLimits, true,
      "max(0, |tau_j| - limit), Newton-Euler over the torso segments", {DF::kTorsoJointTorque, kNoDense}},
+    {ConstraintFamily::kLegSwingTorque, "leg_swing_torque", "N m", FamilyGroup::kJointLimits, true,
+     "max(0, |tau_i| - limit), Newton-Euler over the swing leg's links (their inertia, no contact force)",
+     {DF::kLegSwingTorque, kNoDense}},
 };
 
 inline constexpr DenseFamilyInfo kDenseFamilies[] = {
@@ -184,6 +189,8 @@ inline constexpr DenseFamilyInfo kDenseFamilies[] = {
     {DF::kLegJointTorque, "leg_joint_torque", "N m", "max(0, |tau_i| - limit), tau = -J^T f_S",
      [](const ProblemConfig& c) { return c.joint_limits.dense_tol_torque; }},
     {DF::kTorsoJointTorque, "torso_joint_torque", "N m | N", "max(0, |tau_j| - limit), Newton-Euler",
+     [](const ProblemConfig& c) { return c.joint_limits.dense_tol_torque; }},
+    {DF::kLegSwingTorque, "leg_swing_torque", "N m", "max(0, |tau_i| - limit), swing-leg Newton-Euler",
      [](const ProblemConfig& c) { return c.joint_limits.dense_tol_torque; }},
 };
 

@@ -29,6 +29,8 @@ namespace vertebra {
     "`leg_joint_velocity`: \\|J(q)^-1 v_SF_S\\| <= URDF velocity * `velocity_scale`") \
   X(bool, leg_torque, "joint_limits.leg_torque", true, "", Any(), \
     "`leg_joint_torque`: \\|J(q)^T f_S\\| <= URDF effort * `effort_scale` (legs massless)") \
+  X(bool, leg_swing_torque, "joint_limits.leg_swing_torque", true, "", Any(), \
+    "`leg_swing_torque`: Newton-Euler torque of a swing leg's links (their own inertia and weight, the torso's motion) <= URDF effort * `effort_scale`") \
   X(bool, torso_torque, "joint_limits.torso_torque", true, "", Any(), \
     "`torso_joint_torque`: Newton-Euler torque of each torso joint over the segments it carries <= effort * `effort_scale`") \
   X(double, effort_scale, "joint_limits.effort_scale", 0.9, "", PositiveAtMost(100.0), \
@@ -52,7 +54,7 @@ struct JointLimitConfig {
   VERTEBRA_JOINT_LIMIT_OPTIONS(VERTEBRA_JOINT_LIMIT_FIELD)
 #undef VERTEBRA_JOINT_LIMIT_FIELD
 
-  bool any() const { return leg_position || leg_velocity || leg_torque || torso_torque; }
+  bool any() const { return leg_position || leg_velocity || leg_torque || leg_swing_torque || torso_torque; }
 };
 
 }  // namespace vertebra

@@ -77,6 +77,7 @@ struct LegJointModel {
     Mat3 dq_dr = Mat3::Identity();  // J_inv P: dq / d r_SF_S [rad/m] (P = 1 within the reach bounds)
     bool projected = false;         // the target was moved onto a reach bound first (above)
     bool exact = true;              // J_inv is the exact inverse at the target, within the reach bounds
+    bool invertible = true;         // J_inv is the exact inverse of J (not the damped one)
     LegClosedFormIk::Reach reach;
   };
   // q (each angle wrapped to within pi of nominal), frames, J, J^-1, dq/dr and
