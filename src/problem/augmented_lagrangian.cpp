@@ -49,11 +49,24 @@ bool AugmentedLagrangianResidual::Evaluate(double const* const* parameters, doub
 
 bool AugmentedLagrangianResidual::Compute(double const* const* parameters, double* residuals,
                                           double** jacobians) const {
-  if (!constraint_->Evaluate(parameters, residuals, jacobians)) return false;
   const double rho = rho_[static_cast<int>(constraint_->family())];
   const double sr = std::sqrt(rho);
   const auto& types = constraint_->row_types();
   const auto& sizes = parameter_block_sizes();
+  if (jacobians != nullptr && constraint_->PreferResidualFirst()) {
+    // Residual first; with no active row the Jacobian below would be all zero.
+    if (!constraint_->Evaluate(parameters, residuals, nullptr)) return false;
+    bool any_active = false;
+    for (int i = 0; i < num_residuals(); ++i)
+      any_active |= types[i] == RowType::kEquality || residuals[i] + lambda_[i] / rho > 0.0;
+    if (!any_active) {
+      for (int i = 0; i < num_residuals(); ++i) residuals[i] = 0.0;
+      for (std::size_t b = 0; b < sizes.size(); ++b)
+        if (jacobians[b] != nullptr) std::fill(jacobians[b], jacobians[b] + num_residuals() * sizes[b], 0.0);
+      return true;
+    }
+  }
+  if (!constraint_->Evaluate(parameters, residuals, jacobians)) return false;
   for (int i = 0; i < num_residuals(); ++i) {
     const double s = residuals[i] + lambda_[i] / rho;
     const bool active = types[i] == RowType::kEquality || s > 0.0;

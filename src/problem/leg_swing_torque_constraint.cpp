@@ -23,29 +23,6 @@ using M3 = Eigen::Matrix<T, 3, 3>;
 inline double Value(double x) { return x; }
 inline double Value(const Jet& x) { return x.a; }
 
-template <typename T>
-V3<T> Cast(const Vec3& v) {
-  return v.cast<T>();
-}
-template <typename T>
-M3<T> Cast(const Mat3& m) {
-  return m.cast<T>();
-}
-
-// Rotation by angle about the unit axis a (Rodrigues).
-template <typename T>
-M3<T> AxisRotation(const Vec3& a, const T& angle) {
-  using std::cos;
-  using std::sin;
-  const Mat3 K = Skew(a);
-  const Mat3 K2 = K * K;
-  const T s = sin(angle), c = cos(angle);
-  M3<T> R;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) R(i, j) = T(i == j ? 1.0 : 0.0) + s * K(i, j) + (T(1.0) - c) * K2(i, j);
-  return R;
-}
-
 // (A^-1 when lambda = 0, else A^T (A A^T + lambda^2 1)^-1) by the adjugate.
 template <typename T>
 M3<T> Inverse3(const M3<T>& A, double lambda) {
@@ -177,24 +154,38 @@ void LegSwingDynamics::Calc(const SwingTorqueInput<T>& in, LegJointModel::State*
   std::array<M3<T>, kMaxBodies> Rb;
   std::array<V3<T>, kMaxBodies> rb;
   std::array<Motion<T>, kMaxBodies> S, V, A;
+  // Joint frame and body pose of body k at joint position q (products with the
+  // constant transforms stay Jet x double).
   auto frame = [&](int k, const T& q) {
     const Body& b = bodies_[k];
-    const M3<T> Rp = b.parent < 0 ? M3<T>(M3<T>::Identity()) : Rb[b.parent];
-    const V3<T> rp = b.parent < 0 ? V3<T>(V3<T>::Zero()) : rb[b.parent];
-    const M3<T> R_pre = Rp * Cast<T>(Mat3(b.joint.X_parent_pre.linear()));
-    V3<T> r_J = rp + Rp * Cast<T>(Vec3(b.joint.X_parent_pre.translation()));
-    M3<T> R_J = R_pre;
+    const Mat3 Rpre = b.joint.X_parent_pre.linear();
+    const Vec3 tpre = b.joint.X_parent_pre.translation();
+    M3<T> R_pre;
+    V3<T> r_J;
+    if (b.parent < 0) {
+      R_pre = Rpre.cast<T>();
+      r_J = tpre.cast<T>();
+    } else {
+      R_pre = Rb[b.parent] * Rpre;
+      r_J = rb[b.parent] + Rb[b.parent] * tpre;
+    }
     const Vec3 axis = b.joint.sign * b.joint.axis;
+    M3<T> R_J;
     if (b.joint.type == JointType::kRevolute) {
-      R_J = R_pre * AxisRotation<T>(b.joint.axis, T(b.joint.sign) * q);
-      const V3<T> a = R_J * Cast<T>(axis);
+      // R_pre Rot(axis, q) = R_pre + sin q (R_pre K) + (1 - cos q) (R_pre K^2), K = [axis]x.
+      const Mat3 K = Skew(axis);
+      const T s = sin(q), c = cos(q);
+      R_J = R_pre + (R_pre * K) * s + (R_pre * Mat3(K * K)) * (T(1.0) - c);
+      const V3<T> a = R_pre * axis;  // the axis is invariant under its own rotation
       S[k] = {a, r_J.cross(a)};
     } else {
-      r_J += R_pre * Cast<T>(axis) * q;
-      S[k] = {V3<T>::Zero(), R_J * Cast<T>(axis)};
+      R_J = R_pre;
+      const V3<T> a = R_pre * axis;
+      r_J += a * q;
+      S[k] = {V3<T>::Zero(), a};
     }
-    Rb[k] = R_J * Cast<T>(Mat3(b.joint.X_post_child.linear()));
-    rb[k] = r_J + R_J * Cast<T>(Vec3(b.joint.X_post_child.translation()));
+    Rb[k] = R_J * Mat3(b.joint.X_post_child.linear());
+    rb[k] = r_J + R_J * Vec3(b.joint.X_post_child.translation());
   };
   auto parent_motion = [&](int k, const std::array<Motion<T>, kMaxBodies>& X, const Motion<T>& X0) {
     return bodies_[k].parent < 0 ? X0 : X[bodies_[k].parent];
@@ -220,7 +211,7 @@ void LegSwingDynamics::Calc(const SwingTorqueInput<T>& in, LegJointModel::State*
   leg_->Solve(Vec3(Value(r_SF[0]), Value(r_SF[1]), Value(r_SF[2])), state);
   const V3<T> q = LiftIk(*state, r_SF);
   for (k = first_leg; k < n; ++k) frame(k, q[bodies_[k].q_slot]);
-  const V3<T> x_F = rb[foot_body_] + Rb[foot_body_] * Cast<T>(foot_in_body_);
+  const V3<T> x_F = rb[foot_body_] + Rb[foot_body_] * foot_in_body_;
   M3<T> J;
   for (int j = 0; j < 3; ++j) J.col(j) = S[leg_body_[j]].v + S[leg_body_[j]].w.cross(x_F);
   const M3<T> J_inv = Inverse3<T>(J, state->invertible ? 0.0 : kDamping);
@@ -248,12 +239,15 @@ void LegSwingDynamics::Calc(const SwingTorqueInput<T>& in, LegJointModel::State*
   std::array<V3<T>, kMaxBodies> fk, nk;
   for (k = first_leg; k < n; ++k) {
     const Body& b = bodies_[k];
-    const V3<T> c = rb[k] + Rb[k] * Cast<T>(b.com);
-    const M3<T> Ic = Rb[k] * Cast<T>(b.inertia_com) * Rb[k].transpose();
+    const V3<T> c = rb[k] + Rb[k] * b.com;
     const V3<T>& w = V[k].w;
     const V3<T> a_c = A[k].v + A[k].w.cross(c) + w.cross(V[k].v + w.cross(c));
-    fk[k] = a_c * T(b.mass);
-    nk[k] = Ic * A[k].w + w.cross(Ic * w) + c.cross(fk[k]);
+    fk[k] = a_c * b.mass;
+    // I_c x = R_Bk (I_com (R_Bk^T x)).
+    const M3<T> Rt_k = Rb[k].transpose();
+    const V3<T> Iw = Rb[k] * V3<T>(b.inertia_com * V3<T>(Rt_k * w));
+    const V3<T> Ia = Rb[k] * V3<T>(b.inertia_com * V3<T>(Rt_k * A[k].w));
+    nk[k] = Ia + w.cross(Iw) + c.cross(fk[k]);
   }
   for (int j = 0; j < 3; ++j) {
     V3<T> f = V3<T>::Zero(), m = V3<T>::Zero();

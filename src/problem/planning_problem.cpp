@@ -340,6 +340,12 @@ void PlanningProblem::AddJointLimitsGroup(const std::vector<CollocationPoint>& c
         if (jl.leg_swing_torque && (!after || !ph.InContact(ph.PhaseAt(t, Side::kBefore))))
           AddConstraint(LegSwingTorqueConstraint::Make(m, leg, &tr, t, after ? Side::kBefore : Side::kAfter));
       }
+      // The swing torque follows the base and torso accelerations, which jump at knots:
+      // at a mesh-refinement check time also the left-hand limit.
+      if (jl.leg_swing_torque)
+        for (double t : mesh_.check_times)
+          if (!ph.InContact(ph.PhaseAt(t, Side::kBefore)) && !ph.InContact(ph.PhaseAt(t, Side::kAfter)))
+            AddConstraint(LegSwingTorqueConstraint::Make(m, leg, &tr, t, Side::kBefore));
     }
   if (jl.torso_torque) {
     for (const CollocationPoint& c : colloc)

@@ -46,6 +46,12 @@ class Constraint : public ceres::CostFunction {
   virtual double NaturalViolation(double const* const* parameters) const { return Violation(parameters); }
   double CurrentNaturalViolation() const { return NaturalViolation(params_.blocks().data()); }
 
+  // Whether the augmented-Lagrangian wrapper may first evaluate the residual alone
+  // and skip the Jacobian when no row is active (it would zero it anyway): for
+  // inequality-only families whose Jacobian costs much more than their residual
+  // (leg_swing_torque). The result is the same either way.
+  virtual bool PreferResidualFirst() const { return false; }
+
  protected:
   // Call once the parameter list is complete: sets Ceres' block sizes.
   void Finalize(std::vector<RowType> row_types);

@@ -72,7 +72,7 @@ struct SwingTorqueInput {
 // constraint and the dense check.
 class LegSwingDynamics {
  public:
-  static constexpr int kMaxPath = 3;
+  static constexpr int kMaxPath = 2;  // 24 + 3 kMaxPath = 30 derivatives: an even count vectorizes
   // One derivative per input: theta, theta_d, theta_dd, d, r_d, r_dd, p_d, p_dd
   // (3 each, in this order), then (q, q_d, q_dd) of each path joint.
   static constexpr int kNumInputs = 24 + 3 * kMaxPath;
@@ -120,6 +120,8 @@ class LegSwingTorqueConstraint final : public Constraint {
                                                         std::shared_ptr<const LegJointModel> leg,
                                                         Trajectory* trajectory, double t, Side side);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  // The Jet Jacobian costs about 30 residuals; most swing points are inactive.
+  bool PreferResidualFirst() const override { return true; }
   // Whether the foot is inside the leg's workspace (the Jacobian is then exact).
   bool InsideWorkspace(double const* const* parameters) const;
 
