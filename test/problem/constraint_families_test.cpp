@@ -63,10 +63,13 @@ TEST(ConstraintFamilies, NamesAreUniqueAndEveryDenseMetricChecksAFamily) {
     EXPECT_GT(d.tolerance(ProblemConfig{}), 0.0) << d.name;
   }
   // Every family is on by default, the joint_limits ones through their switches
-  // (a problem file can turn each off).
+  // (a problem file can turn each off), except leg_swing_torque (joint_limit_config.h:
+  // on, three shipped problems do not plan); the registry agrees with the switches.
   const JointLimitConfig jl;
   EXPECT_TRUE(jl.leg_position && jl.leg_velocity && jl.leg_torque && jl.torso_torque);
-  for (const FamilyInfo& f : kFamilies) EXPECT_TRUE(f.on_by_default) << f.name;
+  EXPECT_FALSE(jl.leg_swing_torque);
+  for (const FamilyInfo& f : kFamilies)
+    EXPECT_EQ(f.on_by_default, f.family != ConstraintFamily::kLegSwingTorque) << f.name;
 }
 
 }  // namespace

@@ -65,6 +65,7 @@ TEST(ProblemNoAllocation, EvaluateOfEveryFamilyAndCostDoesNotAllocate) {
     // The joint-space families are off by default; on here so that they are evaluated too.
     config.joint_limits.leg_position = config.joint_limits.leg_velocity = true;
     config.joint_limits.leg_torque = config.joint_limits.torso_torque = true;
+    config.joint_limits.leg_swing_torque = true;
     auto problem = PlanningProblem::Build(*model, config);
     ASSERT_TRUE(problem.ok()) << problem.status().message();
     ceres::Problem& cp = (*problem)->ceres_problem();

@@ -22,7 +22,6 @@ ProblemConfig SweepProblem(const std::string& robot, const std::string& gait, do
 void SetJointLimitFamilies(bool on, ProblemConfig* c) {
   c->joint_limits.leg_position = c->joint_limits.leg_velocity = on;
   c->joint_limits.leg_torque = c->joint_limits.torso_torque = on;
-  c->joint_limits.leg_swing_torque = on;
 }
 
 void FillFromReport(const nlohmann::json& report, SweepRun* run) {

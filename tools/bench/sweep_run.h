@@ -50,8 +50,8 @@ struct SweepRun {
 ProblemConfig SweepProblem(const std::string& robot, const std::string& gait, double distance, double duration,
                            bool rigid, double max_time, int threads);
 
-// Turns the joint-space families (joint_limits.leg_position, leg_velocity,
-// leg_torque, leg_swing_torque, torso_torque) on or off in `config`.
+// Turns the four joint-space families (joint_limits.leg_position, leg_velocity,
+// leg_torque, torso_torque) on or off in `config`.
 void SetJointLimitFamilies(bool on, ProblemConfig* config);
 
 // Fills the outcome fields of `run` (status, iterations, solve time, sizes,

@@ -143,7 +143,7 @@ inline constexpr FamilyInfo kFamilies[] = {
      "max(0, |tau_i| - limit), tau = -J^T f_S (massless legs, stance)", {DF::kLegJointTorque, kNoDense}},
     {ConstraintFamily::kTorsoJointTorque, "torso_joint_torque", "N m | N", FamilyGroup::kJointLimits, true,
      "max(0, |tau_j| - limit), Newton-Euler over the torso segments", {DF::kTorsoJointTorque, kNoDense}},
-    {ConstraintFamily::kLegSwingTorque, "leg_swing_torque", "N m", FamilyGroup::kJointLimits, true,
+    {ConstraintFamily::kLegSwingTorque, "leg_swing_torque", "N m", FamilyGroup::kJointLimits, false,
      "max(0, |tau_i| - limit), Newton-Euler over the swing leg's links (their inertia, no contact force)",
      {DF::kLegSwingTorque, kNoDense}},
 };

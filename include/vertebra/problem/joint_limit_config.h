@@ -1,10 +1,11 @@
 // Options of the joint-space constraint families (problem file block
-// `joint_limits:`). The four families are ON by default and apply wherever the
+// `joint_limits:`). Four families are ON by default (leg_swing_torque is off) and apply wherever the
 // URDF gives the limit; a problem file turns each off (`leg_position: false`, ...)
 // and scales the limits. The default effort_scale 0.9 plans with 90 % of each URDF
-// effort, because the families' leg torque is that of massless legs (-J^T f) and
+// effort, because the stance leg torque is that of massless legs (-J^T f) and
 // the full-body inverse dynamics of `vertebra-ik` adds the legs' own weight and
-// inertia (measured in config/problems/README.md, "joint_limits").
+// inertia (measured in config/problems/README.md, "joint_limits"); the swing-leg
+// family (leg_swing_torque_constraint.h) includes them.
 //
 // The options are rows of the one option table (problem_options.h includes
 // VERTEBRA_JOINT_LIMIT_OPTIONS after VERTEBRA_PROBLEM_OPTIONS): the loader,
@@ -29,12 +30,12 @@ namespace vertebra {
     "`leg_joint_velocity`: \\|J(q)^-1 v_SF_S\\| <= URDF velocity * `velocity_scale`") \
   X(bool, leg_torque, "joint_limits.leg_torque", true, "", Any(), \
     "`leg_joint_torque`: \\|J(q)^T f_S\\| <= URDF effort * `effort_scale` (legs massless)") \
-  X(bool, leg_swing_torque, "joint_limits.leg_swing_torque", true, "", Any(), \
-    "`leg_swing_torque`: Newton-Euler torque of a swing leg's links (their own inertia and weight, the torso's motion) <= URDF effort * `effort_scale`") \
+  X(bool, leg_swing_torque, "joint_limits.leg_swing_torque", false, "", Any(), \
+    "`leg_swing_torque`: Newton-Euler torque of a swing leg's links (their own inertia and weight, the torso's motion) <= URDF effort * `effort_scale`; off by default (on, the shipped trot, terrain_flat and terrain_chimney end infeasible or at the time limit)") \
   X(bool, torso_torque, "joint_limits.torso_torque", true, "", Any(), \
     "`torso_joint_torque`: Newton-Euler torque of each torso joint over the segments it carries <= effort * `effort_scale`") \
   X(double, effort_scale, "joint_limits.effort_scale", 0.9, "", PositiveAtMost(100.0), \
-    "multiplies every URDF effort (leg and torso); > 1 allows more torque than the URDF; the default 0.9 keeps 10 % for what the massless-leg torque leaves out (the legs' own weight and inertia: on the default plan the full-body torque of `vertebra-ik` is up to 4 % above it)") \
+    "multiplies every URDF effort (leg and torso); > 1 allows more torque than the URDF; the default 0.9 keeps 10 % for what the stance family's massless-leg torque leaves out (the stance legs' own weight and inertia: on the default plan the full-body torque of `vertebra-ik` is up to 4 % above it; swing legs have `leg_swing_torque`)") \
   X(double, velocity_scale, "joint_limits.velocity_scale", 1.0, "", PositiveAtMost(100.0), \
     "multiplies every leg URDF velocity") \
   X(double, position_margin, "joint_limits.position_margin", 0.0, "rad", Range(0.0, 0.5), \
