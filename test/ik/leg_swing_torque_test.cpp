@@ -183,8 +183,8 @@ TEST_P(LegSwingTorqueTest, EqualsFullBodyInverseDynamicsAndJetMatchesCentralDiff
 
 INSTANTIATE_TEST_SUITE_P(Robots, LegSwingTorqueTest,
                          ::testing::Values("spot_articulated", "anymal_c", "../../test/data/robots/spot_prismatic"),
-                         [](const auto& info) {
-                           const std::string s = info.param;
+                         [](const auto& param_info) {
+                           const std::string s = param_info.param;
                            return s.substr(s.find_last_of('/') + 1);
                          });
 
