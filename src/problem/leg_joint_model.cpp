@@ -79,4 +79,14 @@ void LegJointModel::Solve(const Vec3& r_SF_S, State* s) const {
   if (s->projected) s->dq_dr -= (s->J_inv * s->reach.radial) * ik.CalcReach(target).d_r;
 }
 
+std::vector<LimitRow> SymmetricLimitRows(const Eigen::Vector3d& limit, int n) {
+  std::vector<LimitRow> rows;
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(limit[i])) continue;
+    rows.push_back({i, 1.0, -limit[i]});
+    rows.push_back({i, -1.0, -limit[i]});
+  }
+  return rows;
+}
+
 }  // namespace vertebra

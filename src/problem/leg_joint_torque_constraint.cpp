@@ -7,12 +7,7 @@ namespace vertebra {
 std::unique_ptr<LegJointTorqueConstraint> LegJointTorqueConstraint::Make(const RobotModel& model,
                                                                          std::shared_ptr<const LegJointModel> leg,
                                                                          Trajectory* traj, double t, Side side) {
-  std::vector<LimitRow> rows;
-  for (int i = 0; i < leg->n; ++i) {
-    if (!std::isfinite(leg->effort[i])) continue;
-    rows.push_back({i, 1.0, -leg->effort[i]});
-    rows.push_back({i, -1.0, -leg->effort[i]});
-  }
+  std::vector<LimitRow> rows = SymmetricLimitRows(leg->effort, leg->n);
   if (rows.empty()) return nullptr;
   return std::unique_ptr<LegJointTorqueConstraint>(
       new LegJointTorqueConstraint(model, std::move(leg), std::move(rows), traj, t, side));

@@ -7,12 +7,7 @@ namespace vertebra {
 std::unique_ptr<LegJointVelocityConstraint> LegJointVelocityConstraint::Make(const RobotModel& model,
                                                                              std::shared_ptr<const LegJointModel> leg,
                                                                              Trajectory* traj, double t) {
-  std::vector<LimitRow> rows;
-  for (int i = 0; i < leg->n; ++i) {
-    if (!std::isfinite(leg->velocity[i])) continue;
-    rows.push_back({i, 1.0, -leg->velocity[i]});
-    rows.push_back({i, -1.0, -leg->velocity[i]});
-  }
+  std::vector<LimitRow> rows = SymmetricLimitRows(leg->velocity, leg->n);
   if (rows.empty()) return nullptr;
   return std::unique_ptr<LegJointVelocityConstraint>(
       new LegJointVelocityConstraint(model, std::move(leg), std::move(rows), traj, t));

@@ -290,12 +290,7 @@ Vec3 LegSwingDynamics::CalcFromSample(const TrajectorySample& s, LegJointModel::
 std::unique_ptr<LegSwingTorqueConstraint> LegSwingTorqueConstraint::Make(const RobotModel& model,
                                                                          std::shared_ptr<const LegJointModel> leg,
                                                                          Trajectory* traj, double t, Side side) {
-  std::vector<LimitRow> rows;
-  for (int i = 0; i < leg->n; ++i) {
-    if (!std::isfinite(leg->effort[i])) continue;
-    rows.push_back({i, 1.0, -leg->effort[i]});
-    rows.push_back({i, -1.0, -leg->effort[i]});
-  }
+  std::vector<LimitRow> rows = SymmetricLimitRows(leg->effort, leg->n);
   if (rows.empty()) return nullptr;
   std::optional<LegSwingDynamics> dyn = LegSwingDynamics::Make(model, std::move(leg));
   if (!dyn) return nullptr;

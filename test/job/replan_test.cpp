@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "support/initial_state_checks.h"
 #include "vertebra/job/plan_job.h"
 #include "vertebra/problem/initial_state.h"
 #include "vertebra/terrain/terrain_factory.h"
@@ -66,26 +67,7 @@ double MaxDifference(const Trajectory& a, const Trajectory& b, double shift = 0.
 
 // Every pinned quantity of the plan at t = 0 against the state.
 void ExpectStartsAt(const Trajectory& tr, const InitialState& s) {
-  TrajectorySample x;
-  tr.Sample(0.0, &x);
-  EXPECT_LE((x.r - s.position).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LE((x.r_d - s.velocity).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LE((x.theta - s.euler).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LE((x.theta_d - s.euler_rates).cwiseAbs().maxCoeff(), 1e-9);
-  Eigen::VectorXd q, qd;
-  ASSERT_TRUE(ResolveTorso(s, *First().model, &q, &qd).ok());
-  ASSERT_EQ(x.q.size(), q.size());
-  for (int j = 0; j < x.q.size(); ++j) {
-    EXPECT_NEAR(x.q[j], q[j], 1e-9);
-    EXPECT_NEAR(x.q_d[j], qd[j], 1e-9);
-  }
-  for (int i = 0; i < kNumFeet; ++i) {
-    EXPECT_LE((x.p[i] - s.feet[i].position).cwiseAbs().maxCoeff(), 1e-9) << FootName(i);
-    EXPECT_EQ(x.contact[i], s.feet[i].in_contact) << FootName(i);
-    if (s.feet[i].has_velocity) {
-      EXPECT_LE((x.p_d[i] - s.feet[i].velocity).cwiseAbs().maxCoeff(), 1e-9) << FootName(i);
-    }
-  }
+  testing_support::ExpectPlanStartsAt(tr, s, *First().model);
 }
 
 TEST(Replan, FirstPlanFromTheRestStateSucceedsAndStartsThere) {

@@ -15,6 +15,7 @@
 
 #include "service/child_process.h"
 #include "service/service_test_support.h"
+#include "support/initial_state_checks.h"
 #include "vertebra/io/plan_io.h"
 #include "vertebra/problem/initial_state.h"
 #include "vertebra/service/vertebra_client.h"
@@ -116,20 +117,6 @@ class ReplanServiceTest : public ::testing::Test {
   InitialState rest_;
 };
 
-// Every pinned quantity of the plan's first node equals the state it was asked to start from.
-void ExpectStartsAt(const Trajectory& tr, const InitialState& s) {
-  TrajectorySample x;
-  tr.Sample(0.0, &x);
-  EXPECT_LE((x.r - s.position).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LE((x.r_d - s.velocity).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LE((x.theta - s.euler).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LE((x.theta_d - s.euler_rates).cwiseAbs().maxCoeff(), 1e-9);
-  for (int i = 0; i < kNumFeet; ++i) {
-    EXPECT_LE((x.p[i] - s.feet[i].position).cwiseAbs().maxCoeff(), 1e-9) << FootName(i);
-    EXPECT_EQ(x.contact[i], s.feet[i].in_contact) << FootName(i);
-  }
-}
-
 // A loop of replans against one server: a cold first plan, a warm start by id (fewer
 // iterations than the same problem cold, starting at the given state), then the server
 // is restarted: the next request names a plan the new server never saw and gets a cold
@@ -158,7 +145,7 @@ TEST_F(ReplanServiceTest, WarmStartByIdAndColdFallbackAfterServerRestart) {
   EXPECT_EQ(b_report["warm_start"]["used"], true);
   EXPECT_EQ(b_report["warm_start"]["note"], b->warm_start);
   EXPECT_EQ(b_report["warm_start"]["elapsed_s"].get<double>(), kPeriod);
-  ExpectStartsAt(*PlanOf(*b).trajectory, s1);
+  testing_support::ExpectPlanStartsAt(*PlanOf(*b).trajectory, s1, *model_);
   // The cached plan's curves, not its multipliers (PlanWarmStart::carry_multipliers).
   EXPECT_EQ(b_report["warm_start"]["multipliers"].get<std::string>().rfind("not carried (the default)", 0), 0u)
       << b_report["warm_start"]["multipliers"];
@@ -193,20 +180,20 @@ TEST_F(ReplanServiceTest, WarmStartByIdAndColdFallbackAfterServerRestart) {
   const auto c_report = nlohmann::json::parse(c->report_json);
   ASSERT_TRUE(c_report.contains("warm_start"));
   EXPECT_EQ(c_report["warm_start"]["used"], false);
-  ExpectStartsAt(*PlanOf(*c).trajectory, s2);
+  testing_support::ExpectPlanStartsAt(*PlanOf(*c).trajectory, s2, *model_);
   // And warm again from the new server's plan.
   const InitialState s3 = StateAfter(*c, s2, kPeriod);
   auto d = Call(*client, Replan(s3), "replan", "replan-d", "replan-c", kPeriod);
   ASSERT_TRUE(d.ok()) << d.status().message();
   ASSERT_EQ(d->code, kPlanOk) << d->message;
   EXPECT_EQ(d->warm_start.rfind("warm start from 'replan-c'", 0), 0u) << d->warm_start;
-  ExpectStartsAt(*PlanOf(*d).trajectory, s3);
+  testing_support::ExpectPlanStartsAt(*PlanOf(*d).trajectory, s3, *model_);
   // The same problem cold: the shifted warm start takes fewer iterations.
   auto d_cold = Call(*client, Replan(s3), "replan", "replan-d-cold");
   ASSERT_TRUE(d_cold.ok()) << d_cold.status().message();
   ASSERT_EQ(d_cold->code, kPlanOk) << d_cold->message;
   EXPECT_EQ(d_cold->warm_start, "cold start");
-  ExpectStartsAt(*PlanOf(*d_cold).trajectory, s3);
+  testing_support::ExpectPlanStartsAt(*PlanOf(*d_cold).trajectory, s3, *model_);
   EXPECT_LT(Inner(*d), Inner(*d_cold)) << "warm " << Inner(*d) << " vs cold " << Inner(*d_cold) << " inner iterations";
 }
 

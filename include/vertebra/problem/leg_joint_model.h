@@ -31,6 +31,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vertebra/model/leg_chain.h"
 #include "vertebra/model/leg_ik_closed_form.h"
@@ -46,6 +47,9 @@ struct LimitRow {
   double sign = 1.0;
   double offset = 0.0;
 };
+
+// Rows for |x[i]| <= limit[i], i < n: two per finite limit (+x - limit, -x - limit).
+std::vector<LimitRow> SymmetricLimitRows(const Eigen::Vector3d& limit, int n);
 
 // Residual scale of the joint torque families [N m per residual unit]: the
 // torque of the robot's weight at its nominal base height, m g h0 (251 N m for
