@@ -1,6 +1,7 @@
 // Checks shared by the command-line tools (tools/vertebra-*.cpp).
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -17,6 +18,17 @@ inline std::string FirstEmptyValue(const CLI::App& app) {
       if (r.empty()) return o->get_name();
   }
   return "";
+}
+
+// Parses the command line. nullopt: go on; otherwise the process exit code after
+// CLI11 printed help (0) or a parse error (2, the tools' bad-input code).
+inline std::optional<int> ParseOrExitCode(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  return std::nullopt;
 }
 
 }  // namespace vertebra::cli

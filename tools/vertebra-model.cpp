@@ -108,12 +108,7 @@ int main(int argc, char** argv) {
   std::string state_path;
   app.add_option("--robot", robot, "robot id (config/robots/<id>.yaml) or path to a role file")->capture_default_str();
   app.add_option("--state", state_path, "state.json with q, qd, qdd (see conventions)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> exit_code = vertebra::cli::ParseOrExitCode(app, argc, argv)) return *exit_code;
   if (const std::string flag = vertebra::cli::FirstEmptyValue(app); !flag.empty()) {
     std::cerr << "vertebra-model: " << flag << ": must not be empty\n";
     return 2;

@@ -108,12 +108,7 @@ int main(int argc, char** argv) {
   app.add_option("--profile-name", profile_name, "--server: participant profile (default vertebra_loopback)");
   app.add_option("--discovery-timeout", discovery_s, "--server: how long to wait for the server [s] (default 10)");
   app.add_option("--out", out_dir, "output directory")->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> exit_code = vertebra::cli::ParseOrExitCode(app, argc, argv)) return *exit_code;
   auto bad = [](const std::string& msg) {
     std::cerr << "vertebra-mpc: " << msg << "\n";
     return 2;

@@ -40,12 +40,7 @@ int main(int argc, char** argv) {
                  "the plan starts from that plan's state at --elapsed");
   app.add_option("--elapsed", elapsed, "time since the --warm-start plan's start [s] (default 0)");
   app.add_flag("--view", view, "also write OUT/view.html (vertebra-view) when a plan was written");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> exit_code = vertebra::cli::ParseOrExitCode(app, argc, argv)) return *exit_code;
   // A flag given with an empty value is an error, not "use the default".
   if (const std::string flag = cli::FirstEmptyValue(app); !flag.empty()) {
     std::cerr << "vertebra-solve: " << flag << ": must not be empty\n";

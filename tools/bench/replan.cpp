@@ -1,5 +1,7 @@
 #include "bench/replan.h"
 
+#include "../cli_checks.h"
+
 #include <unistd.h>
 
 #include <chrono>
@@ -110,12 +112,7 @@ int RunReplanBench(int argc, char** argv) {
       ->check(CLI::Range(0, 232));
   app.add_option("--server-timeout", server_timeout, "how long to wait for the plan server [s] (default 15)");
   app.add_option("--out", out, "results JSON");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> exit_code = vertebra::cli::ParseOrExitCode(app, argc, argv)) return *exit_code;
   auto bad = [](const std::string& m) {
     std::fprintf(stderr, "vertebra-bench --replan: %s\n", m.c_str());
     return 2;

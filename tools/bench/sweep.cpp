@@ -1,6 +1,8 @@
 // vertebra-bench --sweep (thesis Figure 5-2); see sweep.h.
 #include "sweep.h"
 
+#include "../cli_checks.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -281,12 +283,7 @@ int RunSweep(int argc, char** argv) {
                  "with --servers: requests outstanding at once (default 2 x N: one solving and one queued per "
                  "single-worker server; raise it for servers with more workers)")
       ->type_name("K");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> exit_code = vertebra::cli::ParseOrExitCode(app, argc, argv)) return *exit_code;
   auto bad = [](const std::string& m) {
     std::cerr << "vertebra-bench --sweep: " << m << "\n";
     return 2;

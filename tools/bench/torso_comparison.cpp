@@ -1,6 +1,8 @@
 // vertebra-bench --torso-comparison; see torso_comparison.h.
 #include "bench/torso_comparison.h"
 
+#include "../cli_checks.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -458,12 +460,7 @@ int RunTorsoComparison(int argc, char** argv) {
                "conversion after the solve)")
       ->excludes(jl_on);
   app.add_option("--robot", robot, "robot id; the rigid mode is the same robot with rigid: true")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> exit_code = vertebra::cli::ParseOrExitCode(app, argc, argv)) return *exit_code;
   auto bad = [](const std::string& m) {
     std::cerr << "vertebra-bench --torso-comparison: " << m << "\n";
     return 2;

@@ -49,6 +49,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../cli_checks.h"
 #include "vertebra/model/kinematics.h"
 #include "vertebra/service/vertebra_client.h"
 #include "view/view_html.h"
@@ -386,12 +387,7 @@ int main(int argc, char** argv) {
   bench->add_option("--servers", bench_servers, "wait until this many plan servers are live before timing")
       ->check(CLI::Range(1, 1000));
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> exit_code = vertebra::cli::ParseOrExitCode(app, argc, argv)) return *exit_code;
   if (!(discovery_s > 0 && discovery_s < 3600)) {
     std::cerr << "vertebra-client: --discovery-timeout: must be in (0, 3600) s\n";
     return 2;
