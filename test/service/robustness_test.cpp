@@ -336,7 +336,10 @@ TEST_F(RobustnessTest, KilledClientsParticipantIdIsUnsafeWhileItsServerLives) {
   EXPECT_FALSE(ids(&ShmParticipantId::unsafe).count(id));
   EXPECT_FALSE(ids(&ShmParticipantId::in_use).count(id));
   // Nobody maps the crashed client's segment now: removed (4 MiB of RAM each).
-  EXPECT_GE(RemoveCrashedShmSegments(), static_cast<int>(left.size()));
+  // Every shared-memory participant created on this machine sweeps crashed
+  // segments too (Node::Create), so a test running alongside may have removed
+  // it first: the check is that it is gone, not who removed it.
+  RemoveCrashedShmSegments();
   for (const auto& name : left) {
     EXPECT_FALSE(std::filesystem::exists("/dev/shm/" + name)) << name;
     EXPECT_FALSE(std::filesystem::exists("/dev/shm/" + name + "_el")) << name;
