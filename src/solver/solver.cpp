@@ -1,6 +1,7 @@
 #include "vertebra/solver/solver.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -9,13 +10,17 @@
 
 #include <ceres/ceres.h>
 
+#include "vertebra/problem/constraint_families.h"
+
 
 namespace vertebra {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Penalty growth for families whose violation fell by less than 4x, and its cap.
+// Penalty growth for families whose violation fell by less than 4x, and its cap;
+// the multiplier update per family is FamilyInfo::multipliers.
+constexpr double kProgress = 0.25;
 constexpr double kRhoFactor = 10.0;
 constexpr double kRhoMax = 1e6;
 
@@ -238,12 +243,19 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
       result.message = "Ceres failed: " + summary.message;
       break;
     }
-    // Multiplier and penalty updates.
+    // Multiplier and penalty updates (MultiplierUpdate in constraint_families.h).
     evaluator.Invalidate();
-    for (AugmentedLagrangianResidual* al : problem->constraints()) al->UpdateMultipliers();
+    std::array<bool, kNumConstraintFamilies> update{};
     for (int f = 0; f < kNumConstraintFamilies; ++f) {
       const double v = it.violations.max[f];
-      if (v > options.tolerance && v > 0.25 * prev.max[f]) rho[f] = std::min(rho[f] * kRhoFactor, kRhoMax);
+      const bool progressed = !(v > options.tolerance && v > kProgress * prev.max[f]);
+      update[f] = progressed || kFamilies[f].multipliers == MultiplierUpdate::kAlways;
+    }
+    for (AugmentedLagrangianResidual* al : problem->constraints())
+      if (update[static_cast<int>(al->constraint().family())]) al->UpdateMultipliers();
+    for (int f = 0; f < kNumConstraintFamilies; ++f) {
+      const double v = it.violations.max[f];
+      if (v > options.tolerance && v > kProgress * prev.max[f]) rho[f] = std::min(rho[f] * kRhoFactor, kRhoMax);
     }
     prev = it.violations;
     result.status = SolveStatus::kInfeasible;

@@ -82,21 +82,24 @@ TEST(Replan, WarmStartFromAnExactSolutionConvergesAtOnceToTheSamePlan) {
   ASSERT_TRUE(f.job.problem && f.job.exit_code == kExitSuccess) << f.job.message;
   auto p = PlanningProblem::Build(f.model, f.config, f.job.problem->mesh());
   ASSERT_TRUE(p.ok()) << p.status().message();
-  // Without accepting a feasible start the solver still takes a step or two (the
-  // previous solve stopped on feasibility, not at the subproblem's minimum): the plan
-  // moves by less than the solver tolerance. Accepting it (what a replan does): no
-  // iteration, the same plan.
+  // Accepting a feasible start (what a replan does): no iteration, the same plan.
+  // Without it the solver minimizes the augmented Lagrangian again from the
+  // solution (the previous solve stopped on feasibility, not at the subproblem's
+  // minimum, and leg_joint_torque's multipliers are only updated on progress,
+  // MultiplierUpdate): it succeeds again, in under half the cold solve's iterations
+  // (36 against 136 when this was written; the old rule took 1-3).
   for (bool accept : {false, true}) {
     (*p)->WarmStartShifted(f.job.problem->trajectory(), 0.0, f.job.problem.get());
     SolverOptions so = SolverOptions::FromConfig(f.config);
     so.accept_feasible_start = accept;
     SolveResult r = Solve(p->get(), so);
     EXPECT_EQ(r.status, SolveStatus::kSuccess) << r.message;
-    EXPECT_LE(r.inner_iterations, 3) << "accept " << accept;
-    EXPECT_LE(MaxDifference((*p)->trajectory(), f.job.problem->trajectory()), accept ? 1e-6 : 1e-3)
-        << "accept " << accept;
     if (accept) {
       EXPECT_EQ(r.inner_iterations, 0);
+      EXPECT_LE(MaxDifference((*p)->trajectory(), f.job.problem->trajectory()), 1e-6);
+    } else {
+      EXPECT_LT(2 * r.inner_iterations, f.job.solve.inner_iterations)
+          << r.inner_iterations << " warm against " << f.job.solve.inner_iterations << " cold";
     }
   }
 }

@@ -82,6 +82,19 @@ constexpr int kNumDenseFamilies = static_cast<int>(DenseFamily::kCount);
 enum class FamilyGroup : int { kDynamics = 0, kKinematics, kContact, kBounds, kJointLimits, kCount };
 const char* FamilyGroupName(FamilyGroup group);  // e.g. "contact"
 
+// When the outer loop updates a family's multipliers (solver.cpp). After each
+// inner solve a family whose worst violation v did not fall below 1/4 of the
+// previous one (and is above the tolerance) gets rho x 10 (up to 1e6); then
+//   kAlways:     lambda <- lambda + rho c in every outer iteration;
+//   kOnProgress: only when v fell (or is within tolerance), rho raised otherwise
+//                (the bound-constrained Lagrangian rule, Nocedal & Wright 2006,
+//                Framework 17.4), so an inner solve cut off at its iteration limit
+//                far from the subproblem's optimum does not inflate lambda.
+// kOnProgress is set where it was measured to help (leg_joint_torque: the
+// headline bound 4 m / 3 s succeeds in 13 / 323 outer / inner iterations instead
+// of ending infeasible at 40 / 1200; config/problems/README.md "Outer loop").
+enum class MultiplierUpdate : int { kAlways = 0, kOnProgress };
+
 struct FamilyInfo {
   ConstraintFamily family;
   const char* name;     // e.g. "range_of_motion"
@@ -90,6 +103,7 @@ struct FamilyInfo {
   bool on_by_default;   // false: only when the problem file turns it on
   const char* violation;  // what NaturalViolation measures
   std::array<DenseFamily, 2> dense;  // its dense metrics (DenseFamily::kCount: none)
+  MultiplierUpdate multipliers = MultiplierUpdate::kAlways;
 };
 
 struct DenseFamilyInfo {
@@ -140,7 +154,8 @@ inline constexpr FamilyInfo kFamilies[] = {
     {ConstraintFamily::kLegJointVelocity, "leg_joint_velocity", "rad/s", FamilyGroup::kJointLimits, true,
      "max(0, |qd_i| - limit), qd = J^-1 v_SF_S", {DF::kLegJointVelocity, kNoDense}},
     {ConstraintFamily::kLegJointTorque, "leg_joint_torque", "N m", FamilyGroup::kJointLimits, true,
-     "max(0, |tau_i| - limit), tau = -J^T f_S (massless legs, stance)", {DF::kLegJointTorque, kNoDense}},
+     "max(0, |tau_i| - limit), tau = -J^T f_S (massless legs, stance)", {DF::kLegJointTorque, kNoDense},
+     MultiplierUpdate::kOnProgress},
     {ConstraintFamily::kTorsoJointTorque, "torso_joint_torque", "N m | N", FamilyGroup::kJointLimits, true,
      "max(0, |tau_j| - limit), Newton-Euler over the torso segments", {DF::kTorsoJointTorque, kNoDense}},
     {ConstraintFamily::kLegSwingTorque, "leg_swing_torque", "N m", FamilyGroup::kJointLimits, false,
