@@ -245,18 +245,19 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
     }
     // Multiplier and penalty updates (MultiplierUpdate in constraint_families.h).
     evaluator.Invalidate();
-    std::array<bool, kNumConstraintFamilies> update{};
+    // The multipliers are updated with the penalties of this outer iteration,
+    // then the penalties grow.
+    std::array<bool, kNumConstraintFamilies> progressed{};
     for (int f = 0; f < kNumConstraintFamilies; ++f) {
       const double v = it.violations.max[f];
-      const bool progressed = !(v > options.tolerance && v > kProgress * prev.max[f]);
-      update[f] = progressed || kFamilies[f].multipliers == MultiplierUpdate::kAlways;
+      progressed[f] = !(v > options.tolerance && v > kProgress * prev.max[f]);
     }
-    for (AugmentedLagrangianResidual* al : problem->constraints())
-      if (update[static_cast<int>(al->constraint().family())]) al->UpdateMultipliers();
-    for (int f = 0; f < kNumConstraintFamilies; ++f) {
-      const double v = it.violations.max[f];
-      if (v > options.tolerance && v > kProgress * prev.max[f]) rho[f] = std::min(rho[f] * kRhoFactor, kRhoMax);
+    for (AugmentedLagrangianResidual* al : problem->constraints()) {
+      const int f = static_cast<int>(al->constraint().family());
+      if (progressed[f] || kFamilies[f].multipliers == MultiplierUpdate::kAlways) al->UpdateMultipliers();
     }
+    for (int f = 0; f < kNumConstraintFamilies; ++f)
+      if (!progressed[f]) rho[f] = std::min(rho[f] * kRhoFactor, kRhoMax);
     prev = it.violations;
     result.status = SolveStatus::kInfeasible;
   }
