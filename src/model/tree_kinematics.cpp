@@ -42,8 +42,7 @@ void CalcJointFrame(const RigidBodyTree& tree, const TreeData& data, int body, d
   JointFrame(tree, data, body, q, R_BJ, r_BJ);
 }
 
-void CalcTreePositions(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q,
-                       TreeData* d) {
+void CalcTreeFrames(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q, TreeData* d) {
   const int n = tree.num_bodies();
   d->R_BS[0].setIdentity();
   d->r_BS[0].setZero();
@@ -62,6 +61,12 @@ void CalcTreePositions(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::
     d->R_BS[s] = R_BJ * b.joint.X_post_child.linear();
     d->r_BS[s] = r_BJ + R_BJ * b.joint.X_post_child.translation();
   }
+}
+
+void CalcTreePositions(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q,
+                       TreeData* d) {
+  CalcTreeFrames(tree, q, d);
+  const int n = tree.num_bodies();
   d->mass = 0.0;
   for (int s = 0; s < n; ++s) {
     const TreeBody& b = tree.body(s);
@@ -85,18 +90,23 @@ void CalcTreePositions(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::
   d->com_total = d->mass > 0.0 ? Vec3(d->mc_sub[0] / d->mass) : Vec3::Zero();
 }
 
-void CalcTreeVelocities(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::VectorXd>& qd,
-                        TreeData* d) {
+void CalcTreeFrameVelocities(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::VectorXd>& qd, TreeData* d) {
   const int n = tree.num_bodies();
   d->V_rel[0].setZero();
   d->S_dot[0].setZero();
-  Vec3 mcd = Vec3::Zero();
   for (int s = 1; s < n; ++s) {
     const TreeBody& b = tree.body(s);
     const Vec6& Vp = d->V_rel[b.parent];
     d->S_dot[s] = CrossMotionTimes(Vp, d->S[s]);
     d->V_rel[s] = Vp + d->S[s] * qd[b.joint.q_index];
   }
+}
+
+void CalcTreeVelocities(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                        TreeData* d) {
+  CalcTreeFrameVelocities(tree, qd, d);
+  const int n = tree.num_bodies();
+  Vec3 mcd = Vec3::Zero();
   for (int s = 0; s < n; ++s) {
     const Vec6& V = d->V_rel[s];
     mcd += tree.body(s).mass * (V.tail<3>() + V.head<3>().cross(d->com[s]));

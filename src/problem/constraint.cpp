@@ -8,6 +8,8 @@ namespace vertebra {
 
 void Constraint::Finalize(std::vector<RowType> row_types) {
   row_types_ = std::move(row_types);
+  inequality_only_ = !row_types_.empty();
+  for (RowType t : row_types_) inequality_only_ = inequality_only_ && t == RowType::kInequality;
   set_num_residuals(static_cast<int>(row_types_.size()));
   for (int s : params_.sizes()) mutable_parameter_block_sizes()->push_back(s);
 }

@@ -30,8 +30,8 @@ FootInSegment::FootInSegment(const RobotModel& model, int foot, Trajectory* traj
   work_q_.setZero(kMaxRows, nt);
   work_qd_.setZero(kMaxRows, nt);
   if (!torso_) {
-    CalcTreePositions(tree_, q_, &data_);
-    CalcTreeVelocities(tree_, qd_, &data_);
+    CalcTreeFrames(tree_, q_, &data_);
+    CalcTreeFrameVelocities(tree_, qd_, &data_);
   }
 }
 
@@ -43,8 +43,8 @@ void FootInSegment::Evaluate(double const* const* p, bool with_derivatives) cons
   foot_.Eval(p, &pf, vel ? &pfd : nullptr, nullptr);
   if (torso_) {
     torso_->Eval(p, q_.data(), vel ? qd_.data() : nullptr, nullptr);
-    CalcTreePositions(tree_, q_, &data_);
-    if (vel) CalcTreeVelocities(tree_, qd_, &data_);
+    CalcTreeFrames(tree_, q_, &data_);
+    if (vel) CalcTreeFrameVelocities(tree_, qd_, &data_);
   }
   const EulerZyxTerms et(theta, with_derivatives);
   const Mat3& R = et.R;

@@ -5,7 +5,8 @@
 //    (central differences in t), without gravity and external wrenches;
 //  - gravity: tau = dU/dq, U = -sum m_s g . com_s (central differences in q);
 //  - an external wrench W on body s: tau_j changes by -S_j^T W for the joints above s;
-// and the analytic derivatives against central differences.
+// and the analytic derivatives against central differences; and the frames-only
+// kinematics (CalcTreeFrames) against the full CalcTreePositions.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -123,6 +124,30 @@ TEST(JointTorques, DerivativesMatchCentralDifferences) {
       const Vec6 e = Vec6::Unit(k);
       EXPECT_LT((fd([&](double t) { return Tup{q, qd, qdd, V + t * e, A}; }) - der.d_V.col(k)).norm(), 1e-5);
       EXPECT_LT((fd([&](double t) { return Tup{q, qd, qdd, V, A + t * e}; }) - der.d_A.col(k)).norm(), 1e-5);
+    }
+  }
+}
+
+// CalcTreeFrames / CalcTreeFrameVelocities (the frames only, for FootInSegment) fill
+// R_BS, r_BS, S, V_rel and S_dot bit for bit as CalcTreePositions / CalcTreeVelocities.
+TEST(TreeKinematics, FramesOnlyEqualTheFullComputation) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const RigidBodyTree tree = testing::RandomTree(rng, 1 + trial % 6, trial % 3 == 0 ? 0x5u : 0u);
+    Eigen::VectorXd q(tree.num_joints()), qd(tree.num_joints());
+    for (int j = 0; j < tree.num_joints(); ++j) q[j] = n(rng), qd[j] = n(rng);
+    TreeData full(tree), frames(tree);
+    CalcTreePositions(tree, q, &full);
+    CalcTreeVelocities(tree, qd, &full);
+    CalcTreeFrames(tree, q, &frames);
+    CalcTreeFrameVelocities(tree, qd, &frames);
+    for (int s = 0; s < tree.num_bodies(); ++s) {
+      EXPECT_TRUE(frames.R_BS[s] == full.R_BS[s]) << "body " << s;
+      EXPECT_TRUE(frames.r_BS[s] == full.r_BS[s]) << "body " << s;
+      EXPECT_TRUE(frames.S[s] == full.S[s]) << "body " << s;
+      EXPECT_TRUE(frames.V_rel[s] == full.V_rel[s]) << "body " << s;
+      EXPECT_TRUE(frames.S_dot[s] == full.S_dot[s]) << "body " << s;
     }
   }
 }

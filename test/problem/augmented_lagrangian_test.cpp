@@ -239,6 +239,66 @@ TEST(AugmentedLagrangian, RealProblemJacobiansMatchCentralDifferences) {
 }  // namespace vertebra
 
 namespace vertebra {
+// Every inequality-only block evaluates its residual first and skips its Jacobian when
+// no row is active (Constraint::PreferResidualFirst); blocks with an equality row do
+// not. Either way the wrapper's residual and Jacobian equal, bit for bit, the PHR form
+// built here from the constraint's own values and Jacobian.
+TEST(AugmentedLagrangian, ResidualFirstBlocksEqualThePhrFormOfTheFullEvaluation) {
+  auto model = LoadRobot(std::string(VERTEBRA_CONFIG_DIR_FOR_TESTS) + "/robots/spot_articulated.yaml");
+  ASSERT_TRUE(model.ok()) << model.status().message();
+  ProblemConfig config;
+  config.gait = "bound";
+  config.duration = 1.2;
+  config.distance = 0.6;
+  auto problem = PlanningProblem::Build(*model, config);
+  ASSERT_TRUE(problem.ok()) << problem.status().message();
+  double* rho = (*problem)->rho();
+  for (int f = 0; f < kNumConstraintFamilies; ++f) rho[f] = 3.0 + f;
+  (*problem)->evaluator().Invalidate();
+  int residual_first = 0, skipped = 0, full = 0, residual_first_active = 0;
+  for (AugmentedLagrangianResidual* al : (*problem)->constraints()) {
+    const Constraint& con = al->constraint();
+    const int nr = con.num_residuals();
+    const auto& sizes = con.parameter_block_sizes();
+    const std::vector<double*> ptr = con.parameters().blocks();
+    bool inequality_only = true;
+    for (RowType t : con.row_types()) inequality_only = inequality_only && t == RowType::kInequality;
+    EXPECT_EQ(con.PreferResidualFirst(), inequality_only) << FamilyName(con.family()) << " at t = " << con.time();
+    residual_first += con.PreferResidualFirst();
+    std::vector<double> c(nr), e(nr);
+    std::vector<std::vector<double>> Jc(sizes.size()), J(sizes.size());
+    std::vector<double*> jcp, jp;
+    for (std::size_t b = 0; b < sizes.size(); ++b) {
+      Jc[b].assign(nr * sizes[b], 0.0);
+      J[b].assign(nr * sizes[b], -1.0);  // must be overwritten
+      jcp.push_back(Jc[b].data());
+      jp.push_back(J[b].data());
+    }
+    ASSERT_TRUE(con.Evaluate(ptr.data(), c.data(), jcp.data()));
+    ASSERT_TRUE(al->Evaluate(ptr.data(), e.data(), jp.data()));
+    const double r = rho[static_cast<int>(con.family())], sr = std::sqrt(r);
+    bool any_active = false;
+    for (int i = 0; i < nr; ++i) {
+      const double s = c[i] + al->multipliers()[i] / r;
+      const bool active = con.row_types()[i] == RowType::kEquality || s > 0.0;
+      any_active = any_active || active;
+      ASSERT_EQ(e[i], active ? sr * s : 0.0) << FamilyName(con.family()) << " row " << i;
+      for (std::size_t b = 0; b < sizes.size(); ++b)
+        for (int k = 0; k < sizes[b]; ++k)
+          ASSERT_EQ(J[b][i * sizes[b] + k], active ? sr * Jc[b][i * sizes[b] + k] : 0.0)
+              << FamilyName(con.family()) << " row " << i << " block " << b;
+    }
+    (con.PreferResidualFirst() && !any_active ? skipped : full)++;
+    residual_first_active += con.PreferResidualFirst() && any_active;
+  }
+  // Both paths are taken at the initial guess: inactive blocks skip their Jacobian,
+  // residual-first blocks with an active row and equality blocks evaluate it.
+  EXPECT_GT(residual_first, 500);
+  EXPECT_GT(skipped, 500);
+  EXPECT_GT(full, 50);
+  EXPECT_GT(residual_first_active, 10);
+}
+
 // The results that ParallelConstraintEvaluator computes ahead on two threads are
 // what each block computes by itself, bit for bit; after Invalidate() (or a
 // parameter change followed by Invalidate) a block computes afresh.

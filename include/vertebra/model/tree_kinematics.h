@@ -8,7 +8,16 @@
 
 namespace vertebra {
 
-// Fills R_BS, r_BS, S, I, I_sub, com, mc_sub, mass, com_total for joint
+// Fills R_BS, r_BS and S only (no mass properties) for joint positions q (size
+// tree.num_joints(), [rad] or [m]): for callers that need the frames of the bodies.
+void CalcTreeFrames(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q, TreeData* data);
+
+// Fills V_rel and S_dot only for joint rates qd. Requires CalcTreeFrames (or
+// CalcTreePositions).
+void CalcTreeFrameVelocities(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                             TreeData* data);
+
+// CalcTreeFrames, then I, I_sub, com, mc_sub, mass, com_total for joint
 // positions q (size tree.num_joints(), [rad] or [m]).
 void CalcTreePositions(const RigidBodyTree& tree, const Eigen::Ref<const Eigen::VectorXd>& q,
                        TreeData* data);
