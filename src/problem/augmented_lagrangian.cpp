@@ -27,8 +27,9 @@ void AugmentedLagrangianResidual::AttachEvaluator(const ParallelConstraintEvalua
 }
 
 void AugmentedLagrangianResidual::FillCache(std::uint64_t generation, bool with_jacobians) {
+  cache_jacobian_zero_ = false;
   const bool ok = Compute(constraint_->parameters().blocks().data(), cache_residuals_.data(),
-                          with_jacobians ? cache_jacobian_ptrs_.data() : nullptr);
+                          with_jacobians ? cache_jacobian_ptrs_.data() : nullptr, &cache_jacobian_zero_);
   // A failed evaluation is not cached: Evaluate then computes (and fails) itself.
   cache_generation_ = ok ? generation : 0;
   cache_has_jacobians_ = with_jacobians;
@@ -40,15 +41,20 @@ bool AugmentedLagrangianResidual::Evaluate(double const* const* parameters, doub
       (jacobians == nullptr || cache_has_jacobians_)) {
     std::copy(cache_residuals_.begin(), cache_residuals_.end(), residuals);
     if (jacobians != nullptr)
-      for (std::size_t b = 0; b < cache_jacobians_.size(); ++b)
-        if (jacobians[b] != nullptr) std::copy(cache_jacobians_[b].begin(), cache_jacobians_[b].end(), jacobians[b]);
+      for (std::size_t b = 0; b < cache_jacobians_.size(); ++b) {
+        if (jacobians[b] == nullptr) continue;
+        if (cache_jacobian_zero_)
+          std::fill(jacobians[b], jacobians[b] + cache_jacobians_[b].size(), 0.0);
+        else
+          std::copy(cache_jacobians_[b].begin(), cache_jacobians_[b].end(), jacobians[b]);
+      }
     return true;
   }
   return Compute(parameters, residuals, jacobians);
 }
 
 bool AugmentedLagrangianResidual::Compute(double const* const* parameters, double* residuals,
-                                          double** jacobians) const {
+                                          double** jacobians, bool* zero_jacobian) const {
   const double rho = rho_[static_cast<int>(constraint_->family())];
   const double sr = std::sqrt(rho);
   const auto& types = constraint_->row_types();
@@ -61,6 +67,10 @@ bool AugmentedLagrangianResidual::Compute(double const* const* parameters, doubl
       any_active |= types[i] == RowType::kEquality || residuals[i] + lambda_[i] / rho > 0.0;
     if (!any_active) {
       for (int i = 0; i < num_residuals(); ++i) residuals[i] = 0.0;
+      if (zero_jacobian != nullptr) {
+        *zero_jacobian = true;
+        return true;
+      }
       for (std::size_t b = 0; b < sizes.size(); ++b)
         if (jacobians[b] != nullptr) std::fill(jacobians[b], jacobians[b] + num_residuals() * sizes[b], 0.0);
       return true;

@@ -322,13 +322,17 @@ TEST(AugmentedLagrangian, ParallelEvaluationCacheEqualsDirectEvaluation) {
       std::vector<double> r(al->num_residuals());
       std::vector<std::vector<double>> j(sizes.size());
       std::vector<double*> jp(sizes.size());
+      // A sentinel: every entry must be written (zeros too, for blocks with no active row).
       for (std::size_t b = 0; b < sizes.size(); ++b) {
-        j[b].assign(static_cast<std::size_t>(al->num_residuals()) * sizes[b], 0.0);
+        j[b].assign(static_cast<std::size_t>(al->num_residuals()) * sizes[b], -12345.0);
         jp[b] = j[b].data();
       }
       ASSERT_TRUE(al->Evaluate(al->constraint().parameters().blocks().data(), r.data(), jp.data()));
       out->insert(out->end(), r.begin(), r.end());
-      for (const auto& v : j) out->insert(out->end(), v.begin(), v.end());
+      for (const auto& v : j) {
+        for (double x : v) ASSERT_NE(x, -12345.0) << FamilyName(al->constraint().family()) << ": entry not written";
+        out->insert(out->end(), v.begin(), v.end());
+      }
     }
   };
   std::vector<double> direct, cached, after;

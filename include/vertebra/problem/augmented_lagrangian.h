@@ -47,7 +47,10 @@ class AugmentedLagrangianResidual final : public ceres::CostFunction {
   void FillCache(std::uint64_t generation, bool with_jacobians);
 
  private:
-  bool Compute(double const* const* parameters, double* residuals, double** jacobians) const;
+  // With `zero_jacobian`, a block with no active row (residual first) leaves the
+  // Jacobian untouched and sets *zero_jacobian instead of writing zeros.
+  bool Compute(double const* const* parameters, double* residuals, double** jacobians,
+               bool* zero_jacobian = nullptr) const;
 
   std::unique_ptr<Constraint> constraint_;
   const double* rho_;
@@ -55,6 +58,7 @@ class AugmentedLagrangianResidual final : public ceres::CostFunction {
   const ParallelConstraintEvaluator* evaluator_ = nullptr;
   std::uint64_t cache_generation_ = 0;
   bool cache_has_jacobians_ = false;
+  bool cache_jacobian_zero_ = false;  // the cached Jacobian is all zero (not stored)
   std::vector<double> cache_residuals_;
   std::vector<std::vector<double>> cache_jacobians_;  // per parameter block, row-major
   std::vector<double*> cache_jacobian_ptrs_;
