@@ -239,18 +239,25 @@ TEST(AugmentedLagrangian, RealProblemJacobiansMatchCentralDifferences) {
 }  // namespace vertebra
 
 namespace vertebra {
+namespace {
+// A bound of `distance` [m] over 1.2 s on spot_articulated (URDF from config/robots).
+Result<std::unique_ptr<PlanningProblem>> BuildSpotBound(double distance) {
+  auto model = LoadRobot(std::string(VERTEBRA_CONFIG_DIR_FOR_TESTS) + "/robots/spot_articulated.yaml");
+  if (!model.ok()) return model.status();
+  ProblemConfig config;
+  config.gait = "bound";
+  config.duration = 1.2;
+  config.distance = distance;
+  return PlanningProblem::Build(*model, config);
+}
+}  // namespace
+
 // Every inequality-only block evaluates its residual first and skips its Jacobian when
 // no row is active (Constraint::PreferResidualFirst); blocks with an equality row do
 // not. Either way the wrapper's residual and Jacobian equal, bit for bit, the PHR form
 // built here from the constraint's own values and Jacobian.
 TEST(AugmentedLagrangian, ResidualFirstBlocksEqualThePhrFormOfTheFullEvaluation) {
-  auto model = LoadRobot(std::string(VERTEBRA_CONFIG_DIR_FOR_TESTS) + "/robots/spot_articulated.yaml");
-  ASSERT_TRUE(model.ok()) << model.status().message();
-  ProblemConfig config;
-  config.gait = "bound";
-  config.duration = 1.2;
-  config.distance = 0.6;
-  auto problem = PlanningProblem::Build(*model, config);
+  auto problem = BuildSpotBound(0.6);
   ASSERT_TRUE(problem.ok()) << problem.status().message();
   double* rho = (*problem)->rho();
   for (int f = 0; f < kNumConstraintFamilies; ++f) rho[f] = 3.0 + f;
@@ -303,13 +310,7 @@ TEST(AugmentedLagrangian, ResidualFirstBlocksEqualThePhrFormOfTheFullEvaluation)
 // what each block computes by itself, bit for bit; after Invalidate() (or a
 // parameter change followed by Invalidate) a block computes afresh.
 TEST(AugmentedLagrangian, ParallelEvaluationCacheEqualsDirectEvaluation) {
-  auto model = LoadRobot(std::string(VERTEBRA_CONFIG_DIR_FOR_TESTS) + "/robots/spot_articulated.yaml");
-  ASSERT_TRUE(model.ok()) << model.status().message();
-  ProblemConfig config;
-  config.gait = "bound";
-  config.duration = 1.2;
-  config.distance = 0.4;
-  auto problem = PlanningProblem::Build(*model, config);
+  auto problem = BuildSpotBound(0.4);
   ASSERT_TRUE(problem.ok()) << problem.status().message();
   ParallelConstraintEvaluator& ev = (*problem)->evaluator();
   ev.set_threads(2);
