@@ -240,14 +240,16 @@ TEST(AugmentedLagrangian, RealProblemJacobiansMatchCentralDifferences) {
 
 namespace vertebra {
 namespace {
-// A bound of `distance` [m] over 1.2 s on spot_articulated (URDF from config/robots).
-Result<std::unique_ptr<PlanningProblem>> BuildSpotBound(double distance) {
+// A bound of `distance` [m] over 1.2 s on spot_articulated (URDF from config/robots),
+// optionally with the (off by default) swing-leg torque family.
+Result<std::unique_ptr<PlanningProblem>> BuildSpotBound(double distance, bool swing_torque = false) {
   auto model = LoadRobot(std::string(VERTEBRA_CONFIG_DIR_FOR_TESTS) + "/robots/spot_articulated.yaml");
   if (!model.ok()) return model.status();
   ProblemConfig config;
   config.gait = "bound";
   config.duration = 1.2;
   config.distance = distance;
+  config.joint_limits.leg_swing_torque = swing_torque;
   return PlanningProblem::Build(*model, config);
 }
 }  // namespace
@@ -257,12 +259,12 @@ Result<std::unique_ptr<PlanningProblem>> BuildSpotBound(double distance) {
 // not. Either way the wrapper's residual and Jacobian equal, bit for bit, the PHR form
 // built here from the constraint's own values and Jacobian.
 TEST(AugmentedLagrangian, ResidualFirstBlocksEqualThePhrFormOfTheFullEvaluation) {
-  auto problem = BuildSpotBound(0.6);
+  auto problem = BuildSpotBound(0.6, /*swing_torque=*/true);
   ASSERT_TRUE(problem.ok()) << problem.status().message();
   double* rho = (*problem)->rho();
   for (int f = 0; f < kNumConstraintFamilies; ++f) rho[f] = 3.0 + f;
   (*problem)->evaluator().Invalidate();
-  int residual_first = 0, skipped = 0, full = 0, residual_first_active = 0;
+  int residual_first = 0, skipped = 0, full = 0, residual_first_active = 0, swing = 0;
   for (AugmentedLagrangianResidual* al : (*problem)->constraints()) {
     const Constraint& con = al->constraint();
     const int nr = con.num_residuals();
@@ -272,6 +274,7 @@ TEST(AugmentedLagrangian, ResidualFirstBlocksEqualThePhrFormOfTheFullEvaluation)
     for (RowType t : con.row_types()) inequality_only = inequality_only && t == RowType::kInequality;
     EXPECT_EQ(con.PreferResidualFirst(), inequality_only) << FamilyName(con.family()) << " at t = " << con.time();
     residual_first += con.PreferResidualFirst();
+    swing += con.family() == ConstraintFamily::kLegSwingTorque;
     std::vector<double> c(nr), e(nr);
     std::vector<std::vector<double>> Jc(sizes.size()), J(sizes.size());
     std::vector<double*> jcp, jp;
@@ -304,6 +307,7 @@ TEST(AugmentedLagrangian, ResidualFirstBlocksEqualThePhrFormOfTheFullEvaluation)
   EXPECT_GT(skipped, 500);
   EXPECT_GT(full, 50);
   EXPECT_GT(residual_first_active, 10);
+  EXPECT_GT(swing, 10);
 }
 
 // The results that ParallelConstraintEvaluator computes ahead on two threads are

@@ -120,8 +120,8 @@ class LegSwingTorqueConstraint final : public Constraint {
                                                         std::shared_ptr<const LegJointModel> leg,
                                                         Trajectory* trajectory, double t, Side side);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
-  // The Jet Jacobian costs about 30 residuals; most swing points are inactive.
-  bool PreferResidualFirst() const override { return true; }
+  // Residual first (inequality-only, Constraint::PreferResidualFirst): the Jet
+  // Jacobian costs about 30 residuals, and most swing points are inactive.
   // Whether the foot is inside the leg's workspace (the Jacobian is then exact).
   bool InsideWorkspace(double const* const* parameters) const;
 
