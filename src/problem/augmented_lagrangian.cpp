@@ -6,11 +6,24 @@
 #include "vertebra/problem/parallel_evaluation.h"
 
 namespace vertebra {
+namespace {
+// The largest block whose rows may share slots (rows, and rows x parameters of its
+// Jacobian); a larger block gets one slot per row.
+constexpr int kMaxSlotRows = 64;
+constexpr int kMaxSlotJacobian = 4096;
+constexpr int kMaxSlotBlocks = 64;
+}  // namespace
 
 AugmentedLagrangianResidual::AugmentedLagrangianResidual(std::unique_ptr<Constraint> constraint,
                                                          const double* rho)
     : constraint_(std::move(constraint)), rho_(rho), lambda_(constraint_->num_residuals(), 0.0) {
-  set_num_residuals(constraint_->num_residuals());
+  const int rows = constraint_->num_residuals();
+  int columns = 0;
+  for (int size : constraint_->parameter_block_sizes()) columns += size;
+  // Rows share slots only if the block's own rows fit the stack buffers of Compute.
+  const bool fits = rows <= kMaxSlotRows && rows * columns <= kMaxSlotJacobian &&
+                    constraint_->parameter_block_sizes().size() <= static_cast<std::size_t>(kMaxSlotBlocks);
+  set_num_residuals(fits ? constraint_->AugmentedLagrangianSlots() : rows);
   *mutable_parameter_block_sizes() = constraint_->parameter_block_sizes();
 }
 
@@ -55,6 +68,78 @@ bool AugmentedLagrangianResidual::Evaluate(double const* const* parameters, doub
 
 bool AugmentedLagrangianResidual::Compute(double const* const* parameters, double* residuals,
                                           double** jacobians, bool* zero_jacobian) const {
+  const int rows = constraint_->num_residuals();
+  const int slots = num_residuals();
+  if (slots == rows) return ComputeRows(parameters, residuals, jacobians, zero_jacobian);
+
+  // Inequality-only block with fewer slots than rows (Constraint::AugmentedLagrangianSlots).
+  const double rho = rho_[static_cast<int>(constraint_->family())];
+  const double sr = std::sqrt(rho);
+  const auto& sizes = parameter_block_sizes();
+  // The constraint's own rows and their Jacobian (the constructor checked the sizes).
+  double r[kMaxSlotRows];
+  double jacobian_storage[kMaxSlotJacobian];
+  double* row_jacobians[kMaxSlotBlocks];
+  if (!constraint_->Evaluate(parameters, r, nullptr)) return false;
+  // Active rows, in row order, hold e_i = c_i + lambda_i / rho > 0.
+  int active[kMaxSlotRows];
+  int num_active = 0;
+  for (int i = 0; i < rows; ++i) {
+    const double e = r[i] + lambda_[i] / rho;
+    if (e > 0.0) active[num_active++] = i;
+  }
+  std::fill(residuals, residuals + slots, 0.0);
+  if (num_active == 0) {
+    if (jacobians == nullptr) return true;
+    if (zero_jacobian != nullptr) {
+      *zero_jacobian = true;
+      return true;
+    }
+    for (std::size_t b = 0; b < sizes.size(); ++b)
+      if (jacobians[b] != nullptr) std::fill(jacobians[b], jacobians[b] + slots * sizes[b], 0.0);
+    return true;
+  }
+  if (jacobians != nullptr) {
+    int offset = 0;
+    for (std::size_t b = 0; b < sizes.size(); ++b) {
+      row_jacobians[b] = jacobians[b] != nullptr ? jacobian_storage + offset : nullptr;
+      offset += rows * sizes[b];
+    }
+    if (!constraint_->Evaluate(parameters, r, row_jacobians)) return false;
+  }
+  // Slots 0 .. slots-2 take the first active rows; the last slot takes the rest,
+  // merged as sqrt(sum e_i^2) with Jacobian sum (e_i / e) dc_i.
+  const int direct = num_active <= slots ? num_active : slots - 1;
+  for (int j = 0; j < direct; ++j) residuals[j] = sr * (r[active[j]] + lambda_[active[j]] / rho);
+  double merged = 0.0;
+  if (num_active > slots) {
+    for (int j = direct; j < num_active; ++j) {
+      const double e = r[active[j]] + lambda_[active[j]] / rho;
+      merged += e * e;
+    }
+    merged = std::sqrt(merged);
+    residuals[slots - 1] = sr * merged;
+  }
+  if (jacobians == nullptr) return true;
+  for (std::size_t b = 0; b < sizes.size(); ++b) {
+    if (jacobians[b] == nullptr) continue;
+    const int n = sizes[b];
+    double* out = jacobians[b];
+    const double* in = row_jacobians[b];
+    std::fill(out, out + slots * n, 0.0);
+    for (int j = 0; j < direct; ++j)
+      for (int c = 0; c < n; ++c) out[j * n + c] = sr * in[active[j] * n + c];
+    if (num_active > slots)
+      for (int j = direct; j < num_active; ++j) {
+        const double wgt = sr * (r[active[j]] + lambda_[active[j]] / rho) / merged;
+        for (int c = 0; c < n; ++c) out[(slots - 1) * n + c] += wgt * in[active[j] * n + c];
+      }
+  }
+  return true;
+}
+
+bool AugmentedLagrangianResidual::ComputeRows(double const* const* parameters, double* residuals,
+                                              double** jacobians, bool* zero_jacobian) const {
   const double rho = rho_[static_cast<int>(constraint_->family())];
   const double sr = std::sqrt(rho);
   const auto& types = constraint_->row_types();
@@ -92,11 +177,11 @@ bool AugmentedLagrangianResidual::Compute(double const* const* parameters, doubl
 }
 
 void AugmentedLagrangianResidual::UpdateMultipliers() {
-  std::vector<double> c(num_residuals());
+  std::vector<double> c(constraint_->num_residuals());
   if (!constraint_->Evaluate(constraint_->parameters().blocks().data(), c.data(), nullptr)) return;
   const double rho = rho_[static_cast<int>(constraint_->family())];
   const auto& types = constraint_->row_types();
-  for (int i = 0; i < num_residuals(); ++i) {
+  for (int i = 0; i < constraint_->num_residuals(); ++i) {
     if (!std::isfinite(c[i])) continue;
     lambda_[i] += rho * c[i];
     if (types[i] == RowType::kInequality) lambda_[i] = std::max(0.0, lambda_[i]);

@@ -65,7 +65,12 @@ EOF
 # families on (the four default ones and leg_swing_torque, which the file below
 # turns on; effort_scale 0.9) the headline needs 60 inner
 # iterations per outer (30 end infeasible after 49/1470 outer/inner, 0.26 N m of
-# leg_swing_torque left; 60 succeed in 19/1021). Before the swing-leg torque family
+# leg_swing_torque left; 60 succeed in 19/1021 when this was measured), and more than
+# the default 40 outer iterations per solve: its third solve (second refinement round)
+# is hard, and rounding alone moves it. On 7c1fe9f it succeeded in 48/2784; with the
+# augmented-Lagrangian slots (2026-12-25: the same arithmetic up to rounding) that solve
+# stalls at 0.013 N m of leg_joint_torque after 40 outer iterations, and with 80 the
+# plan succeeds in 72/4152. Before the swing-leg torque family
 # (leg_swing_torque: Newton-Euler over the swing leg's own links) vertebra-ik found
 # lh_hfe at 2.17 x its 45 N m effort 2 ms before touch-down (swing-leg inertia);
 # with it the worst full-body torque is rh_hfe 0.956 x. vertebra-ik still exits 3
@@ -78,7 +83,7 @@ schema_version: 1
 gait: bound
 distance: 4.0
 duration: 3.0
-solver: {max_inner_iterations: 60, max_time: 600}
+solver: {max_inner_iterations: 60, max_outer_iterations: 80, max_time: 600}
 joint_limits: {leg_swing_torque: true}
 YAML
 "$BIN/vertebra-solve" --config "$TMP/headline.yaml" --out "$TMP/headline" >"$TMP/headline.log" 2>&1

@@ -179,10 +179,11 @@ TEST(AugmentedLagrangian, RealProblemJacobiansMatchCentralDifferences) {
   for (int f = 0; f < kNumConstraintFamilies; ++f) rho[f] = 2.0 + f;
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0.0, 1.0);
-  int checked = 0, rows_active = 0, rows_inactive = 0;
+  int checked = 0, rows_active = 0, rows_inactive = 0, merged = 0;
   for (AugmentedLagrangianResidual* al : (*problem)->constraints()) {
     const Constraint& con = al->constraint();
     const int nr = con.num_residuals();
+    const int ns = al->num_residuals();  // slots (Constraint::AugmentedLagrangianSlots)
     const auto& sizes = con.parameter_block_sizes();
     std::vector<double*> ptr = con.parameters().blocks();
     // Pure constraint values decide which side of the kink each row is on.
@@ -190,31 +191,37 @@ TEST(AugmentedLagrangian, RealProblemJacobiansMatchCentralDifferences) {
     ASSERT_TRUE(con.Evaluate(ptr.data(), c.data(), nullptr));
     const double r = rho[static_cast<int>(con.family())];
     std::vector<double> lambda(nr);
+    // Every third block: every inequality row active (more active rows than slots, so
+    // rows are merged); the others alternate far inside (active) and far outside.
+    const bool all_active = checked % 3 == 0;
+    int active = 0;
+    double half_sq = 0.0;  // the PHR form's 1/2 |e|^2 over the constraint's rows
     for (int i = 0; i < nr; ++i) {
       const bool ineq = con.row_types()[i] == RowType::kInequality;
-      // Inequalities alternate: far inside (active) or far outside (inactive).
-      lambda[i] = ineq ? ((checked + i) % 2 == 0 ? std::max(0.0, r * (1.0 - c[i])) : 0.0) : noise(rng);
+      lambda[i] = ineq ? (all_active || (checked + i) % 2 == 0 ? std::max(0.0, r * (1.0 - c[i])) : 0.0) : noise(rng);
       if (ineq && lambda[i] == 0.0 && c[i] > -1e-3) lambda[i] = r * (1.0 - c[i]);  // too close to the kink
       const double s = c[i] + lambda[i] / r;
-      (ineq && s <= 0.0 ? rows_inactive : rows_active)++;
+      const bool row_active = !ineq || s > 0.0;
+      (row_active ? rows_active : rows_inactive)++;
+      active += row_active;
+      if (row_active) half_sq += 0.5 * r * s * s;
     }
+    merged += active > ns;
     al->SetMultipliers(lambda);
-    std::vector<double> e(nr), ep(nr), em(nr);
+    std::vector<double> e(ns), ep(ns), em(ns);
     std::vector<std::vector<double>> J(sizes.size());
     std::vector<double*> jp;
     for (std::size_t b = 0; b < sizes.size(); ++b) {
-      J[b].assign(nr * sizes[b], 0.0);
+      J[b].assign(ns * sizes[b], 0.0);
       jp.push_back(J[b].data());
     }
     ASSERT_TRUE(al->Evaluate(ptr.data(), e.data(), jp.data()));
-    for (int i = 0; i < nr; ++i) {
-      const double s = c[i] + lambda[i] / r;
-      const bool active = con.row_types()[i] == RowType::kEquality || s > 0.0;
-      EXPECT_NEAR(e[i], active ? std::sqrt(r) * s : 0.0, 1e-12 * std::max(1.0, std::abs(e[i])));
-    }
+    double e_half_sq = 0.0;
+    for (double v : e) e_half_sq += 0.5 * v * v;
+    EXPECT_NEAR(e_half_sq, half_sq, 1e-12 * std::max(1.0, half_sq)) << FamilyName(con.family());
     double worst = 0.0;
     for (std::size_t b = 0; b < sizes.size(); ++b) {
-      Eigen::MatrixXd fd(nr, sizes[b]), an(nr, sizes[b]);
+      Eigen::MatrixXd fd(ns, sizes[b]), an(ns, sizes[b]);
       for (int k = 0; k < sizes[b]; ++k) {
         double& v = ptr[b][k];
         const double keep = v, h = 1e-7 * std::max(1.0, std::abs(keep));
@@ -223,7 +230,7 @@ TEST(AugmentedLagrangian, RealProblemJacobiansMatchCentralDifferences) {
         v = keep - h;
         al->Evaluate(ptr.data(), em.data(), nullptr);
         v = keep;
-        for (int i = 0; i < nr; ++i) fd(i, k) = (ep[i] - em[i]) / (2 * h), an(i, k) = J[b][i * sizes[b] + k];
+        for (int i = 0; i < ns; ++i) fd(i, k) = (ep[i] - em[i]) / (2 * h), an(i, k) = J[b][i * sizes[b] + k];
       }
       worst = std::max(worst, (fd - an).norm() / std::max(1.0, fd.norm()));
     }
@@ -233,6 +240,7 @@ TEST(AugmentedLagrangian, RealProblemJacobiansMatchCentralDifferences) {
   EXPECT_GT(checked, 100);
   EXPECT_GT(rows_active, 100);
   EXPECT_GT(rows_inactive, 100);
+  EXPECT_GT(merged, 50);
 }
 
 }  // namespace
@@ -256,50 +264,91 @@ Result<std::unique_ptr<PlanningProblem>> BuildSpotBound(double distance, bool sw
 
 // Every inequality-only block evaluates its residual first and skips its Jacobian when
 // no row is active (Constraint::PreferResidualFirst); blocks with an equality row do
-// not. Either way the wrapper's residual and Jacobian equal, bit for bit, the PHR form
-// built here from the constraint's own values and Jacobian.
+// not. An inequality-only block of n rows hands Ceres ceil(n / 2) slots
+// (Constraint::AugmentedLagrangianSlots), others one per row. Checked against the PHR
+// form built here from the constraint's own values and Jacobian:
+// - with at most as many active rows as slots, the slots hold the active rows in row
+//   order and then zeros, bit for bit (so Ceres' cost, gradient and J^T J are the PHR
+//   form's, without the zero rows);
+// - with more, 1/2 |e|^2 and the gradient J^T e equal the PHR form's (to rounding).
 TEST(AugmentedLagrangian, ResidualFirstBlocksEqualThePhrFormOfTheFullEvaluation) {
   auto problem = BuildSpotBound(0.6, /*swing_torque=*/true);
   ASSERT_TRUE(problem.ok()) << problem.status().message();
   double* rho = (*problem)->rho();
   for (int f = 0; f < kNumConstraintFamilies; ++f) rho[f] = 3.0 + f;
   (*problem)->evaluator().Invalidate();
-  int residual_first = 0, skipped = 0, full = 0, residual_first_active = 0, swing = 0;
+  int residual_first = 0, skipped = 0, full = 0, residual_first_active = 0, swing = 0, fewer_slots = 0;
+  int exact = 0, merged = 0;
+  int block = 0;
   for (AugmentedLagrangianResidual* al : (*problem)->constraints()) {
     const Constraint& con = al->constraint();
     const int nr = con.num_residuals();
+    const int ns = al->num_residuals();
     const auto& sizes = con.parameter_block_sizes();
     const std::vector<double*> ptr = con.parameters().blocks();
     bool inequality_only = true;
     for (RowType t : con.row_types()) inequality_only = inequality_only && t == RowType::kInequality;
-    EXPECT_EQ(con.PreferResidualFirst(), inequality_only) << FamilyName(con.family()) << " at t = " << con.time();
+    const std::string where = std::string(FamilyName(con.family())) + " at t = " + std::to_string(con.time());
+    EXPECT_EQ(con.PreferResidualFirst(), inequality_only) << where;
+    EXPECT_EQ(ns, inequality_only ? (nr + 1) / 2 : nr) << where;
+    fewer_slots += ns < nr;
     residual_first += con.PreferResidualFirst();
     swing += con.family() == ConstraintFamily::kLegSwingTorque;
-    std::vector<double> c(nr), e(nr);
+    // Every fifth inequality-only block with every row active (more active rows than slots).
+    if (inequality_only && ++block % 5 == 0) {
+      std::vector<double> c(nr), lambda(nr);
+      ASSERT_TRUE(con.Evaluate(ptr.data(), c.data(), nullptr));
+      const double r = rho[static_cast<int>(con.family())];
+      for (int i = 0; i < nr; ++i) lambda[i] = std::max(0.0, r * (0.5 - c[i]));
+      al->SetMultipliers(lambda);
+      (*problem)->evaluator().Invalidate();
+    }
+    std::vector<double> c(nr), e(ns);
     std::vector<std::vector<double>> Jc(sizes.size()), J(sizes.size());
     std::vector<double*> jcp, jp;
     for (std::size_t b = 0; b < sizes.size(); ++b) {
       Jc[b].assign(nr * sizes[b], 0.0);
-      J[b].assign(nr * sizes[b], -1.0);  // must be overwritten
+      J[b].assign(ns * sizes[b], -1.0);  // must be overwritten
       jcp.push_back(Jc[b].data());
       jp.push_back(J[b].data());
     }
     ASSERT_TRUE(con.Evaluate(ptr.data(), c.data(), jcp.data()));
     ASSERT_TRUE(al->Evaluate(ptr.data(), e.data(), jp.data()));
     const double r = rho[static_cast<int>(con.family())], sr = std::sqrt(r);
-    bool any_active = false;
+    std::vector<int> active;
     for (int i = 0; i < nr; ++i) {
       const double s = c[i] + al->multipliers()[i] / r;
-      const bool active = con.row_types()[i] == RowType::kEquality || s > 0.0;
-      any_active = any_active || active;
-      ASSERT_EQ(e[i], active ? sr * s : 0.0) << FamilyName(con.family()) << " row " << i;
-      for (std::size_t b = 0; b < sizes.size(); ++b)
-        for (int k = 0; k < sizes[b]; ++k)
-          ASSERT_EQ(J[b][i * sizes[b] + k], active ? sr * Jc[b][i * sizes[b] + k] : 0.0)
-              << FamilyName(con.family()) << " row " << i << " block " << b;
+      if (con.row_types()[i] == RowType::kEquality || s > 0.0) active.push_back(i);
     }
-    (con.PreferResidualFirst() && !any_active ? skipped : full)++;
-    residual_first_active += con.PreferResidualFirst() && any_active;
+    if (static_cast<int>(active.size()) <= ns) {
+      ++exact;
+      for (int j = 0; j < ns; ++j) {
+        const int i = j < static_cast<int>(active.size()) ? active[j] : -1;
+        ASSERT_EQ(e[j], i >= 0 ? sr * (c[i] + al->multipliers()[i] / r) : 0.0) << where << " slot " << j;
+        for (std::size_t b = 0; b < sizes.size(); ++b)
+          for (int k = 0; k < sizes[b]; ++k)
+            ASSERT_EQ(J[b][j * sizes[b] + k], i >= 0 ? sr * Jc[b][i * sizes[b] + k] : 0.0)
+                << where << " slot " << j << " block " << b;
+      }
+    } else {
+      ++merged;
+      double half_sq = 0.0, e_half_sq = 0.0;
+      for (int i : active) {
+        const double s = c[i] + al->multipliers()[i] / r;
+        half_sq += 0.5 * r * s * s;
+      }
+      for (double v : e) e_half_sq += 0.5 * v * v;
+      EXPECT_NEAR(e_half_sq, half_sq, 1e-12 * std::max(1.0, half_sq)) << where;
+      for (std::size_t b = 0; b < sizes.size(); ++b)
+        for (int k = 0; k < sizes[b]; ++k) {
+          double g = 0.0, g_phr = 0.0;  // d(1/2 |e|^2) / dx_k
+          for (int j = 0; j < ns; ++j) g += e[j] * J[b][j * sizes[b] + k];
+          for (int i : active) g_phr += r * (c[i] + al->multipliers()[i] / r) * Jc[b][i * sizes[b] + k];
+          ASSERT_NEAR(g, g_phr, 1e-10 * std::max(1.0, std::abs(g_phr))) << where << " block " << b;
+        }
+    }
+    (con.PreferResidualFirst() && active.empty() ? skipped : full)++;
+    residual_first_active += con.PreferResidualFirst() && !active.empty();
   }
   // Both paths are taken at the initial guess: inactive blocks skip their Jacobian,
   // residual-first blocks with an active row and equality blocks evaluate it.
@@ -308,6 +357,9 @@ TEST(AugmentedLagrangian, ResidualFirstBlocksEqualThePhrFormOfTheFullEvaluation)
   EXPECT_GT(full, 50);
   EXPECT_GT(residual_first_active, 10);
   EXPECT_GT(swing, 10);
+  EXPECT_GT(fewer_slots, 500);
+  EXPECT_GT(exact, 500);
+  EXPECT_GT(merged, 50);
 }
 
 // The results that ParallelConstraintEvaluator computes ahead on two threads are

@@ -77,13 +77,15 @@ TEST(ProblemNoAllocation, EvaluateOfEveryFamilyAndCostDoesNotAllocate) {
       cp.GetParameterBlocksForResidualBlock(id, &blocks);
       Buffers b(*f);
       const auto* al = dynamic_cast<const AugmentedLagrangianResidual*>(f);
+      // The constraint's own rows (the wrapper may hand Ceres fewer slots).
+      Buffers own(al ? static_cast<const ceres::CostFunction&>(al->constraint()) : *f);
       long n = 0;
       bool ok = true;
       {
         AllocationCounter c;
         ok = f->Evaluate(blocks.data(), b.residuals.data(), b.jacobian_ptrs.data()) &&
              f->Evaluate(blocks.data(), b.residuals.data(), nullptr);
-        if (al) ok = ok && al->constraint().Evaluate(blocks.data(), b.residuals.data(), b.jacobian_ptrs.data());
+        if (al) ok = ok && al->constraint().Evaluate(blocks.data(), own.residuals.data(), own.jacobian_ptrs.data());
         n = c.count();
       }
       EXPECT_TRUE(ok);

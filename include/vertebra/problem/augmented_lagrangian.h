@@ -7,6 +7,16 @@
 // in this object; rho (per family) is read from the solver's array, so one
 // ceres::Problem serves every outer iteration. After each inner solve:
 //   lambda <- lambda + rho c (equalities),  lambda <- max(0, lambda + rho c).
+//
+// Slots: an inequality-only block of n rows hands Ceres fewer rows than it has
+// (Constraint::AugmentedLagrangianSlots, ceil(n / 2)). Its active rows (e_i > 0)
+// fill the slots in row order, the rest are zero; if more rows are active than
+// there are slots, the last slot holds sqrt(sum of the remaining e_i^2) with
+// Jacobian sum (e_i / that) de_i. 1/2 |e|^2 and its gradient are the PHR form's
+// either way, and so is the Gauss-Newton matrix J^T J while at most as many rows
+// as slots are active (at most one side of a lower/upper pair is). Ceres forms J^T J
+// over every row of the structure, zero or not, so the inactive rows cost time
+// there: with the slots the headline's problem has 13 107 rows instead of 22 558.
 #pragma once
 
 #include <cstdint>
@@ -51,6 +61,9 @@ class AugmentedLagrangianResidual final : public ceres::CostFunction {
   // Jacobian untouched and sets *zero_jacobian instead of writing zeros.
   bool Compute(double const* const* parameters, double* residuals, double** jacobians,
                bool* zero_jacobian = nullptr) const;
+  // One slot per row (equality or mixed blocks, or a block with as many slots as rows).
+  bool ComputeRows(double const* const* parameters, double* residuals, double** jacobians,
+                   bool* zero_jacobian) const;
 
   std::unique_ptr<Constraint> constraint_;
   const double* rho_;

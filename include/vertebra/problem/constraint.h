@@ -54,6 +54,15 @@ class Constraint : public ceres::CostFunction {
   // skipping their Jacobians took 13 % off the evaluation time with the same plan.
   virtual bool PreferResidualFirst() const { return inequality_only_; }
 
+  // Rows the augmented-Lagrangian wrapper hands to Ceres (its "slots"); the
+  // constraint's own rows stay num_residuals(). An inequality-only block has
+  // ceil(n / 2) slots: its active rows fill them in order, and rows beyond the
+  // last slot are merged into it as sqrt(sum e_i^2) (the cost is the same; the
+  // Gauss-Newton model loses curvature only when more rows than slots are
+  // active). Most of these blocks are lower/upper pairs of one quantity, of
+  // which at most one side is active, so ceil(n / 2) slots are exact there.
+  int AugmentedLagrangianSlots() const { return inequality_only_ ? (num_residuals() + 1) / 2 : num_residuals(); }
+
  protected:
   // Call once the parameter list is complete: sets Ceres' block sizes.
   void Finalize(std::vector<RowType> row_types);
