@@ -54,9 +54,14 @@ if [[ ! -x "$SERVER" ]]; then
   exit $((failures > 0))
 fi
 
-# A domain of this test alone (service tests use 10 + (pid * 13 + k) % 220), and an empty one.
-DOMAIN=$((10 + ($$ * 13 + 11) % 220))
-EMPTY_DOMAIN=$((10 + (DOMAIN - 10 + 110) % 220))
+# A domain of this test alone, and a second, empty one for the no-server checks
+# (claimed like the service tests' domains: test/support/test_domain.sh).
+# shellcheck source=../support/test_domain.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../support/test_domain.sh"
+claim_test_domain 11 || exit 1
+DOMAIN=$CLAIMED_DOMAIN
+claim_test_domain 121 || exit 1
+EMPTY_DOMAIN=$CLAIMED_DOMAIN
 PROFILE=(--profiles "$SRC/config/fastdds_profiles.xml" --profile-name vertebra_udp_loopback)
 NAME=mpc-$$
 

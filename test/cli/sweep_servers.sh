@@ -88,10 +88,14 @@ if ! command -v python3 >/dev/null; then
   exit 1
 fi
 
-# A domain of this test alone (service tests use 10 + (pid * 13 + k) % 220),
-# and a second, empty one for the no-server checks.
-DOMAIN=$((10 + ($$ * 13 + 7) % 220))
-EMPTY_DOMAIN=$((10 + (DOMAIN - 10 + 110) % 220))
+# A domain of this test alone, and a second, empty one for the no-server checks
+# (claimed like the service tests' domains: test/support/test_domain.sh).
+# shellcheck source=../support/test_domain.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../support/test_domain.sh"
+claim_test_domain 7 || exit 1
+DOMAIN=$CLAIMED_DOMAIN
+claim_test_domain 117 || exit 1
+EMPTY_DOMAIN=$CLAIMED_DOMAIN
 A=sweep-a-$$
 B=sweep-b-$$
 for name in "$A" "$B"; do

@@ -163,7 +163,10 @@ grep -qF "view: $TMP/solved/view.html" "$TMP/sv.err" || fail "vertebra-solve --v
 # domain (loopback; skipped when the service layer is not built).
 if [[ -x "$BIN_DIR/vertebra-server" && -x "$BIN_DIR/vertebra-client" ]]; then
   checks=$((checks + 1))
-  domain=$((50 + $$ % 150))
+  # shellcheck source=../support/test_domain.sh
+  source "$(dirname "${BASH_SOURCE[0]}")/../support/test_domain.sh"
+  claim_test_domain 29 || exit 1
+  domain=$CLAIMED_DOMAIN
   "$BIN_DIR/vertebra-server" --config "$SRC_DIR/config/server.yaml" --domain "$domain" --workers 1 \
     >"$TMP/server.log" 2>&1 &
   server_pid=$!

@@ -1,13 +1,16 @@
 // Shared pieces of the service tests: shipped config paths, a DDS domain per
-// test process, whole-file reads, child commands, and the common arguments of
+// test (claimed, see TestDomain), whole-file reads, child commands, and the common arguments of
 // test servers and clients (real vertebra-server processes, real participants).
 #pragma once
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -34,12 +37,27 @@ inline double Since(std::chrono::steady_clock::time_point t) {
 inline std::string ConfigDir() { return VERTEBRA_CONFIG_DIR_FOR_TESTS; }
 inline std::string ProfilesFile() { return ConfigDir() + "/fastdds_profiles.xml"; }
 
-// A DDS domain in [10, 230): ctest runs each test in its own process, so the
-// process id separates concurrent tests; `salt` separates the test files and
-// a counter the tests that share one process.
+// A DDS domain in [10, 230) that no other test process on this machine holds.
+// Each candidate is claimed with an exclusive flock on
+// ${TMPDIR:-/tmp}/vertebra-test-domain-<domain>.lock, kept (close-on-exec) until
+// the process exits; test/support/test_domain.sh claims the same files for the
+// shell tests. Before, the domain was 10 + (pid * 13 + salt) % 220 alone, and two
+// tests that ctest ran at once could meet on one domain (a plan request answered by
+// the other test's server). `salt` and the process id pick where the search starts.
 inline int TestDomain(int salt) {
-  static int counter = 0;
-  return 10 + static_cast<int>((::getpid() * 13 + salt + counter++) % 220);
+  const char* tmp = std::getenv("TMPDIR");
+  const std::string dir = tmp != nullptr && *tmp != '\0' ? tmp : "/tmp";
+  const int start = static_cast<int>((::getpid() * 13 + salt) % 220);
+  for (int k = 0; k < 220; ++k) {
+    const int domain = 10 + (start + k) % 220;
+    const std::string path = dir + "/vertebra-test-domain-" + std::to_string(domain) + ".lock";
+    const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return domain;  // fd stays open: the claim
+    ::close(fd);
+  }
+  ADD_FAILURE() << "no free DDS test domain (every lock in " << dir << " is held)";
+  return 10 + start;
 }
 
 inline std::string ReadFile(const std::string& path) {
