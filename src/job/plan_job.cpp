@@ -219,7 +219,7 @@ Status WritePlanOutputs(const PlanJobResult& job, const std::string& dir) {
                        SolveStatusName(job.solve.status));
 }
 
-Result<PlanOutputs> SerializePlanOutputs(const PlanJobResult& job) {
+Result<PlanOutputs> SerializePlanOutputs(const PlanJobResult& job, bool with_csv) {
   PlanOutputs out;
   VERTEBRA_RETURN_IF_ERROR(CheckFiniteJson(job.report, "report.json"));
   try {
@@ -229,10 +229,12 @@ Result<PlanOutputs> SerializePlanOutputs(const PlanJobResult& job) {
   }
   if (!job.problem) return out;
   const PlanningProblem& p = *job.problem;
-  Result<std::string> csv = TrajectoryCsvText(p.trajectory(), TorsoNames(p), p.config().output_rate);
-  if (!csv.ok()) return csv.status();
-  out.trajectory_csv = std::move(csv).value();
-  out.dense_csv = DenseCsvText(job.dense);
+  if (with_csv) {
+    Result<std::string> csv = TrajectoryCsvText(p.trajectory(), TorsoNames(p), p.config().output_rate);
+    if (!csv.ok()) return csv.status();
+    out.trajectory_csv = std::move(csv).value();
+    out.dense_csv = DenseCsvText(job.dense);
+  }
   Result<std::string> plan = PlanJsonText(p.trajectory(), p.model(), p.config().rigid, job.problem_json,
                                           SolveStatusName(job.solve.status));
   if (!plan.ok()) return plan.status().WithContext("plan.json");

@@ -119,6 +119,7 @@ struct Job {
   RobotModelPtr model;
   std::string warm_start_id;     // the request's (empty: cold start)
   double warm_start_elapsed = 0; // [s]
+  bool omit_csv = false;          // the reply without trajectory_csv and dense_csv
   ReplyFn reply;
   std::atomic<bool> cancel{false};
   std::atomic<int> reason{0};
@@ -485,6 +486,7 @@ void PlanServer::Impl::Submit(const PlanService::Request& request, const std::st
   job->model = model->second;
   job->warm_start_id = request.warm_start_id();
   job->warm_start_elapsed = request.warm_start_elapsed();
+  job->omit_csv = request.omit_csv();
   job->reply = responder;
   job->goal_id = goal_id;
   job->received = received;
@@ -889,7 +891,7 @@ void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
   if (result.problem) {
     // The texts vertebra-solve writes (SerializePlanOutputs shares every
     // serializer with WritePlanOutputs), straight into the reply.
-    Result<PlanOutputs> outputs = SerializePlanOutputs(result);
+    Result<PlanOutputs> outputs = SerializePlanOutputs(result, /*with_csv=*/!job->omit_csv);
     if (outputs.ok()) {
       r.has_plan(true);
       r.plan_json(std::move(outputs->plan_json));

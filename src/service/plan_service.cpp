@@ -191,6 +191,7 @@ PlanService::Request PlanRequestFromGoal(const vertebra_msgs::action::Plan_Goal&
   r.deadline_s(g.deadline_s());
   r.warm_start_id(g.warm_start_id());
   r.warm_start_elapsed(g.warm_start_elapsed());
+  r.omit_csv(g.omit_csv());
   return r;
 }
 

@@ -35,7 +35,7 @@ Status WritePlanReply(const PlanReply& reply, const std::string& dir) {
   };
   if (!reply.report_json.empty()) VERTEBRA_RETURN_IF_ERROR(write("report.json", reply.report_json));
   if (reply.has_plan) {
-    VERTEBRA_RETURN_IF_ERROR(write("trajectory.csv", reply.trajectory_csv));
+    if (!reply.trajectory_csv.empty()) VERTEBRA_RETURN_IF_ERROR(write("trajectory.csv", reply.trajectory_csv));
     VERTEBRA_RETURN_IF_ERROR(write("plan.json", reply.plan_json));
     if (!reply.dense_csv.empty()) VERTEBRA_RETURN_IF_ERROR(write("dense.csv", reply.dense_csv));
   }
@@ -169,6 +169,7 @@ std::future<Result<PlanReply>> VertebraClient::Plan(PlanService::Request request
     request.warm_start_id(options.warm_start_id);
     request.warm_start_elapsed(options.warm_start_elapsed);
   }
+  request.omit_csv(options.omit_csv);
   CallOptions call;
   call.target = options.target;
   call.max_resends = options.max_resends;

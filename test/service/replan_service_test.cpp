@@ -81,8 +81,10 @@ class ReplanServiceTest : public ::testing::Test {
   }
 
   Result<PlanReply> Call(VertebraClient& client, const ProblemConfig& config, const std::string& target,
-                         const std::string& id, const std::string& warm_id = "", double elapsed = 0.0) {
+                         const std::string& id, const std::string& warm_id = "", double elapsed = 0.0,
+                         bool omit_csv = false) {
     PlanCallOptions call;
+    call.omit_csv = omit_csv;
     call.target = target;
     call.request_id = id;
     call.warm_start_id = warm_id;
@@ -195,6 +197,50 @@ TEST_F(ReplanServiceTest, WarmStartByIdAndColdFallbackAfterServerRestart) {
   EXPECT_EQ(d_cold->warm_start, "cold start");
   testing_support::ExpectPlanStartsAt(*PlanOf(*d_cold).trajectory, s3, *model_);
   EXPECT_LT(Inner(*d), Inner(*d_cold)) << "warm " << Inner(*d) << " vs cold " << Inner(*d_cold) << " inner iterations";
+}
+
+// omit_csv (what a replanning loop sends): the reply has the plan and its report but
+// neither CSV text; the plan is the one the full reply of the same problem carries,
+// byte for byte, and it can be warm-started from by id like any other.
+TEST_F(ReplanServiceTest, OmitCsvRepliesCarryThePlanAndReportOnly) {
+  auto server = StartServer();
+  auto client = vertebra::test::MakeTestClient(domain_);
+  ASSERT_NE(client, nullptr);
+  ASSERT_FALSE(WaitForInstance(*client, "").empty()) << "no server";
+  auto full = Call(*client, Replan(rest_), "replan", "full");
+  ASSERT_TRUE(full.ok()) << full.status().message();
+  ASSERT_EQ(full->code, kPlanOk) << full->message;
+  auto lean = Call(*client, Replan(rest_), "replan", "lean", "", 0.0, /*omit_csv=*/true);
+  ASSERT_TRUE(lean.ok()) << lean.status().message();
+  ASSERT_EQ(lean->code, kPlanOk) << lean->message;
+  EXPECT_FALSE(full->trajectory_csv.empty());
+  EXPECT_FALSE(full->dense_csv.empty());
+  EXPECT_TRUE(lean->has_plan);
+  EXPECT_TRUE(lean->trajectory_csv.empty());
+  EXPECT_TRUE(lean->dense_csv.empty());
+  EXPECT_EQ(lean->plan_json, full->plan_json);
+  EXPECT_EQ(nlohmann::json::parse(lean->report_json)["iterations"], nlohmann::json::parse(full->report_json)["iterations"]);
+  const size_t full_bytes = full->plan_json.size() + full->report_json.size() + full->trajectory_csv.size() +
+                            full->dense_csv.size();
+  const size_t lean_bytes = lean->plan_json.size() + lean->report_json.size();
+  std::printf("reply texts: %zu bytes in full, %zu with omit_csv (plan %zu, report %zu, trajectory.csv %zu, dense.csv %zu)\n",
+              full_bytes, lean_bytes, full->plan_json.size(), full->report_json.size(), full->trajectory_csv.size(),
+              full->dense_csv.size());
+  EXPECT_LT(2 * lean_bytes, full_bytes);
+  // Written by the client like a full reply, without the two CSV files.
+  const std::string dir = ::testing::TempDir() + "/omit_csv_reply";
+  ASSERT_TRUE(WritePlanReply(*lean, dir).ok());
+  EXPECT_TRUE(std::filesystem::exists(dir + "/plan.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/report.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/trajectory.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/dense.csv"));
+  // A warm start from the lean reply's plan.
+  const InitialState s1 = StateAfter(*lean, rest_, kPeriod);
+  auto next = Call(*client, Replan(s1), "replan", "lean-next", "lean", kPeriod, /*omit_csv=*/true);
+  ASSERT_TRUE(next.ok()) << next.status().message();
+  ASSERT_EQ(next->code, kPlanOk) << next->message;
+  EXPECT_EQ(next->warm_start.rfind("warm start from 'lean'", 0), 0u) << next->warm_start;
+  EXPECT_TRUE(next->trajectory_csv.empty());
 }
 
 // The cache is small and least-recently-used per client and robot (4 plans by

@@ -11,6 +11,7 @@ ReplanOutcome RemoteReplanner::Replan(const ProblemConfig& config, bool warm, do
   call.target = target_;
   call.deadline_s = deadline_s_;
   call.max_resends = 0;  // the cached plan lives on this server only
+  call.omit_csv = true;   // the loop reads plan_json and report_json only
   call.request_id = client_->NewRequestId();
   if (warm && has_plan_in_force()) {
     call.warm_start_id = good_id_;

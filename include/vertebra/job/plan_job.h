@@ -82,7 +82,8 @@ Status WritePlanOutputs(const PlanJobResult& job, const std::string& dir);
 struct PlanOutputs {
   std::string report_json, plan_json, trajectory_csv, dense_csv;
 };
-Result<PlanOutputs> SerializePlanOutputs(const PlanJobResult& job);
+// Without `with_csv`, trajectory_csv and dense_csv stay empty (a Plan request's omit_csv).
+Result<PlanOutputs> SerializePlanOutputs(const PlanJobResult& job, bool with_csv = true);
 
 // vertebra-solve's whole run: progress lines (one per outer iteration) and
 // messages go to `log`; returns the exit code.

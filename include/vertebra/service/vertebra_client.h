@@ -86,6 +86,9 @@ struct PlanCallOptions {
   // (target = its PlanReply::server_instance). Empty: cold start (or the request's own fields).
   std::string warm_start_id;
   double warm_start_elapsed = 0.0;
+  // The reply without trajectory_csv and dense_csv (the request's omit_csv), for
+  // replanning loops; WritePlanReply then writes report.json and plan.json only.
+  bool omit_csv = false;
   // target "any": a server lost with the plan in flight -> the plan is resent
   // to another live server (at most this many times; CallOptions::max_resends),
   // on_resend called before each. 0: the call fails with "server lost:".
