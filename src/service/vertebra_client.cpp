@@ -169,7 +169,7 @@ std::future<Result<PlanReply>> VertebraClient::Plan(PlanService::Request request
     request.warm_start_id(options.warm_start_id);
     request.warm_start_elapsed(options.warm_start_elapsed);
   }
-  request.omit_csv(options.omit_csv);
+  if (options.omit_csv) request.omit_csv(true);  // else the request's own field
   CallOptions call;
   call.target = options.target;
   call.max_resends = options.max_resends;

@@ -88,6 +88,7 @@ struct PlanCallOptions {
   double warm_start_elapsed = 0.0;
   // The reply without trajectory_csv and dense_csv (the request's omit_csv), for
   // replanning loops; WritePlanReply then writes report.json and plan.json only.
+  // false leaves the request's own omit_csv as it is.
   bool omit_csv = false;
   // target "any": a server lost with the plan in flight -> the plan is resent
   // to another live server (at most this many times; CallOptions::max_resends),
