@@ -20,9 +20,12 @@ AugmentedLagrangianResidual::AugmentedLagrangianResidual(std::unique_ptr<Constra
   const int rows = constraint_->num_residuals();
   int columns = 0;
   for (int size : constraint_->parameter_block_sizes()) columns += size;
-  // Rows share slots only if the block's own rows fit the stack buffers of Compute.
+  // Rows share slots only if the block's own rows fit the stack buffers of Compute,
+  // and only for a residual-first block (the slot path always evaluates the residual
+  // first; a block that opts out keeps one slot per row and its own order).
   const bool fits = rows <= kMaxSlotRows && rows * columns <= kMaxSlotJacobian &&
-                    constraint_->parameter_block_sizes().size() <= static_cast<std::size_t>(kMaxSlotBlocks);
+                    constraint_->parameter_block_sizes().size() <= static_cast<std::size_t>(kMaxSlotBlocks) &&
+                    constraint_->PreferResidualFirst();
   set_num_residuals(fits ? constraint_->AugmentedLagrangianSlots() : rows);
   *mutable_parameter_block_sizes() = constraint_->parameter_block_sizes();
 }
