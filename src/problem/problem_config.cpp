@@ -566,13 +566,23 @@ std::string ProblemConfigToYaml(const ProblemConfig& c) {
       e << YAML::EndSeq;
     };
   }
+  // The initial state goes last, as one JSON (flow YAML) line: a replanning client
+  // sends a new state with every request, and yaml-cpp's emitter made it half of the
+  // request's cost (about 0.25 of 0.45 ms). JSON numbers round-trip exactly
+  // (nlohmann::json prints the shortest exact form); a state that fails its own
+  // checks (a NaN, say) keeps the emitter, so the server names the field as before.
+  std::string state_line;
   if (c.initial_state) {
-    const YAML::Node block = YAML::Load(InitialStateToYaml(*c.initial_state));
-    root.At("initial_state").leaf = [block](YAML::Emitter& e) { e << block; };
+    if (c.initial_state->Validate().ok()) {
+      state_line = "initial_state: " + InitialStateToJson(*c.initial_state).dump() + "\n";
+    } else {
+      const YAML::Node block = YAML::Load(InitialStateToYaml(*c.initial_state));
+      root.At("initial_state").leaf = [block](YAML::Emitter& e) { e << block; };
+    }
   }
   YAML::Emitter e;
   root.Emit(e);
-  return std::string(e.c_str()) + "\n";
+  return std::string(e.c_str()) + "\n" + state_line;
 }
 
 // ------------------------------------------------------------------ docs

@@ -258,7 +258,10 @@ class PlanServer::Impl {
     return ParticipantOf(client_id) + "\n" + robot;
   }
   std::optional<CachedPlan> CacheFind(const std::string& key, const std::string& request_id);
-  void CacheInsert(const std::string& key, CachedPlan plan);
+  // Returns the plans it evicted: the caller destroys them after the reply has
+  // gone out (a cached PlanJobResult holds a whole Ceres problem; freeing one took
+  // about 1 ms, which sat between the solve and the reply).
+  std::vector<CachedPlan> CacheInsert(const std::string& key, CachedPlan plan);
   void CacheDropClient(const std::string& client_id);
   std::mutex cache_mu_;
   std::deque<CacheSlot> cache_;
@@ -712,8 +715,9 @@ std::optional<PlanServer::Impl::CachedPlan> PlanServer::Impl::CacheFind(const st
   return std::nullopt;
 }
 
-void PlanServer::Impl::CacheInsert(const std::string& key, CachedPlan plan) {
-  if (config_.warm_start_cache <= 0) return;
+std::vector<PlanServer::Impl::CachedPlan> PlanServer::Impl::CacheInsert(const std::string& key, CachedPlan plan) {
+  std::vector<CachedPlan> evicted;
+  if (config_.warm_start_cache <= 0) return evicted;
   std::lock_guard<std::mutex> lock(cache_mu_);
   auto slot = std::find_if(cache_.begin(), cache_.end(), [&](const CacheSlot& c) { return c.key == key; });
   CacheSlot moved;
@@ -725,11 +729,21 @@ void PlanServer::Impl::CacheInsert(const std::string& key, CachedPlan plan) {
   }
   auto same = std::find_if(moved.plans.begin(), moved.plans.end(),
                            [&](const CachedPlan& c) { return c.request_id == plan.request_id; });
-  if (same != moved.plans.end()) moved.plans.erase(same);
+  if (same != moved.plans.end()) {
+    evicted.push_back(std::move(*same));
+    moved.plans.erase(same);
+  }
   moved.plans.push_front(std::move(plan));
-  while (moved.plans.size() > static_cast<size_t>(config_.warm_start_cache)) moved.plans.pop_back();
+  while (moved.plans.size() > static_cast<size_t>(config_.warm_start_cache)) {
+    evicted.push_back(std::move(moved.plans.back()));
+    moved.plans.pop_back();
+  }
   cache_.push_front(std::move(moved));
-  while (cache_.size() > static_cast<size_t>(config_.warm_start_clients)) cache_.pop_back();
+  while (cache_.size() > static_cast<size_t>(config_.warm_start_clients)) {
+    for (CachedPlan& c : cache_.back().plans) evicted.push_back(std::move(c));
+    cache_.pop_back();
+  }
+  return evicted;
 }
 
 void PlanServer::Impl::CacheDropClient(const std::string& client_id) {
@@ -858,6 +872,7 @@ void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
       result.report["warm_start"].update({{"requested", job->warm_start_id}, {"used", true}, {"note", warm_note}});
   }
 
+  std::vector<CachedPlan> evicted;  // destroyed after the reply (CacheInsert)
   PlanService::Response r;
   r.request_id(job->request_id);
   const auto reason = static_cast<CancelReason>(job->reason.load());
@@ -916,7 +931,7 @@ void PlanServer::Impl::RunJob(const std::shared_ptr<Job>& job) {
     CachedPlan entry;
     entry.request_id = job->request_id;
     entry.job = std::make_shared<const PlanJobResult>(std::move(result));
-    CacheInsert(cache_key, std::move(entry));
+    evicted = CacheInsert(cache_key, std::move(entry));
   }
   r.queue_time_s(Seconds(job->started - job->received));
   r.solve_time_s(Seconds(Clock::now() - job->started));

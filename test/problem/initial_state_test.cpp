@@ -3,6 +3,7 @@
 #include "vertebra/problem/initial_state.h"
 
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -66,6 +67,59 @@ TEST(InitialState, ParsesEmitsAndReadsBackTheSameState) {
   st = ParseInitialStateText(InitialStateToJson(s).dump(), "state.json", &j);
   ASSERT_TRUE(st.ok()) << st.message();
   EXPECT_EQ(j.feet[0].velocity, s.feet[0].velocity);
+}
+
+// What a replanning client sends: a state of arbitrary doubles goes through
+// ProblemConfigToYaml (one JSON line) and ParseProblemYaml unchanged to the last bit,
+// and a state with a NaN still reaches the loader, which names the field.
+TEST(InitialState, EmittedStateReadsBackBitForBit) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    InitialState s;
+    s.position = Vec3(u(rng), u(rng), 0.5 + 0.1 * u(rng));
+    s.euler = 0.3 * Vec3(u(rng), u(rng), u(rng));
+    s.velocity = Vec3(u(rng), 1e-300 * u(rng), u(rng) / 3.0);
+    s.euler_rates = Vec3(u(rng), u(rng), 0.1 + 0.2);
+    s.torso_positions.values = {0.1 * u(rng), 0.1 * u(rng)};
+    s.torso_velocities.values = {u(rng), u(rng)};
+    for (int i = 0; i < kNumFeet; ++i) {
+      s.feet[i].position = Vec3(u(rng), u(rng), 0.01 * u(rng));
+      s.feet[i].in_contact = (trial + i) % 2 == 0;
+      s.feet[i].phase_time = 0.1 * (1.0 + u(rng));
+      s.feet[i].has_velocity = !s.feet[i].in_contact;
+      s.feet[i].velocity = Vec3(u(rng), u(rng), u(rng));
+    }
+    ASSERT_TRUE(s.Validate().ok()) << s.Validate().message();
+    ProblemConfig c;
+    c.initial_state = s;
+    const std::string yaml = ProblemConfigToYaml(c);
+    ProblemConfig back;
+    const Status st = ParseProblemYaml(yaml, "emitted.yaml", &back);
+    ASSERT_TRUE(st.ok()) << st.message() << "\n" << yaml;
+    const InitialState& b = *back.initial_state;
+    EXPECT_EQ(b.position, s.position);
+    EXPECT_EQ(b.euler, s.euler);
+    EXPECT_EQ(b.velocity, s.velocity);
+    EXPECT_EQ(b.euler_rates, s.euler_rates);
+    EXPECT_EQ(b.torso_positions.values, s.torso_positions.values);
+    EXPECT_EQ(b.torso_velocities.values, s.torso_velocities.values);
+    for (int i = 0; i < kNumFeet; ++i) {
+      EXPECT_EQ(b.feet[i].position, s.feet[i].position);
+      EXPECT_EQ(b.feet[i].in_contact, s.feet[i].in_contact);
+      EXPECT_EQ(b.feet[i].phase_time, s.feet[i].phase_time);
+      EXPECT_EQ(b.feet[i].has_velocity, s.feet[i].has_velocity);
+      if (s.feet[i].has_velocity) EXPECT_EQ(b.feet[i].velocity, s.feet[i].velocity);
+    }
+  }
+  ProblemConfig c;
+  InitialState s;
+  s.velocity.y() = std::nan("");
+  c.initial_state = s;
+  ProblemConfig back;
+  const Status st = ParseProblemYaml(ProblemConfigToYaml(c), "emitted.yaml", &back);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("base.velocity"), std::string::npos) << st.message();
 }
 
 TEST(InitialState, MalformedFieldsAreNamed) {
