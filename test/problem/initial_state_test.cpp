@@ -109,7 +109,9 @@ TEST(InitialState, EmittedStateReadsBackBitForBit) {
       EXPECT_EQ(b.feet[i].in_contact, s.feet[i].in_contact);
       EXPECT_EQ(b.feet[i].phase_time, s.feet[i].phase_time);
       EXPECT_EQ(b.feet[i].has_velocity, s.feet[i].has_velocity);
-      if (s.feet[i].has_velocity) EXPECT_EQ(b.feet[i].velocity, s.feet[i].velocity);
+      if (s.feet[i].has_velocity) {
+        EXPECT_EQ(b.feet[i].velocity, s.feet[i].velocity);
+      }
     }
   }
   ProblemConfig c;
