@@ -42,10 +42,22 @@ void AugmentedLagrangianResidual::AttachEvaluator(const ParallelConstraintEvalua
   }
 }
 
-void AugmentedLagrangianResidual::FillCache(std::uint64_t generation, bool with_jacobians) {
+void AugmentedLagrangianResidual::FillCache(std::uint64_t generation, bool with_jacobians, bool same_point) {
+  // The residual-only fill just before, at this point, decided which rows are active.
+  const bool known = same_point && with_jacobians && constraint_->PreferResidualFirst() && cache_generation_ != 0 &&
+                     cache_generation_ + 1 == generation && !cache_has_jacobians_;
+  if (known && !cache_activity_.any) {
+    // No active row: the cached residuals are zeros and so is the Jacobian.
+    cache_jacobian_zero_ = true;
+    cache_generation_ = generation;
+    cache_has_jacobians_ = true;
+    return;
+  }
   cache_jacobian_zero_ = false;
+  cache_activity_.known = known;
   const bool ok = Compute(constraint_->parameters().blocks().data(), cache_residuals_.data(),
-                          with_jacobians ? cache_jacobian_ptrs_.data() : nullptr, &cache_jacobian_zero_);
+                          with_jacobians ? cache_jacobian_ptrs_.data() : nullptr, &cache_jacobian_zero_,
+                          &cache_activity_);
   // A failed evaluation is not cached: Evaluate then computes (and fails) itself.
   cache_generation_ = ok ? generation : 0;
   cache_has_jacobians_ = with_jacobians;
@@ -70,10 +82,10 @@ bool AugmentedLagrangianResidual::Evaluate(double const* const* parameters, doub
 }
 
 bool AugmentedLagrangianResidual::Compute(double const* const* parameters, double* residuals,
-                                          double** jacobians, bool* zero_jacobian) const {
+                                          double** jacobians, bool* zero_jacobian, Activity* activity) const {
   const int rows = constraint_->num_residuals();
   const int slots = num_residuals();
-  if (slots == rows) return ComputeRows(parameters, residuals, jacobians, zero_jacobian);
+  if (slots == rows) return ComputeRows(parameters, residuals, jacobians, zero_jacobian, activity);
 
   // Inequality-only block with fewer slots than rows (Constraint::AugmentedLagrangianSlots).
   const double rho = rho_[static_cast<int>(constraint_->family())];
@@ -83,13 +95,28 @@ bool AugmentedLagrangianResidual::Compute(double const* const* parameters, doubl
   double r[kMaxSlotRows];
   double jacobian_storage[kMaxSlotJacobian];
   double* row_jacobians[kMaxSlotBlocks];
-  if (!constraint_->Evaluate(parameters, r, nullptr)) return false;
-  // Active rows, in row order, hold e_i = c_i + lambda_i / rho > 0.
+  // Active rows, in row order, hold e_i = c_i + lambda_i / rho > 0 at the
+  // residual-only evaluation (this one, or the caller's at the same point).
   int active[kMaxSlotRows];
   int num_active = 0;
-  for (int i = 0; i < rows; ++i) {
-    const double e = r[i] + lambda_[i] / rho;
-    if (e > 0.0) active[num_active++] = i;
+  const bool known = activity != nullptr && activity->known && jacobians != nullptr;
+  if (known) {
+    for (int i = 0; i < rows; ++i)
+      if ((activity->rows >> i) & 1u) active[num_active++] = i;
+  } else {
+    if (!constraint_->Evaluate(parameters, r, nullptr)) return false;
+    std::uint64_t mask = 0;
+    for (int i = 0; i < rows; ++i) {
+      const double e = r[i] + lambda_[i] / rho;
+      if (e > 0.0) {
+        active[num_active++] = i;
+        mask |= std::uint64_t{1} << i;
+      }
+    }
+    if (activity != nullptr) {
+      activity->any = num_active > 0;
+      activity->rows = mask;
+    }
   }
   std::fill(residuals, residuals + slots, 0.0);
   if (num_active == 0) {
@@ -142,18 +169,21 @@ bool AugmentedLagrangianResidual::Compute(double const* const* parameters, doubl
 }
 
 bool AugmentedLagrangianResidual::ComputeRows(double const* const* parameters, double* residuals,
-                                              double** jacobians, bool* zero_jacobian) const {
+                                              double** jacobians, bool* zero_jacobian, Activity* activity) const {
   const double rho = rho_[static_cast<int>(constraint_->family())];
   const double sr = std::sqrt(rho);
   const auto& types = constraint_->row_types();
   const auto& sizes = parameter_block_sizes();
-  if (jacobians != nullptr && constraint_->PreferResidualFirst()) {
+  // With a known active row (FillCache), the residual-first evaluation is skipped.
+  const bool known = activity != nullptr && activity->known && jacobians != nullptr;
+  if (jacobians != nullptr && constraint_->PreferResidualFirst() && !known) {
     // Residual first; with no active row the Jacobian below would be all zero.
     if (!constraint_->Evaluate(parameters, residuals, nullptr)) return false;
     bool any_active = false;
     for (int i = 0; i < num_residuals(); ++i)
       any_active |= types[i] == RowType::kEquality || residuals[i] + lambda_[i] / rho > 0.0;
     if (!any_active) {
+      if (activity != nullptr) activity->any = false;
       for (int i = 0; i < num_residuals(); ++i) residuals[i] = 0.0;
       if (zero_jacobian != nullptr) {
         *zero_jacobian = true;
@@ -165,9 +195,11 @@ bool AugmentedLagrangianResidual::ComputeRows(double const* const* parameters, d
     }
   }
   if (!constraint_->Evaluate(parameters, residuals, jacobians)) return false;
+  bool any_active = false;
   for (int i = 0; i < num_residuals(); ++i) {
     const double s = residuals[i] + lambda_[i] / rho;
     const bool active = types[i] == RowType::kEquality || s > 0.0;
+    any_active |= active;
     residuals[i] = active ? sr * s : 0.0;
     if (jacobians == nullptr) continue;
     for (std::size_t b = 0; b < sizes.size(); ++b) {
@@ -176,6 +208,7 @@ bool AugmentedLagrangianResidual::ComputeRows(double const* const* parameters, d
       for (int c = 0; c < sizes[b]; ++c) row[c] = active ? sr * row[c] : 0.0;
     }
   }
+  if (activity != nullptr) activity->any = any_active;
   return true;
 }
 

@@ -77,10 +77,13 @@ void ParallelConstraintEvaluator::ParallelFor(int n, const std::function<void(in
 
 void ParallelConstraintEvaluator::PrepareForEvaluation(bool evaluate_jacobians, bool new_evaluation_point) {
   if (valid_ && !new_evaluation_point && (jacobians_cached_ || !evaluate_jacobians)) return;
+  // The Jacobian of the point whose residuals were just cached (an accepted step).
+  const bool same_point = valid_ && !new_evaluation_point;
   ++generation_;
   const std::vector<AugmentedLagrangianResidual*>& blocks = *blocks_;
   const std::uint64_t gen = generation_;
-  ParallelFor(static_cast<int>(blocks.size()), [&](int i) { blocks[i]->FillCache(gen, evaluate_jacobians); });
+  ParallelFor(static_cast<int>(blocks.size()),
+              [&](int i) { blocks[i]->FillCache(gen, evaluate_jacobians, same_point); });
   valid_ = true;
   jacobians_cached_ = evaluate_jacobians;
 }

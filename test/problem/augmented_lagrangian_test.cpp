@@ -408,6 +408,34 @@ TEST(AugmentedLagrangian, ParallelEvaluationCacheEqualsDirectEvaluation) {
   bool differs = false;
   for (std::size_t i = 0; i < after.size() && !differs; ++i) differs = after[i] != cached[i];
   EXPECT_TRUE(differs) << "the evaluation after Invalidate() still returned the cached values";
+  // An accepted step: the residuals of a point, then its Jacobian (same point). The
+  // residual-first blocks take their active rows from the first fill. Before it, the
+  // cache holds Jacobians of many active rows (multipliers of 1e3 on every row); with
+  // the multipliers back at zero most of those rows are inactive, and the result must
+  // be the direct evaluation, bit for bit, not what the cache held.
+  for (AugmentedLagrangianResidual* al : blocks) al->SetMultipliers(std::vector<double>(al->multipliers().size(), 1e3));
+  ev.Invalidate();
+  ev.PrepareForEvaluation(/*evaluate_jacobians=*/true, /*new_evaluation_point=*/true);
+  for (AugmentedLagrangianResidual* al : blocks) al->ResetMultipliers();
+  ev.Invalidate();
+  std::vector<double> reference, two_pass;
+  evaluate_all(&reference);
+  ev.PrepareForEvaluation(/*evaluate_jacobians=*/false, /*new_evaluation_point=*/true);
+  ev.PrepareForEvaluation(/*evaluate_jacobians=*/true, /*new_evaluation_point=*/false);
+  evaluate_all(&two_pass);
+  ASSERT_EQ(reference.size(), two_pass.size());
+  for (std::size_t i = 0; i < reference.size(); ++i) ASSERT_EQ(reference[i], two_pass[i]) << "entry " << i;
+  int inactive = 0, active = 0;
+  for (const AugmentedLagrangianResidual* al : blocks) {
+    if (!al->constraint().PreferResidualFirst()) continue;
+    std::vector<double> r(al->num_residuals());
+    ASSERT_TRUE(al->Evaluate(al->constraint().parameters().blocks().data(), r.data(), nullptr));
+    bool any = false;
+    for (double x : r) any |= x != 0.0;
+    ++(any ? active : inactive);
+  }
+  EXPECT_GT(inactive, 100) << "the no-active-row path of the second fill is not exercised";
+  EXPECT_GT(active, 10) << "the known-active path of the second fill is not exercised";
 }
 
 }  // namespace vertebra

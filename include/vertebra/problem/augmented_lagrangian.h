@@ -54,16 +54,30 @@ class AugmentedLagrangianResidual final : public ceres::CostFunction {
   // Evaluate copies them while the evaluator's generation matches.
   void AttachEvaluator(const ParallelConstraintEvaluator* evaluator);
   // Evaluates at the values of the constraint's own parameter blocks into the cache.
-  void FillCache(std::uint64_t generation, bool with_jacobians);
+  // `same_point`: the previous fill (generation - 1) was at these very parameter
+  // values, multipliers and penalties (Ceres asks for the Jacobian of a point whose
+  // cost it has just evaluated: every accepted step). A residual-first block then
+  // knows which rows are active from that fill: with none it has nothing to compute
+  // (its cached residuals are the zeros it holds), otherwise it evaluates with the
+  // Jacobian straight away. The result is the same, bit for bit, as evaluating afresh.
+  void FillCache(std::uint64_t generation, bool with_jacobians, bool same_point = false);
 
  private:
   // With `zero_jacobian`, a block with no active row (residual first) leaves the
   // Jacobian untouched and sets *zero_jacobian instead of writing zeros.
+  // `activity` (FillCache only): on input with known = true, the active rows of a
+  // residual-only evaluation at the same point (the residual-first evaluation is then
+  // skipped); on output, those of this evaluation.
+  struct Activity {
+    bool known = false;
+    bool any = false;
+    std::uint64_t rows = 0;  // bit i: row i active (slot path, at most 64 rows)
+  };
   bool Compute(double const* const* parameters, double* residuals, double** jacobians,
-               bool* zero_jacobian = nullptr) const;
+               bool* zero_jacobian = nullptr, Activity* activity = nullptr) const;
   // One slot per row (equality or mixed blocks, or a block with as many slots as rows).
   bool ComputeRows(double const* const* parameters, double* residuals, double** jacobians,
-                   bool* zero_jacobian) const;
+                   bool* zero_jacobian, Activity* activity) const;
 
   std::unique_ptr<Constraint> constraint_;
   const double* rho_;
@@ -72,6 +86,7 @@ class AugmentedLagrangianResidual final : public ceres::CostFunction {
   std::uint64_t cache_generation_ = 0;
   bool cache_has_jacobians_ = false;
   bool cache_jacobian_zero_ = false;  // the cached Jacobian is all zero (not stored)
+  Activity cache_activity_;           // of the cached evaluation
   std::vector<double> cache_residuals_;
   std::vector<std::vector<double>> cache_jacobians_;  // per parameter block, row-major
   std::vector<double*> cache_jacobian_ptrs_;
