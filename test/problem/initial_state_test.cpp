@@ -30,6 +30,35 @@ feet:
   RH: {position: [-0.15, -0.17, 0.07], in_contact: false, phase_time: 0.1}
 )";
 
+// `s` through ProblemConfigToYaml and ParseProblemYaml (what a DDS request carries)
+// comes back with every field equal, bit for bit.
+void ExpectSameAfterProblemYaml(const InitialState& s) {
+  ProblemConfig c;
+  c.gait = "trot";
+  c.initial_state = s;
+  const std::string yaml = ProblemConfigToYaml(c);
+  ProblemConfig back;
+  const Status st = ParseProblemYaml(yaml, "emitted.yaml", &back);
+  ASSERT_TRUE(st.ok()) << st.message() << "\n" << yaml;
+  ASSERT_TRUE(back.initial_state.has_value());
+  const InitialState& b = *back.initial_state;
+  EXPECT_EQ(b.position, s.position);
+  EXPECT_EQ(b.euler, s.euler);
+  EXPECT_EQ(b.velocity, s.velocity);
+  EXPECT_EQ(b.euler_rates, s.euler_rates);
+  EXPECT_EQ(b.torso_positions.values, s.torso_positions.values);
+  EXPECT_EQ(b.torso_velocities.values, s.torso_velocities.values);
+  for (int i = 0; i < kNumFeet; ++i) {
+    EXPECT_EQ(b.feet[i].position, s.feet[i].position);
+    EXPECT_EQ(b.feet[i].in_contact, s.feet[i].in_contact);
+    EXPECT_EQ(b.feet[i].phase_time, s.feet[i].phase_time);
+    EXPECT_EQ(b.feet[i].has_velocity, s.feet[i].has_velocity);
+    if (s.feet[i].has_velocity) {
+      EXPECT_EQ(b.feet[i].velocity, s.feet[i].velocity);
+    }
+  }
+}
+
 TEST(InitialState, ParsesEmitsAndReadsBackTheSameState) {
   InitialState s;
   Status st = ParseInitialStateText(kState, "state.yaml", &s);
@@ -42,26 +71,7 @@ TEST(InitialState, ParsesEmitsAndReadsBackTheSameState) {
   ASSERT_EQ(s.torso_positions.values.size(), 2u);
 
   // Through a problem file and ProblemConfigToYaml (what travels over DDS).
-  ProblemConfig c;
-  c.gait = "trot";
-  c.initial_state = s;
-  const std::string yaml = ProblemConfigToYaml(c);
-  ProblemConfig back;
-  st = ParseProblemYaml(yaml, "emitted.yaml", &back);
-  ASSERT_TRUE(st.ok()) << st.message() << "\n" << yaml;
-  ASSERT_TRUE(back.initial_state.has_value());
-  const InitialState& b = *back.initial_state;
-  EXPECT_EQ(b.position, s.position);
-  EXPECT_EQ(b.euler, s.euler);
-  EXPECT_EQ(b.velocity, s.velocity);
-  EXPECT_EQ(b.euler_rates, s.euler_rates);
-  EXPECT_EQ(b.torso_positions.values, s.torso_positions.values);
-  for (int i = 0; i < kNumFeet; ++i) {
-    EXPECT_EQ(b.feet[i].position, s.feet[i].position);
-    EXPECT_EQ(b.feet[i].in_contact, s.feet[i].in_contact);
-    EXPECT_EQ(b.feet[i].phase_time, s.feet[i].phase_time);
-    EXPECT_EQ(b.feet[i].has_velocity, s.feet[i].has_velocity);
-  }
+  ExpectSameAfterProblemYaml(s);
   // JSON text (vertebra-solve --initial-state state.json) is read by the same parser.
   InitialState j;
   st = ParseInitialStateText(InitialStateToJson(s).dump(), "state.json", &j);
@@ -91,28 +101,7 @@ TEST(InitialState, EmittedStateReadsBackBitForBit) {
       s.feet[i].velocity = Vec3(u(rng), u(rng), u(rng));
     }
     ASSERT_TRUE(s.Validate().ok()) << s.Validate().message();
-    ProblemConfig c;
-    c.initial_state = s;
-    const std::string yaml = ProblemConfigToYaml(c);
-    ProblemConfig back;
-    const Status st = ParseProblemYaml(yaml, "emitted.yaml", &back);
-    ASSERT_TRUE(st.ok()) << st.message() << "\n" << yaml;
-    const InitialState& b = *back.initial_state;
-    EXPECT_EQ(b.position, s.position);
-    EXPECT_EQ(b.euler, s.euler);
-    EXPECT_EQ(b.velocity, s.velocity);
-    EXPECT_EQ(b.euler_rates, s.euler_rates);
-    EXPECT_EQ(b.torso_positions.values, s.torso_positions.values);
-    EXPECT_EQ(b.torso_velocities.values, s.torso_velocities.values);
-    for (int i = 0; i < kNumFeet; ++i) {
-      EXPECT_EQ(b.feet[i].position, s.feet[i].position);
-      EXPECT_EQ(b.feet[i].in_contact, s.feet[i].in_contact);
-      EXPECT_EQ(b.feet[i].phase_time, s.feet[i].phase_time);
-      EXPECT_EQ(b.feet[i].has_velocity, s.feet[i].has_velocity);
-      if (s.feet[i].has_velocity) {
-        EXPECT_EQ(b.feet[i].velocity, s.feet[i].velocity);
-      }
-    }
+    ExpectSameAfterProblemYaml(s);
   }
   ProblemConfig c;
   InitialState s;
