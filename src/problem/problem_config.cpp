@@ -570,12 +570,18 @@ std::string ProblemConfigToYaml(const ProblemConfig& c) {
   // sends a new state with every request, and yaml-cpp's emitter made it half of the
   // request's cost (about 0.25 of 0.45 ms). JSON numbers round-trip exactly
   // (nlohmann::json prints the shortest exact form); a state that fails its own
-  // checks (a NaN, say) keeps the emitter, so the server names the field as before.
+  // checks (a NaN, say), or whose joint names are not UTF-8 (JSON cannot hold them),
+  // keeps the emitter, so the server names the field as before.
   std::string state_line;
   if (c.initial_state) {
     if (c.initial_state->Validate().ok()) {
-      state_line = "initial_state: " + InitialStateToJson(*c.initial_state).dump() + "\n";
-    } else {
+      try {
+        state_line = "initial_state: " + InitialStateToJson(*c.initial_state).dump() + "\n";
+      } catch (const nlohmann::json::exception&) {
+        state_line.clear();
+      }
+    }
+    if (state_line.empty()) {
       const YAML::Node block = YAML::Load(InitialStateToYaml(*c.initial_state));
       root.At("initial_state").leaf = [block](YAML::Emitter& e) { e << block; };
     }

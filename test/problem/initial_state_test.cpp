@@ -47,6 +47,8 @@ void ExpectSameAfterProblemYaml(const InitialState& s) {
   EXPECT_EQ(b.velocity, s.velocity);
   EXPECT_EQ(b.euler_rates, s.euler_rates);
   EXPECT_EQ(b.torso_positions.values, s.torso_positions.values);
+  EXPECT_EQ(b.torso_positions.names, s.torso_positions.names);
+  EXPECT_EQ(b.torso_velocities.names, s.torso_velocities.names);
   EXPECT_EQ(b.torso_velocities.values, s.torso_velocities.values);
   for (int i = 0; i < kNumFeet; ++i) {
     EXPECT_EQ(b.feet[i].position, s.feet[i].position);
@@ -111,6 +113,13 @@ TEST(InitialState, EmittedStateReadsBackBitForBit) {
   const Status st = ParseProblemYaml(ProblemConfigToYaml(c), "emitted.yaml", &back);
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.message().find("base.velocity"), std::string::npos) << st.message();
+  // A joint name that is not UTF-8 cannot travel as JSON: the emitter takes it, and
+  // it reads back as given (the server then names it as an unknown joint).
+  InitialState named;
+  named.torso_positions.names = {"spine\xff"};
+  named.torso_positions.values = {0.1};
+  ASSERT_TRUE(named.Validate().ok());
+  ExpectSameAfterProblemYaml(named);
 }
 
 TEST(InitialState, MalformedFieldsAreNamed) {
