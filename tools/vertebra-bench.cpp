@@ -25,8 +25,10 @@
 #include "bench/sweep.h"  // tools/ is on the include path
 #include "bench/replan.h"
 #include "bench/torso_comparison.h"
+#include "vertebra/common/allocator.h"
 
 int main(int argc, char** argv) {
+  vertebra::TuneAllocatorForPlanning();  // common/allocator.h
   // The solver sweep (thesis Figure 5-2) has its own flags; see --sweep --help.
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--sweep") return RunSweep(argc, argv);

@@ -27,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_checks.h"
+#include "vertebra/common/allocator.h"
 #include "vertebra/common/euler.h"
 #include "vertebra/common/finite_json.h"
 #include "vertebra/common/limits.h"
@@ -233,6 +234,7 @@ int WholePlan(std::string robot, const std::string& plan_path, const std::string
 }  // namespace
 
 int main(int argc, char** argv) {
+  vertebra::TuneAllocatorForPlanning();  // common/allocator.h
   CLI::App app{
       "Joint trajectories from plans (leg IK + differential IK with DLS, torques, limits, "
       "singularities, CD vs TRBD model accuracy), and single IK queries.\n"

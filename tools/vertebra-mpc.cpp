@@ -44,6 +44,7 @@
 
 #include "cli_checks.h"
 #include "mpc/mpc_loop.h"
+#include "vertebra/common/allocator.h"
 #include "vertebra/common/finite_json.h"
 #include "vertebra/job/plan_job.h"
 #include "vertebra/terrain/terrain_factory.h"
@@ -74,6 +75,7 @@ bool ParsePair(const std::string& text, double* a, double* b) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  vertebra::TuneAllocatorForPlanning();  // common/allocator.h
   CLI::App app{"Receding-horizon replanning loop: replans every --period toward a goal, executing each plan's "
                "first period, and writes executed.csv, replans.csv, replans.json and summary.json to --out.\n"
                "Exit codes: 0 goal reached; 3 not reached within --max-sim-time; 2 bad input."};

@@ -8,12 +8,14 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_checks.h"
+#include "vertebra/common/allocator.h"
 #include "vertebra/solver/solver.h"
 #include "vertebra/io/plan_io.h"
 #include "vertebra/job/plan_job.h"
 #include "view/view_html.h"
 
 int main(int argc, char** argv) {
+  vertebra::TuneAllocatorForPlanning();  // common/allocator.h
   using namespace vertebra;
   CLI::App app{"Plans base, torso-joint, foot and contact-force trajectories (TRBD) and writes "
                "trajectory.csv, plan.json and report.json to --out.\n"

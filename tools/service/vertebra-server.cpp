@@ -17,6 +17,7 @@
 #include <mutex>
 #include <thread>
 
+#include "vertebra/common/allocator.h"
 #include "vertebra/service/plan_server.h"
 
 namespace {
@@ -32,6 +33,7 @@ std::string Timestamp() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  vertebra::TuneAllocatorForPlanning();  // common/allocator.h
   using namespace vertebra;
   using namespace vertebra::service;
   CLI::App app{"Serve the Vertebra motion planner over DDS (vertebra/plan, vertebra/cancel, vertebra/ik, "
