@@ -20,15 +20,13 @@ TEST(Allocator, FreedSolverSizedBlocksStayInTheHeap) {
   if (!TuneAllocatorForPlanning()) GTEST_SKIP() << "not glibc malloc (or a sanitizer's allocator)";
 #if defined(__GLIBC__)
   constexpr std::size_t kBytes = 16u << 20;  // above glibc's default mmap threshold (128 KiB .. 32 MiB)
-  const std::size_t arena_before = mallinfo2().arena;
+  const std::size_t mmapped_before = mallinfo2().hblkhd;
   {
     std::unique_ptr<char[]> block(new char[kBytes]);
     std::memset(block.get(), 1, kBytes);
-    EXPECT_GE(mallinfo2().arena, arena_before + kBytes) << "the block did not come from the heap";
+    EXPECT_EQ(mallinfo2().hblkhd, mmapped_before) << "the block was mmapped, not taken from the heap";
   }
-  const struct mallinfo2 after = mallinfo2();
-  EXPECT_GE(after.fordblks, kBytes) << "the freed block left the heap (trimmed)";
-  EXPECT_EQ(after.hblkhd, 0u) << "a block was mmapped";
+  EXPECT_GE(mallinfo2().fordblks, kBytes) << "the freed block left the heap (trimmed)";
 #endif
 }
 
