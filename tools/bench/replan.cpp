@@ -79,6 +79,16 @@ struct Series {
   }
 };
 
+// Whether runs 3 and 4 (over DDS) take place in this build and with these flags.
+bool HasDds(bool no_dds) {
+#ifdef VERTEBRA_BENCH_WITH_SERVICE
+  return !no_dds;
+#else
+  (void)no_dds;
+  return false;
+#endif
+}
+
 void PrintRow(const Series& s) {
   if (s.ms.empty()) return;
   std::printf("  %-22s %5zu  %9.1f  %9.1f  %9.1f  %6.0f  %4d/%-4d", s.name.c_str(), s.ms.size(),
@@ -230,16 +240,20 @@ int RunReplanBench(int argc, char** argv) {
       if (r.outcome.warm) local_warm.Add(r.wall_ms, r.outcome);
     results["loop"] = {{"replans", loop.records.size()}, {"goal_reached", loop.reached},
                        {"stopped", loop.stop_reason}};
-    // 2. In process, cold: the same problems.
-    std::fprintf(stderr, "replan bench: the warm replans' problems cold in process...\n");
-    for (const mpc::ReplanRecord& r : loop.records) {
-      if (!r.outcome.warm) continue;
+    // 2. In process, cold: the same problems (with DDS, interleaved with run 4 below).
+    auto solve_local_cold = [&](const mpc::ReplanRecord& r) {
       mpc::LocalReplanner cold(*model, false);
       const auto t0 = Clock::now();
       mpc::ReplanOutcome o = cold.Replan(r.config, false, 0.0);
       local_cold.Add(MsSince(t0), o);
+    };
+    const bool interleave_cold = HasDds(no_dds);
+    if (!interleave_cold) {
+      std::fprintf(stderr, "replan bench: the warm replans' problems cold in process...\n");
+      for (const mpc::ReplanRecord& r : loop.records)
+        if (r.outcome.warm) solve_local_cold(r);
     }
-    std::vector<Series> all = {local_warm, local_cold};
+    std::vector<Series> all = {local_warm};
 
 #ifdef VERTEBRA_BENCH_WITH_SERVICE
     if (!no_dds) {
@@ -254,14 +268,30 @@ int RunReplanBench(int argc, char** argv) {
         if (r.outcome.warm) dds_warm.Add(r.wall_ms, r.outcome);
         if (k >= loop.records.size() || loop.records[k].outcome.inner != r.outcome.inner) ++differ;
       }
-      // 4. Over DDS, cold: run 1's problems.
-      std::fprintf(stderr, "replan bench: the same problems cold over DDS...\n");
+      // 2 and 4. Run 1's problems cold, in process and over DDS in turns (which goes
+      // first alternates), so that the machine's drift, which lasts seconds, falls on
+      // both alike; the paired difference is what DDS adds to the same solve.
+      std::fprintf(stderr, "replan bench: the warm replans' problems cold, in process and over DDS in turns...\n");
+      std::vector<double> paired_extra;
+      int turn = 0;
       for (const mpc::ReplanRecord& r : loop.records) {
         if (!r.outcome.warm) continue;
-        mpc::RemoteReplanner cold(shared, target, *model, replan_time + 10.0);
-        const auto t0 = Clock::now();
-        mpc::ReplanOutcome o = cold.Replan(r.config, false, 0.0);
-        dds_cold.Add(MsSince(t0), o);
+        auto solve_remote_cold = [&] {
+          mpc::RemoteReplanner cold(shared, target, *model, replan_time + 10.0);
+          const auto t0 = Clock::now();
+          mpc::ReplanOutcome o = cold.Replan(r.config, false, 0.0);
+          dds_cold.Add(MsSince(t0), o);
+        };
+        if (turn++ % 2 == 0) {
+          solve_local_cold(r);
+          solve_remote_cold();
+        } else {
+          solve_remote_cold();
+          solve_local_cold(r);
+        }
+        // Only pairs that did the same work (the same inner iterations) are compared.
+        if (local_cold.inner.back() == dds_cold.inner.back())
+          paired_extra.push_back(dds_cold.ms.back() - local_cold.ms.back());
       }
       results["dds"] = {{"server", target},
                         {"in_process_server", server.empty()},
@@ -277,6 +307,11 @@ int RunReplanBench(int argc, char** argv) {
       if (!overhead.empty())
         results["dds"]["warm_round_trip_minus_server_solve_ms"] = {{"median", mpc::Percentile(overhead, 0.5)},
                                                                    {"p99", mpc::Percentile(overhead, 0.99)}};
+      if (!paired_extra.empty())
+        results["dds"]["cold_paired_extra_ms"] = {{"median", mpc::Percentile(paired_extra, 0.5)},
+                                                  {"p99", mpc::Percentile(paired_extra, 0.99)},
+                                                  {"pairs", paired_extra.size()}};
+      all.push_back(local_cold);
       all.push_back(dds_warm);
       all.push_back(dds_cold);
       std::fprintf(stderr, "replan bench: %d of %zu DDS loop replans differ in iterations from the in-process loop\n",
@@ -285,6 +320,7 @@ int RunReplanBench(int argc, char** argv) {
       if (plan_server) plan_server->Shutdown();
     }
 #endif
+    if (!interleave_cold) all.push_back(local_cold);
     nlohmann::json series = nlohmann::json::object();
     for (const Series& s : all) series[s.name] = s.Json();
     results["series"] = series;
@@ -298,6 +334,12 @@ int RunReplanBench(int argc, char** argv) {
       std::printf("  DDS round trip minus server solve (warm): median %.2f ms, p99 %.2f ms\n",
                   results["dds"]["warm_round_trip_minus_server_solve_ms"]["median"].get<double>(),
                   results["dds"]["warm_round_trip_minus_server_solve_ms"]["p99"].get<double>());
+    if (results.contains("dds") && results["dds"].contains("cold_paired_extra_ms"))
+      std::printf("  DDS minus in process, the same cold problem solved in turns: median %.2f ms, p99 %.2f ms "
+                  "(%zu pairs with equal iterations)\n",
+                  results["dds"]["cold_paired_extra_ms"]["median"].get<double>(),
+                  results["dds"]["cold_paired_extra_ms"]["p99"].get<double>(),
+                  results["dds"]["cold_paired_extra_ms"]["pairs"].get<std::size_t>());
     if (!out.empty()) {
       std::ofstream f(out);
       if (!f) return bad("--out: cannot write '" + out + "'");

@@ -18,7 +18,11 @@
 //     and UDP loopback; client and server on separate participants; DDS domain --domain, default
 //     derived from the process id), or the running vertebra-server --server NAME;
 //     the round trip (request to rebuilt plan) and the server's solve time;
-//  4. over DDS, cold: each problem of run 1 sent without a warm start.
+//  4. over DDS, cold: each problem of run 1 sent without a warm start. With DDS, runs
+//     2 and 4 go in turns, problem by problem (which one goes first alternates), and the
+//     median of the paired differences (DDS minus in process, pairs with the same inner
+//     iterations) is printed: what DDS adds to the same solve, free of the machine's
+//     drift between two runs made minutes apart.
 // The solver is deterministic, so runs 1 and 3 solve the same problems (the count of
 // replans whose iterations differ is printed: only replans that hit --replan-time can).
 // Prints medians / p99 / max [ms], success and dense success, writes --out (JSON: the
