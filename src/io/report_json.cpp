@@ -32,7 +32,7 @@ nlohmann::json ReportJson(const ProblemConfig& config, const RobotModel& model, 
   rep["robot"] = model.id();
   rep["model_hash"] = model.hash();
   rep["tolerance"] = config.tolerance;
-  rep["iterations"] = {{"outer", r.outer_iterations}, {"inner", r.inner_iterations}};
+  rep["iterations"] = {{"outer", r.outer_iterations}, {"inner", r.inner_iterations}, {"restarts", r.restarts}};
   rep["solve_time_s"] = r.solve_time_s;
   // Where the time went [s]; solve_time_s is the sum of the first five.
   rep["timing"] = {{"evaluation_s", r.timing.evaluation_s},

@@ -132,6 +132,7 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
     job.refinements.push_back({added, r.outer_iterations, r.inner_iterations, r.solve_time_s});
     r.outer_iterations += job.solve.outer_iterations;
     r.inner_iterations += job.solve.inner_iterations;
+    r.restarts += job.solve.restarts;
     r.solve_time_s += job.solve.solve_time_s;
     r.timing.Add(job.solve.timing);
     r.history.insert(r.history.begin(), job.solve.history.begin(), job.solve.history.end());

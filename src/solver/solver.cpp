@@ -112,6 +112,7 @@ SolverOptions SolverOptions::FromConfig(const ProblemConfig& c) {
   o.tolerance = c.tolerance;
   o.max_outer_iterations = c.max_outer_iterations;
   o.max_inner_iterations = c.max_inner_iterations;
+  o.restart_after = c.restart_after;
   o.max_time_s = c.max_time;
   o.threads = c.threads;
   o.use_suite_sparse = c.sparse_library == "suite_sparse";
@@ -245,6 +246,17 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
     }
     // Multiplier and penalty updates (MultiplierUpdate in constraint_families.h).
     evaluator.Invalidate();
+    // A restart instead (solver.restart_after): a stalled solve ends with penalties at
+    // their cap and multipliers that fight each other; from the current iterate it
+    // starts over as a cold solve does.
+    if (options.restart_after > 0 && outer % options.restart_after == 0) {
+      for (AugmentedLagrangianResidual* al : problem->constraints()) al->ResetMultipliers();
+      std::fill(rho, rho + kNumConstraintFamilies, 1.0);
+      ++result.restarts;
+      prev = it.violations;
+      result.status = SolveStatus::kInfeasible;
+      continue;
+    }
     // The multipliers are updated with the penalties of this outer iteration,
     // then the penalties grow.
     std::array<bool, kNumConstraintFamilies> progressed{};

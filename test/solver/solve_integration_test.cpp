@@ -209,6 +209,33 @@ TEST(SolveIntegration, GallopAcrossGapKeepsStanceFeetOutOfTheGap) {
   EXPECT_LE(d["terrain_swing"]["max"].get<double>(), d["terrain_swing"]["tolerance"].get<double>()) << d.dump();
 }
 
+// A solve that stalls (penalties at their cap, multipliers fighting) restarts its
+// augmented Lagrangian after solver.restart_after outer iterations. Measured on this
+// request (rigid walk 1 m in 2 s, 2026-12-25): without restarts it ends infeasible
+// after 59 outer iterations; with the default (15) it succeeds after 63.
+TEST(SolveIntegration, StalledSolveSucceedsAfterRestartingItsAugmentedLagrangian) {
+  ProblemConfig c = Config("walk", 1.0, 2.0, true);
+  c.threads = 1;
+  ASSERT_EQ(c.restart_after, 15);  // the default
+  const TimedJob with = SolveTimed(c);
+  std::printf("[   info   ] restart_after 15: exit %d, %d outer, %d inner, %d restarts\n", with.job.exit_code,
+              with.job.solve.outer_iterations, with.job.solve.inner_iterations, with.job.solve.restarts);
+  ASSERT_EQ(with.job.exit_code, kExitSuccess) << Summary(with);
+  const json& rep = with.job.report;
+  EXPECT_EQ(rep.value("status", ""), "success");
+  EXPECT_GE(rep["iterations"]["restarts"].get<int>(), 1) << rep["iterations"].dump();
+  EXPECT_EQ(rep["iterations"]["restarts"].get<int>(), with.job.solve.restarts);
+  for (const auto& [family, entry] : rep["violations"].items())
+    EXPECT_LE(entry["max"].get<double>(), c.tolerance) << family << ": " << entry.dump();
+
+  c.restart_after = 0;
+  const TimedJob without = SolveTimed(c);
+  std::printf("[   info   ] restart_after 0: exit %d, %d outer, %d inner\n", without.job.exit_code,
+              without.job.solve.outer_iterations, without.job.solve.inner_iterations);
+  ExpectNotSuccess(without);
+  EXPECT_EQ(without.job.report["iterations"]["restarts"].get<int>(), 0);
+}
+
 TEST(SolveIntegration, InfeasibleRequestIsNeverSuccess) {
   // 20 m in 1 s: far above any quadruped's speed.
   ProblemConfig c = Config("trot", 20.0, 1.0, false);

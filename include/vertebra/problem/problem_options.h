@@ -155,6 +155,8 @@ constexpr OptionBounds Range(double lo, double hi) { return {OptionBounds::Kind:
     "success: every constraint family's largest violation at its constraint points is <= this (m, rad, N, m/s^2, rad/s^2 ...)") \
   X(int, max_outer_iterations, "solver.max_outer_iterations", 40, "", Range(1, limits::kMaxOuterIterations), \
     "augmented-Lagrangian outer iterations") \
+  X(int, restart_after, "solver.restart_after", 15, "", Range(0, limits::kMaxOuterIterations), \
+    "outer iterations after which a solve (or refinement round) that has not met every tolerance restarts its augmented Lagrangian at the current iterate: multipliers 0, penalties 1, as a cold solve starts; again after as many more; 0 never (see \"Outer loop\")") \
   X(int, max_inner_iterations, "solver.max_inner_iterations", 30, "", Range(1, limits::kMaxInnerIterations), \
     "Ceres (Levenberg-Marquardt) iterations per outer iteration; 30 rather than round 1's 100 halves the total inner iterations (default bound 375 vs 787)") \
   X(double, max_time, "solver.max_time", 60.0, "s", PositiveAtMost(limits::kMaxSolverTime), \

@@ -57,6 +57,7 @@ struct SolveResult {
   std::string message;
   int outer_iterations = 0;
   int inner_iterations = 0;
+  int restarts = 0;  // augmented-Lagrangian restarts (SolverOptions::restart_after)
   double solve_time_s = 0.0;
   int num_parameters = 0;
   int num_residuals = 0;
@@ -71,6 +72,9 @@ struct SolverOptions {
   double tolerance = 1e-4;
   int max_outer_iterations = 40;
   int max_inner_iterations = 30;   // measured: 30 halves the total inner iterations of 100 (default bound 375 vs 787)
+  // After this many outer iterations without success (and again after as many more), every
+  // multiplier is set to 0 and every penalty to 1 at the current iterate; 0: never.
+  int restart_after = 15;
   double max_time_s = 60.0;
   int threads = 0;                     // 0: hardware concurrency
   bool use_suite_sparse = true;        // else Eigen's sparse Cholesky
