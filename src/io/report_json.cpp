@@ -77,7 +77,8 @@ nlohmann::json ReportJson(const ProblemConfig& config, const RobotModel& model, 
   nlohmann::json hist = nlohmann::json::array();
   for (const auto& it : r.history)
     hist.push_back({{"outer", it.outer}, {"inner", it.inner_iterations}, {"cost", it.cost},
-                    {"elapsed_s", it.elapsed_s}, {"worst_violation", it.violations.Worst()}});
+                    {"elapsed_s", it.elapsed_s}, {"worst_violation", it.violations.Worst()},
+                    {"restart", it.restart}});
   rep["history"] = hist;
   return rep;
 }

@@ -253,6 +253,7 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
       for (AugmentedLagrangianResidual* al : problem->constraints()) al->ResetMultipliers();
       std::fill(rho, rho + kNumConstraintFamilies, 1.0);
       ++result.restarts;
+      result.history.back().restart = true;
       prev = it.violations;
       result.status = SolveStatus::kInfeasible;
       continue;

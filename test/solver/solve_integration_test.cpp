@@ -225,6 +225,11 @@ TEST(SolveIntegration, StalledSolveSucceedsAfterRestartingItsAugmentedLagrangian
   EXPECT_EQ(rep.value("status", ""), "success");
   EXPECT_GE(rep["iterations"]["restarts"].get<int>(), 1) << rep["iterations"].dump();
   EXPECT_EQ(rep["iterations"]["restarts"].get<int>(), with.job.solve.restarts);
+  // The history marks the outer iterations after which it restarted: the 15th, 30th ...
+  // of a solve or refinement round.
+  int marked = 0;
+  for (const json& h : rep["history"]) marked += h.value("restart", false) ? 1 : 0;
+  EXPECT_EQ(marked, with.job.solve.restarts) << rep["history"].dump();
   for (const auto& [family, entry] : rep["violations"].items())
     EXPECT_LE(entry["max"].get<double>(), c.tolerance) << family << ": " << entry.dump();
 

@@ -37,6 +37,7 @@ struct OuterIteration {
   double cost = 0.0;
   double elapsed_s = 0.0;
   FamilyViolations violations;
+  bool restart = false;  // the augmented Lagrangian restarted after it (SolverOptions::restart_after)
 };
 
 // Where the solve time went [s], summed over outer iterations (and mesh-refinement
