@@ -262,6 +262,7 @@ int RunSolveAndWrite(const ProblemConfig& config, const std::string& out_dir, st
   log << "vertebra-solve: " << (job.problem ? SolveStatusName(job.solve.status) : "rejected") << ": " << job.message;
   if (job.problem)
     log << " (" << job.solve.outer_iterations << " outer, " << job.solve.inner_iterations << " inner iterations, "
+        << (job.solve.restarts > 0 ? std::to_string(job.solve.restarts) + " restarts, " : std::string())
         << job.solve.solve_time_s << " s; worst violation " << job.solve.violations.Worst() << ")";
   log << "\n";
   return job.exit_code;

@@ -249,7 +249,7 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
     // A restart instead (solver.restart_after): a stalled solve ends with penalties at
     // their cap and multipliers that fight each other; from the current iterate it
     // starts over as a cold solve does.
-    if (options.restart_after > 0 && outer % options.restart_after == 0) {
+    if (options.restart_after > 0 && outer % options.restart_after == 0 && outer < options.max_outer_iterations) {
       for (AugmentedLagrangianResidual* al : problem->constraints()) al->ResetMultipliers();
       std::fill(rho, rho + kNumConstraintFamilies, 1.0);
       ++result.restarts;

@@ -74,7 +74,8 @@ struct SolverOptions {
   int max_outer_iterations = 40;
   int max_inner_iterations = 30;   // measured: 30 halves the total inner iterations of 100 (default bound 375 vs 787)
   // After this many outer iterations without success (and again after as many more), every
-  // multiplier is set to 0 and every penalty to 1 at the current iterate; 0: never.
+  // multiplier is set to 0 and every penalty to 1 at the current iterate (not after the
+  // last outer iteration, where nothing would follow); 0: never.
   int restart_after = 15;
   double max_time_s = 60.0;
   int threads = 0;                     // 0: hardware concurrency
