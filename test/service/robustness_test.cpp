@@ -75,12 +75,19 @@ class RobustnessTest : public ::testing::Test {
     return false;
   }
   // The id a `vertebra-client plan` printed ("request <id>"), or "".
+  // Waits for the whole line: the file can be read between "request " and the id.
   std::string RequestId(const std::string& tag, double seconds = 20) {
-    if (!WaitForText(dir_ + "/" + tag + ".err", "request ", seconds)) return "";
-    std::istringstream lines(CliOutput(tag));
-    std::string line;
-    while (std::getline(lines, line))
-      if (line.rfind("request ", 0) == 0) return line.substr(8);
+    const auto t0 = Clock::now();
+    while (Since(t0) < seconds) {
+      const std::string out = CliOutput(tag);
+      std::size_t a = out.rfind("request ", 0) == 0 ? 0 : out.find("\nrequest ");
+      if (a != std::string::npos) {
+        if (a > 0) ++a;  // past the newline: the line starts with "request "
+        const std::size_t b = out.find('\n', a);
+        if (b != std::string::npos && b > a + 8) return out.substr(a + 8, b - a - 8);
+      }
+      std::this_thread::sleep_for(milliseconds(20));
+    }
     return "";
   }
   // Waits until the named server announces `busy` busy workers.
