@@ -3,7 +3,7 @@
 // From a start state (default: standing at rest at the origin) it replans every
 // --period seconds with a horizon of --horizon seconds toward a goal (--goal-x/--goal-y)
 // or along a velocity command (--velocity), each replan warm-started from the previous
-// plan's curves shifted by the period (not its multipliers: PlanWarmStart), and "executes" the
+// plan shifted by the period (its curves, multipliers and penalties: PlanWarmStart), and "executes" the
 // first period of every plan: the robot follows the planned TRBD motion exactly, and
 // the state at the end of the period is the next plan's initial_state. A replan that
 // does not succeed is recorded and the robot goes on along the last plan that did
@@ -23,7 +23,7 @@
 // server's cached plan in force by id (Plan request warm_start_id / warm_start_elapsed);
 // a replan without a reply (server gone) counts as failed and the robot goes on along
 // the plan in force, and a server without that plan (restarted) plans from a cold start
-// (replans.csv: warm_note). --cold: both; --carry-multipliers: in process only.
+// (replans.csv: warm_note). --cold: both; --curves-only: in process only.
 //
 // Writes to --out: executed.csv (the executed motion at --rate), replans.csv and
 // replans.json (per replan: time, wall-clock ms, inner and outer iterations, status,
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   std::string config_file, robot = "spot_articulated", gait = "trot", out_dir, push_text;
   double period = 0.05, horizon = 1.0, goal_x = NAN, goal_y = 0.0, velocity = NAN, speed = 0.8;
   double push_time = NAN, max_sim_time = NAN, replan_time = 2.0, rate = 100.0, goal_tolerance = 0.05;
-  bool cold = false, carry_multipliers = false;
+  bool cold = false, carry_multipliers = false, curves_only = false;
   app.add_option("--config", config_file, "YAML problem file for everything else (terrain, tolerances, ...)");
   app.add_option("--robot", robot, "robot id or role-file path (default spot_articulated)");
   app.add_option("--gait", gait, "gait (default trot)");
@@ -99,8 +99,11 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate, "executed.csv sample rate [Hz] (default 100)");
   app.add_option("--goal-tolerance", goal_tolerance, "goal reached: base within this [m] of the goal, at rest (default 0.05)");
   app.add_flag("--cold", cold, "no warm start: every replan from the cold initial guess (for comparison)");
+  app.add_flag("--curves-only", curves_only,
+               "warm start the curves only, the multipliers from zero and the penalties from 1 (for comparison; "
+               "in process only)");
   app.add_flag("--carry-multipliers", carry_multipliers,
-               "warm start the multipliers and penalties too, not only the curves (for comparison)");
+               "the default: warm start the curves, multipliers and penalties (kept for scripts that pass it)");
   std::string server, profiles, profile_name = "vertebra_loopback";
   int domain = 0;
   double discovery_s = 10.0;
@@ -141,7 +144,8 @@ int main(int argc, char** argv) {
   if (velocity_mode && app.count("--goal-x")) return bad("--velocity and --goal-x exclude each other");
   if (velocity_mode && !(std::abs(velocity) <= 5.0)) return bad("--velocity: must be within 5 m/s");
   if (!velocity_mode && std::isnan(goal_x)) goal_x = 1.5;
-  if (!server.empty() && carry_multipliers) return bad("--carry-multipliers: in process only (not with --server)");
+  if (!server.empty() && curves_only) return bad("--curves-only: in process only (not with --server)");
+  if (curves_only && carry_multipliers) return bad("--curves-only and --carry-multipliers exclude each other");
   if (!(discovery_s > 0.0 && discovery_s <= 600.0)) return bad("--discovery-timeout: must be in (0, 600] s");
 #ifndef VERTEBRA_MPC_WITH_SERVICE
   if (!server.empty()) return bad("--server: this vertebra-mpc was built without the DDS service layer");
@@ -192,7 +196,7 @@ int main(int argc, char** argv) {
     lo.log = &std::cerr;
     std::unique_ptr<mpc::Replanner> replanner;
     if (server.empty()) {
-      replanner = std::make_unique<mpc::LocalReplanner>(*model, carry_multipliers);
+      replanner = std::make_unique<mpc::LocalReplanner>(*model, !curves_only);
     } else {
 #ifdef VERTEBRA_MPC_WITH_SERVICE
       service::VertebraClientOptions co;

@@ -179,8 +179,9 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
     job.report["warm_start"] = {
         {"source", ws.source},
         {"elapsed_s", ws.elapsed},
-        {"multipliers", ws.problem && ws.carry_multipliers ? "carried over (in process)"
-                        : ws.problem ? "not carried (the default): they restart at zero and the penalties at 1"
+        {"multipliers", ws.problem && ws.carry_multipliers
+                            ? "carried over (the default), with the penalties capped at 1e4"
+                        : ws.problem ? "not carried (curves only): they restart at zero and the penalties at 1"
                                      : "not carried: plan.json does not store the augmented-Lagrangian multipliers, "
                                        "they restart at zero"},
         {"guess_worst_violation", job.warm_start_violations.Worst()},

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # vertebra-mpc (issue 14): bad flags exit 2 naming the flag; a straight trot to a goal
 # 3 m ahead at 0.8 m/s with a replan every 50 ms (1 s horizon) reaches the goal, without
-# and with a sideways push of 0.5 m/s at t = 1.5 s; the executed motion is continuous and
-# starts at rest. No timing assertions: the replan budget (--replan-time 30) is far above
+# and with a sideways push of 0.5 m/s at t = 1.5 s, and with the joint-space families on;
+# the executed motion is continuous and starts at rest; warm starts that carry the
+# multipliers (the default) take fewer inner iterations than warm starts from the curves
+# only (--curves-only). No timing assertions: the replan budget (--replan-time 30) is far above
 # what a replan takes, so the iteration limits, not the clock, end a failing replan and
 # the run is the same on a loaded machine.
 #
@@ -32,6 +34,7 @@ expect push_alone 2 "--push-time" -- --push-velocity 0,0.5 --out "$TMP/o"
 expect push_malformed 2 "--push-velocity" -- --push-time 1 --push-velocity 0.5 --out "$TMP/o"
 expect velocity_and_goal 2 "--velocity" -- --velocity 0.5 --goal-x 1 --out "$TMP/o"
 expect bad_robot 2 "no_such_robot" -- --robot no_such_robot --out "$TMP/o"
+expect curves_and_carry 2 "--curves-only" -- --curves-only --carry-multipliers --out "$TMP/o"
 
 # check_run <dir> <push: 0|1>
 check_run() {
@@ -63,10 +66,11 @@ print("summary:", json.dumps({k: s[k] for k in ("goal_reached", "reached_time_s"
 PY
 }
 
-# The joint-space families are off in these loops: with them on (the default
-# since issue 10), the straight trot's replans from t = 0.85 s on end infeasible
-# at their 1200-inner-iteration cap and the last successful plan runs out
-# (measured 2026-12-18); replanning with the families is an open item of issue 14.
+# The joint-space families are off in the first loops (they take a third of the time).
+# With them on (the problem default), a warm start from the curves alone never reached
+# the goal (from t = 0.85 s its replans ended infeasible and the plan in force ran out,
+# measured 2026-12-18 and again 2026-12-25); with the multipliers carried it does (the
+# last loop below).
 printf 'gait: trot\njoint_limits: {leg_position: false, leg_velocity: false, leg_torque: false, torso_torque: false}\n' \
   >"$TMP/no_joint_families.yaml"
 if expect straight 0 "goal_reached" -- --config "$TMP/no_joint_families.yaml" --goal-x 3 --speed 0.8 --period 0.05 --horizon 1 --replan-time 30 --out "$TMP/straight"; then
@@ -75,6 +79,27 @@ fi
 if expect push 0 "goal_reached" -- --config "$TMP/no_joint_families.yaml" --goal-x 3 --speed 0.8 --period 0.05 --horizon 1 --replan-time 30 \
     --push-time 1.5 --push-velocity 0,0.5 --out "$TMP/push"; then
   check_run "$TMP/push" 1 || fail "push: outputs"
+fi
+if expect straight_joint_families 0 "goal_reached" -- --goal-x 3 --speed 0.8 --period 0.05 --horizon 1 --replan-time 30 \
+    --out "$TMP/straight_joint_families"; then
+  check_run "$TMP/straight_joint_families" 0 || fail "straight_joint_families: outputs"
+fi
+
+# Carried multipliers against the curves only, trot 1 m (measured 2026-12-25: median
+# 93 against 178 inner iterations per warm replan).
+if expect short 0 "goal_reached" -- --config "$TMP/no_joint_families.yaml" --goal-x 1 --replan-time 30 --out "$TMP/short" &&
+  expect short_curves_only 0 "goal_reached" -- --config "$TMP/no_joint_families.yaml" --goal-x 1 --replan-time 30 \
+    --curves-only --out "$TMP/short_curves"; then
+  python3 - "$TMP/short" "$TMP/short_curves" <<'PY' || fail "short: carried multipliers are not cheaper than the curves only"
+import csv, statistics, sys
+def median_warm(d):
+    rows = [r for r in csv.DictReader(open(d + "/replans.csv")) if r["warm"] == "1"]
+    assert len(rows) >= 10, (d, len(rows))
+    return statistics.median(int(r["inner_iterations"]) for r in rows)
+carried, curves = median_warm(sys.argv[1]), median_warm(sys.argv[2])
+print("median inner iterations per warm replan: carried %s, curves only %s" % (carried, curves))
+assert carried < curves, (carried, curves)
+PY
 fi
 
 if [[ $failures -ne 0 ]]; then

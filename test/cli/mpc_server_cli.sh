@@ -65,7 +65,7 @@ EMPTY_DOMAIN=$CLAIMED_DOMAIN
 PROFILE=(--profiles "$SRC/config/fastdds_profiles.xml" --profile-name vertebra_udp_loopback)
 NAME=mpc-$$
 
-expect carry_multipliers 2 "--carry-multipliers" -- --server "$NAME" --carry-multipliers --out "$TMP/o"
+expect curves_only 2 "--curves-only" -- --server "$NAME" --curves-only --out "$TMP/o"
 expect discovery_zero 2 "--discovery-timeout" -- --server "$NAME" --discovery-timeout 0 --out "$TMP/o"
 expect domain_range 2 "--domain" -- --server "$NAME" --domain 300 --out "$TMP/o"
 expect no_server 7 "no plan server" -- --server "$NAME" --domain "$EMPTY_DOMAIN" "${PROFILE[@]}" \

@@ -148,8 +148,8 @@ TEST_F(ReplanServiceTest, WarmStartByIdAndColdFallbackAfterServerRestart) {
   EXPECT_EQ(b_report["warm_start"]["note"], b->warm_start);
   EXPECT_EQ(b_report["warm_start"]["elapsed_s"].get<double>(), kPeriod);
   testing_support::ExpectPlanStartsAt(*PlanOf(*b).trajectory, s1, *model_);
-  // The cached plan's curves, not its multipliers (PlanWarmStart::carry_multipliers).
-  EXPECT_EQ(b_report["warm_start"]["multipliers"].get<std::string>().rfind("not carried (the default)", 0), 0u)
+  // The cached plan's curves and its multipliers (PlanWarmStart::carry_multipliers).
+  EXPECT_EQ(b_report["warm_start"]["multipliers"].get<std::string>().rfind("carried over (the default)", 0), 0u)
       << b_report["warm_start"]["multipliers"];
   // (Iterations are compared further down, on a replan from a plan that itself started
   // mid-gait: this first shift, from a plan that starts at rest and was refined once by

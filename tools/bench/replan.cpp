@@ -233,13 +233,24 @@ int RunReplanBench(int argc, char** argv) {
 
     // 1. In process, warm.
     std::fprintf(stderr, "replan bench: in-process loop (warm)...\n");
-    mpc::LocalReplanner local(*model, false);
+    mpc::LocalReplanner local(*model, true);
     mpc::LoopResult loop = mpc::RunLoop(lo, start, &local);
     Series local_warm("in process, warm"), local_cold("in process, cold");
     for (const mpc::ReplanRecord& r : loop.records)
       if (r.outcome.warm) local_warm.Add(r.wall_ms, r.outcome);
     results["loop"] = {{"replans", loop.records.size()}, {"goal_reached", loop.reached},
                        {"stopped", loop.stop_reason}};
+    // 1b. In process, warm from the curves only (multipliers from zero, penalties from 1):
+    // what carrying the multipliers (the default, PlanWarmStart) is worth.
+    std::fprintf(stderr, "replan bench: in-process loop (warm, curves only)...\n");
+    mpc::LocalReplanner curves(*model, false);
+    mpc::LoopResult curves_loop = mpc::RunLoop(lo, start, &curves);
+    Series local_curves("in process, warm, curves only");
+    for (const mpc::ReplanRecord& r : curves_loop.records)
+      if (r.outcome.warm) local_curves.Add(r.wall_ms, r.outcome);
+    results["loop_curves_only"] = {{"replans", curves_loop.records.size()},
+                                   {"goal_reached", curves_loop.reached},
+                                   {"stopped", curves_loop.stop_reason}};
     // 2. In process, cold: the same problems (with DDS, interleaved with run 4 below).
     auto solve_local_cold = [&](const mpc::ReplanRecord& r) {
       mpc::LocalReplanner cold(*model, false);
@@ -253,7 +264,7 @@ int RunReplanBench(int argc, char** argv) {
       for (const mpc::ReplanRecord& r : loop.records)
         if (r.outcome.warm) solve_local_cold(r);
     }
-    std::vector<Series> all = {local_warm};
+    std::vector<Series> all = {local_warm, local_curves};
 
 #ifdef VERTEBRA_BENCH_WITH_SERVICE
     if (!no_dds) {
@@ -330,6 +341,9 @@ int RunReplanBench(int argc, char** argv) {
     std::printf("  %-22s %5s  %9s  %9s  %9s  %6s  %s\n", "replans [ms]", "n", "median", "p99", "max", "inner",
                 "dense ok");
     for (const Series& s : all) PrintRow(s);
+    std::printf("  goal reached: warm %s (%zu replans), warm from the curves only %s (%zu replans)\n",
+                loop.reached ? "yes" : "no", loop.records.size(), curves_loop.reached ? "yes" : "no",
+                curves_loop.records.size());
     if (results.contains("dds") && results["dds"].contains("warm_round_trip_minus_server_solve_ms"))
       std::printf("  DDS round trip minus server solve (warm): median %.2f ms, p99 %.2f ms\n",
                   results["dds"]["warm_round_trip_minus_server_solve_ms"]["median"].get<double>(),

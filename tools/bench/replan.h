@@ -9,8 +9,10 @@
 // ahead at --speed, a replan every --period with a --horizon, one solver thread, the
 // joint-space families off unless --joint-families (with them the straight trot's
 // replans fail, test/cli/mpc_cli.sh). Measured, per replan:
-//  1. in process, warm: the loop with warm starts (multipliers carried over); its
-//     first replan is cold and not counted as warm;
+//  1. in process, warm: the loop with warm starts (curves, multipliers and penalties
+//     carried over, the default); its first replan is cold and not counted as warm;
+//  1b. in process, warm from the curves only (multipliers from zero, penalties from 1):
+//     its own loop, for comparison (vertebra-mpc --curves-only);
 //  2. in process, cold: each problem of run 1 solved again from the cold guess;
 //  3. over DDS, warm: the same loop, every replan a Plan request with warm_start_id to
 //     a plan server: by default a PlanServer in this process on its own participant
@@ -23,7 +25,8 @@
 //     median of the paired differences (DDS minus in process, pairs with the same inner
 //     iterations) is printed: what DDS adds to the same solve, free of the machine's
 //     drift between two runs made minutes apart.
-// The solver is deterministic, so runs 1 and 3 solve the same problems (the count of
+// The server carries the multipliers of its cached plan as run 1 does. The solver is
+// deterministic, so runs 1 and 3 solve the same problems (the count of
 // replans whose iterations differ is printed: only replans that hit --replan-time can).
 // Prints medians / p99 / max [ms], success and dense success, writes --out (JSON: the
 // statistics, every replan's times, the CPU model from lscpu).

@@ -48,18 +48,24 @@ struct PlanJobResult {
 };
 
 // A replan's warm start (PlanningProblem::WarmStartShifted): the previous plan shifted
-// by `elapsed`. With `problem` (in process) and `carry_multipliers`, its multipliers and
-// penalties are carried over too; a plan read from plan.json has none (the file does
-// not store them). Off by default, measured: in the receding-horizon loop (trot 3 m at
-// 0.8 m/s, 1 s horizon, 50 ms period, with and without a 0.5 m/s push) the loop with
-// the carried penalties (up to 1e4) stalls from t = 0.85 s (half its replans end at the
-// iteration cap) and never reaches the goal, while the curves alone reach it.
+// by `elapsed`. With `problem` (in process, or the server's cached plan) and
+// `carry_multipliers` (the default), its multipliers and penalties (capped at 1e4) are
+// carried over too; a plan read from plan.json has none (the file does not store them).
+// Measured 2026-12-25 (vertebra-mpc, trot 3 m at 0.8 m/s, 1 s horizon, 50 ms period,
+// spot_articulated, one thread): with the joint-space families off, the curves alone
+// took a median of 207.5 inner iterations per warm replan (127 of 136 dense
+// successes), the curves with the multipliers 124.5 (94 of 98); with the families on
+// (the problem default), the curves alone never reached the goal (87 of 118 dense
+// successes, the plan in force ran out at t = 4.9 s) and with the multipliers it is
+// reached (median 203.5, 95 of 110). Capping the carried penalties lower (1 to 3000)
+// was no better. (Before the restarts of the augmented Lagrangian, solver.restart_after,
+// the carried penalties stalled that loop, which is why this was once off.)
 struct PlanWarmStart {
   const Trajectory* trajectory = nullptr;     // the previous plan (owned by the caller)
   double elapsed = 0.0;                       // [s] time since the previous plan's start
   const PlanningProblem* problem = nullptr;   // the previous problem, in process
   std::string source;                         // report.json label: a path or "in-process"
-  bool carry_multipliers = false;             // with `problem`: multipliers and penalties too
+  bool carry_multipliers = true;              // with `problem`: multipliers and penalties too
 };
 
 struct PlanJobOptions {
