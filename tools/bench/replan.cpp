@@ -91,7 +91,7 @@ bool HasDds(bool no_dds) {
 
 void PrintRow(const Series& s) {
   if (s.ms.empty()) return;
-  std::printf("  %-22s %5zu  %9.1f  %9.1f  %9.1f  %6.0f  %4d/%-4d", s.name.c_str(), s.ms.size(),
+  std::printf("  %-29s %5zu  %9.1f  %9.1f  %9.1f  %6.0f  %4d/%-4d", s.name.c_str(), s.ms.size(),
               mpc::Percentile(s.ms, 0.5), mpc::Percentile(s.ms, 0.99), mpc::Percentile(s.ms, 1.0),
               mpc::Percentile(std::vector<double>(s.inner.begin(), s.inner.end()), 0.5), s.dense,
               static_cast<int>(s.ms.size()));
@@ -338,7 +338,7 @@ int RunReplanBench(int argc, char** argv) {
     std::printf("vertebra-bench --replan: %s, trot %.2f m at %.2f m/s, horizon %.3g s, period %.3g s, 1 solver thread, "
                 "joint families %s; %s\n",
                 robot.c_str(), distance, speed, horizon, period, joint_families ? "on" : "off", cpu.c_str());
-    std::printf("  %-22s %5s  %9s  %9s  %9s  %6s  %s\n", "replans [ms]", "n", "median", "p99", "max", "inner",
+    std::printf("  %-29s %5s  %9s  %9s  %9s  %6s  %s\n", "replans [ms]", "n", "median", "p99", "max", "inner",
                 "dense ok");
     for (const Series& s : all) PrintRow(s);
     std::printf("  goal reached: warm %s (%zu replans), warm from the curves only %s (%zu replans)\n",
