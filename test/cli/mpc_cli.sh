@@ -66,11 +66,11 @@ print("summary:", json.dumps({k: s[k] for k in ("goal_reached", "reached_time_s"
 PY
 }
 
-# The joint-space families are off in the first loops (they take a third of the time).
-# With them on (the problem default), a warm start from the curves alone never reached
-# the goal (from t = 0.85 s its replans ended infeasible and the plan in force ran out,
-# measured 2026-12-18 and again 2026-12-25); with the multipliers carried it does (the
-# last loop below).
+# The joint-space families are off in the first loops (they take a third of the time);
+# the last loop has them on (the problem default). With them and the 2 s replan budget,
+# warm starts from the curves alone ran out of plan at t = 4.9 s in two of three runs
+# (2026-12-18 and 2026-12-25: replans hit the budget); with a 30 s budget, as here, they
+# reach the goal in 141 replans, and with the multipliers carried (the default) in 99.
 printf 'gait: trot\njoint_limits: {leg_position: false, leg_velocity: false, leg_torque: false, torso_torque: false}\n' \
   >"$TMP/no_joint_families.yaml"
 if expect straight 0 "goal_reached" -- --config "$TMP/no_joint_families.yaml" --goal-x 3 --speed 0.8 --period 0.05 --horizon 1 --replan-time 30 --out "$TMP/straight"; then

@@ -55,10 +55,11 @@ struct PlanJobResult {
 // spot_articulated, one thread): with the joint-space families off, the curves alone
 // took a median of 207.5 inner iterations per warm replan (127 of 136 dense
 // successes), the curves with the multipliers 124.5 (94 of 98); with the families on
-// (the problem default), the curves alone never reached the goal (87 of 118 dense
-// successes, the plan in force ran out at t = 4.9 s) and with the multipliers it is
-// reached (median 203.5, 95 of 110). Capping the carried penalties lower (1 to 3000)
-// was no better. (Before the restarts of the augmented Lagrangian, solver.restart_after,
+// (the problem default) and a 30 s budget per replan, 269.5 (135 of 140; 141 replans
+// to the goal) against 188.5 (95 of 98; 99 replans), and with the default 2 s budget
+// the curves-only loop ran out of plan at t = 4.9 s in two of three runs (replans hit
+// the budget) while the carried loop reached the goal. Capping the carried penalties
+// lower (1 to 3000) was no better. (Before the restarts of the augmented Lagrangian, solver.restart_after,
 // the carried penalties stalled that loop, which is why this was once off.)
 struct PlanWarmStart {
   const Trajectory* trajectory = nullptr;     // the previous plan (owned by the caller)
