@@ -273,6 +273,9 @@ int main(int argc, char** argv) {
     summary["replans_not_successful_or_not_dense"] = failures;
     if (!stop_reason.empty()) summary["stopped"] = stop_reason;
     summary["warm_start"] = !cold;
+    // Curves, multipliers and penalties (PlanWarmStart; the server does the same), or
+    // the curves only (--curves-only).
+    summary["warm_start_multipliers"] = !cold && !curves_only;
     summary["replanner"] = server.empty() ? "in-process" : "server '" + server + "' over DDS";
     summary["wall_ms"] = {{"median_warm", Percentile(warm_ms, 0.5)}, {"p99_warm", Percentile(warm_ms, 0.99)},
                           {"median_cold", Percentile(cold_ms, 0.5)}, {"max", Percentile(warm_ms.empty() ? cold_ms : warm_ms, 1.0)}};

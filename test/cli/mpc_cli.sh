@@ -91,7 +91,10 @@ if expect short 0 "goal_reached" -- --config "$TMP/no_joint_families.yaml" --goa
   expect short_curves_only 0 "goal_reached" -- --config "$TMP/no_joint_families.yaml" --goal-x 1 --replan-time 30 \
     --curves-only --out "$TMP/short_curves"; then
   python3 - "$TMP/short" "$TMP/short_curves" <<'PY' || fail "short: carried multipliers are not cheaper than the curves only"
-import csv, statistics, sys
+import csv, json, statistics, sys
+for d, carried in ((sys.argv[1], True), (sys.argv[2], False)):
+    s = json.load(open(d + "/summary.json"))
+    assert s["warm_start"] is True and s["warm_start_multipliers"] is carried, (d, s["warm_start"], s.get("warm_start_multipliers"))
 def median_warm(d):
     rows = [r for r in csv.DictReader(open(d + "/replans.csv")) if r["warm"] == "1"]
     assert len(rows) >= 10, (d, len(rows))

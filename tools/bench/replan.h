@@ -7,8 +7,8 @@
 //
 // The loop is vertebra-mpc's (tools/mpc/mpc_loop.h): trot toward a goal --distance
 // ahead at --speed, a replan every --period with a --horizon, one solver thread, the
-// joint-space families off unless --joint-families (with them the straight trot's
-// replans fail, test/cli/mpc_cli.sh). Measured, per replan:
+// joint-space families off unless --joint-families (with them a replan takes two to
+// three times as long; cli.mpc_cli runs one loop with them). Measured, per replan:
 //  1. in process, warm: the loop with warm starts (curves, multipliers and penalties
 //     carried over, the default); its first replan is cold and not counted as warm;
 //  1b. in process, warm from the curves only (multipliers from zero, penalties from 1):

@@ -59,8 +59,8 @@ struct PlanJobResult {
 // to the goal) against 188.5 (95 of 98; 99 replans), and with the default 2 s budget
 // the curves-only loop ran out of plan at t = 4.9 s in two of three runs (replans hit
 // the budget) while the carried loop reached the goal. Capping the carried penalties
-// lower (1 to 3000) was no better. (Before the restarts of the augmented Lagrangian, solver.restart_after,
-// the carried penalties stalled that loop, which is why this was once off.)
+// lower (1 to 3000) was no better. (Before the augmented-Lagrangian restarts,
+// solver.restart_after, the carried penalties stalled that loop: this was once off.)
 struct PlanWarmStart {
   const Trajectory* trajectory = nullptr;     // the previous plan (owned by the caller)
   double elapsed = 0.0;                       // [s] time since the previous plan's start
