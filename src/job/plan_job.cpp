@@ -71,6 +71,8 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
   so.cancel = options.cancel;
   so.on_outer_iteration = options.on_outer_iteration;
   so.accept_feasible_start = options.warm_start.has_value();
+  if (options.warm_start && options.warm_start->problem && options.warm_start->carry_multipliers)
+    so.first_inner_iterations = config.warm_first_inner_iterations;
   job.solve = Solve(job.problem.get(), so);
   auto t_dense = JobClock::now();
   job.dense = CheckDense(*job.problem);
@@ -118,6 +120,7 @@ PlanJobResult RunPlanJob(const ProblemConfig& config, const PlanJobOptions& opti
     job.build_s += since(t_build);
     SolverOptions round = so;
     round.accept_feasible_start = false;
+    round.first_inner_iterations = 0;
     round.max_time_s = std::max(1e-3, config.max_time - job.solve.solve_time_s);
     // Outer iterations are numbered on from the earlier rounds (progress and history).
     const int offset = job.solve.outer_iterations;

@@ -201,6 +201,8 @@ SolveResult Solve(PlanningProblem* problem, const SolverOptions& options) {
       break;
     }
     so.max_solver_time_in_seconds = remaining;
+    so.max_num_iterations =
+        outer == 1 && options.first_inner_iterations > 0 ? options.first_inner_iterations : options.max_inner_iterations;
     callback.reason_.reset();
     ceres::Solver::Summary summary;
     ceres::Solve(so, &cp, &summary);

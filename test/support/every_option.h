@@ -36,7 +36,7 @@ reference:
   position_weight: 0.9
   orientation_weight: 0.4
   points: [{t: 0.6, position: [0.15, 0, 0.5]}, {t: 1.0, position: [0.25, 0.01, 0.5], euler: [0, 0, 0.03]}]
-solver: {tolerance: 2.0e-4, max_outer_iterations: 2, max_inner_iterations: 5, restart_after: 7, max_time: 10, threads: 1,
+solver: {tolerance: 2.0e-4, max_outer_iterations: 2, max_inner_iterations: 5, warm_first_inner_iterations: 3, restart_after: 7, max_time: 10, threads: 1,
          sparse_library: suite_sparse, max_refinements: 1}
 output: {rate: 50}
 dense_check:

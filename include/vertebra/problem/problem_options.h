@@ -159,6 +159,8 @@ constexpr OptionBounds Range(double lo, double hi) { return {OptionBounds::Kind:
     "outer iterations after which a solve (or refinement round) that has not met every tolerance restarts its augmented Lagrangian at the current iterate: multipliers 0, penalties 1, as a cold solve starts; again after as many more; 0 never (see \"Outer loop\")") \
   X(int, max_inner_iterations, "solver.max_inner_iterations", 30, "", Range(1, limits::kMaxInnerIterations), \
     "Ceres (Levenberg-Marquardt) iterations per outer iteration; 30 rather than round 1's 100 halves the total inner iterations (default bound 375 vs 787)") \
+  X(int, warm_first_inner_iterations, "solver.warm_first_inner_iterations", 10, "", Range(1, limits::kMaxInnerIterations), \
+    "Ceres iterations of the first outer iteration of a replan warm-started with the previous plan's multipliers (vertebra-mpc, the server's warm starts by id); the multipliers are updated sooner. Measured on the 3 m trot loop (30 s budget): median inner iterations per warm replan 118.5 vs 130 (joint-space families off) and 165.5 vs 188.5 (on) against 30") \
   X(double, max_time, "solver.max_time", 60.0, "s", PositiveAtMost(limits::kMaxSolverTime), \
     "wall-clock budget of the solve; when it runs out the best iterate is written and the exit status is 4") \
   X(int, threads, "solver.threads", 0, "", Range(0, limits::kMaxThreads), \

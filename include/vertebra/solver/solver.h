@@ -77,6 +77,9 @@ struct SolverOptions {
   // multiplier is set to 0 and every penalty to 1 at the current iterate (not after the
   // last outer iteration, where nothing would follow); 0: never.
   int restart_after = 15;
+  // Ceres iterations of the first outer iteration only (0: max_inner_iterations); plan
+  // jobs set it for warm starts that carry the multipliers (solver.warm_first_inner_iterations).
+  int first_inner_iterations = 0;
   double max_time_s = 60.0;
   int threads = 0;                     // 0: hardware concurrency
   bool use_suite_sparse = true;        // else Eigen's sparse Cholesky
