@@ -104,6 +104,28 @@ TEST(Replan, WarmStartFromAnExactSolutionConvergesAtOnceToTheSamePlan) {
   }
 }
 
+// SolverOptions::first_inner_iterations (solver.warm_first_inner_iterations) caps the
+// Ceres iterations of the first outer iteration only; 0 leaves max_inner_iterations.
+TEST(Replan, FirstInnerIterationsCapsOnlyTheFirstOuterIteration) {
+  const Fixture& f = First();
+  ASSERT_TRUE(f.job.problem && f.job.exit_code == kExitSuccess) << f.job.message;
+  for (int cap : {0, 2}) {
+    auto p = PlanningProblem::Build(f.model, f.config, f.job.problem->mesh());
+    ASSERT_TRUE(p.ok()) << p.status().message();
+    (*p)->WarmStartShifted(f.job.problem->trajectory(), 0.0, f.job.problem.get());
+    SolverOptions so = SolverOptions::FromConfig(f.config);
+    so.first_inner_iterations = cap;
+    SolveResult r = Solve(p->get(), so);
+    ASSERT_FALSE(r.history.empty());
+    if (cap > 0) {
+      EXPECT_LE(r.history[0].inner_iterations, cap);
+    } else {
+      EXPECT_GT(r.history[0].inner_iterations, 2) << "the uncapped first outer iteration stops early: the test shows nothing";
+    }
+    for (size_t k = 1; k < r.history.size(); ++k) EXPECT_LE(r.history[k].inner_iterations, so.max_inner_iterations);
+  }
+}
+
 TEST(Replan, ShiftedWarmStartStartsAtTheStateAndContinuesThePreviousPlan) {
   const Fixture& f = First();
   ASSERT_TRUE(f.job.problem && f.job.exit_code == kExitSuccess) << f.job.message;
